@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.20)
+project(cpgwalk VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # static libs end up inside the Python module
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# scikit-build-core defines SKBUILD; plain CMake builds get the tests by default.
+if(DEFINED SKBUILD)
+  set(_cpgwalk_default_tests OFF)
+else()
+  set(_cpgwalk_default_tests ON)
+endif()
+option(CPGWALK_BUILD_TESTS "Build the GoogleTest suite" ${_cpgwalk_default_tests})
+option(CPGWALK_BUILD_PYTHON "Build the pybind11 module" ${_cpgwalk_default_tests})
+option(CPGWALK_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+if(DEFINED SKBUILD)
+  set(CPGWALK_BUILD_PYTHON ON)
+endif()
+
+if(CPGWALK_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+# Double-precision Bullet: the -float64 libraries, with BT_USE_DOUBLE_PRECISION.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
+find_package(Threads REQUIRED)
+
+# Where the default COMAN model lives for binaries run from the build tree.
+set(CPGWALK_SOURCE_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
+
+add_subdirectory(cpp/engine)
+add_subdirectory(cpp/sim)
+
+if(CPGWALK_BUILD_PYTHON)
+  add_subdirectory(cpp/bindings)
+endif()
+
+if(CPGWALK_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests/cpp)
+endif()
+
+if(DEFINED SKBUILD)
+  # The Python package `cpgwalk` is the source folder python/trainer, plus the assets.
+  install(DIRECTORY python/trainer/ DESTINATION cpgwalk
+          PATTERN "__pycache__" EXCLUDE)
+  install(DIRECTORY assets/ DESTINATION cpgwalk/assets)
+endif()

@@ -1,0 +1,17 @@
+# The simulator: Bullet, the robot model, scenarios and worlds.
+add_library(cpgwalk_sim STATIC
+  src/urdf_model.cpp
+  src/articulated_model.cpp
+  src/multibody_robot.cpp
+  src/coman_spec.cpp
+  src/terrain_parts.cpp
+  src/scenarios.cpp
+  src/world.cpp
+)
+target_include_directories(cpgwalk_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# PkgConfig::BULLET carries -DBT_USE_DOUBLE_PRECISION; as an imported target its headers
+# are SYSTEM, so -Wextra stays readable.
+target_link_libraries(cpgwalk_sim PUBLIC cpgwalk_engine Eigen3::Eigen PkgConfig::BULLET
+                                  PRIVATE PkgConfig::TINYXML2 Threads::Threads)
+target_compile_options(cpgwalk_sim PRIVATE -Wall -Wextra)

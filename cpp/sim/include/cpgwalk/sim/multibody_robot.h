@@ -1,0 +1,124 @@
+// An ArticulatedModel turned into a Bullet btMultiBody with a position servo and a limit
+// constraint per joint, and the state readings every sensor is built from.
+//
+// The servo is Bullet's joint motor, solved implicitly with the contacts: each step it
+// drives the joint velocity towards kp (q* - q) + qd* (kd = 1), with at most the effort
+// limit. An explicit PD torque was tried first: it is cheaper (no solver rows) but the
+// light feet bound its damping (kd dt / I_foot < 1) so far below what the whole body
+// needs that the robot kept rocking on its ankles.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cpgwalk/sim/articulated_model.h"
+#include "cpgwalk/sim/physics_settings.h"
+
+class btMultiBody;
+class btMultiBodyDynamicsWorld;
+class btMultiBodyJointLimitConstraint;
+class btMultiBodyJointMotor;
+class btMultiBodyLinkCollider;
+class btCollisionShape;
+class btCollisionObject;
+
+namespace cpgwalk::sim {
+
+/// Collision filter groups shared by the robot and the scenarios.
+enum CollisionGroup : int {
+  kGroupTerrain = 1 << 0,
+  kGroupBody = 1 << 1,      // waist, torso, arms, head
+  kGroupRightLeg = 1 << 2,
+  kGroupLeftLeg = 1 << 3,
+  kGroupWater = 1 << 4,     // no contact response; touching it is detected
+};
+
+class MultiBodyRobot {
+ public:
+  struct Options {
+    bool fixed_base = false;
+    /// Actuated joints, in the order of every joint vector. Empty: the model's order.
+    std::vector<std::string> joint_order;
+    /// Joints whose bodies (and everything below them) belong to each leg group, so
+    /// that self-collision is checked between the legs only.
+    std::vector<std::string> right_leg_roots, left_leg_roots;
+  };
+
+  MultiBodyRobot(const ArticulatedModel& model, btMultiBodyDynamicsWorld& world,
+                 const PhysicsSettings& settings, const Options& options);
+  ~MultiBodyRobot();
+  MultiBodyRobot(const MultiBodyRobot&) = delete;
+  MultiBodyRobot& operator=(const MultiBodyRobot&) = delete;
+
+  const ArticulatedModel& model() const { return model_; }
+  int num_joints() const { return static_cast<int>(joint_body_.size()); }
+  const std::vector<std::string>& joint_names() const { return joint_names_; }
+  Eigen::VectorXd lower_limits() const;
+  Eigen::VectorXd upper_limits() const;
+  Eigen::VectorXd effort_limits_urdf() const;
+
+  /// Places the base frame (the root link's frame, not its COM) and sets joint angles
+  /// with zero velocities. Updates every collider.
+  void reset(const Eigen::Isometry3d& base_in_world, const Eigen::VectorXd& q_rad);
+
+  /// Servo command: targets are clamped to the joint limits.
+  void set_targets(const Eigen::VectorXd& q_rad, const Eigen::VectorXd& qd_rad_s);
+  /// kp: position servo rate (1/s); kd: fraction in [0, 1] of the velocity error
+  /// removed per step. Both are independent of the time step.
+  void set_gains(const Eigen::VectorXd& kp_per_s, const Eigen::VectorXd& kd);
+  void set_effort_limits(const Eigen::VectorXd& effort_nm);
+  const Eigen::VectorXd& target_positions() const { return target_q_; }
+  const Eigen::VectorXd& kp() const { return kp_; }
+  const Eigen::VectorXd& kd() const { return kd_; }
+  const Eigen::VectorXd& effort_limits() const { return effort_; }
+
+  /// Writes the servo commands into the motors for a step of `dt_s` seconds.
+  void apply_servos(double dt_s);
+
+  Eigen::VectorXd joint_positions() const;
+  Eigen::VectorXd joint_velocities() const;
+  /// Motor torques (N m) of the last step: applied impulse / dt.
+  Eigen::VectorXd joint_torques(double dt_s) const;
+
+  /// Pose of a body's frame (URDF link frame) in the world.
+  Eigen::Isometry3d body_pose(int body) const;
+  Eigen::Isometry3d frame_pose(const NamedFrame& frame) const {
+    return body_pose(frame.body) * frame.pose_in_body;
+  }
+  Eigen::Vector3d base_com_velocity() const;      // m/s, world
+  Eigen::Vector3d base_angular_velocity() const;  // rad/s, world
+  /// Velocity (m/s, world) of a point fixed to the base, given in world coordinates.
+  Eigen::Vector3d base_point_velocity(const Eigen::Vector3d& point_world) const;
+  Eigen::Vector3d com_position() const;  // whole body, world
+  /// Linear momentum (kg m/s, world) of the whole body.
+  Eigen::Vector3d linear_momentum() const;
+
+  /// Adds a force (N, world) at a world point on a body for the coming step.
+  void add_force(int body, const Eigen::Vector3d& force_world, const Eigen::Vector3d& point_world);
+
+  /// Body index of a collider of this robot, or -1.
+  int body_of(const btCollisionObject* obj) const;
+  bool state_is_finite() const;
+
+  btMultiBody* multibody() { return mb_; }
+
+ private:
+  Eigen::Isometry3d com_frame_pose(int body) const;
+
+  ArticulatedModel model_;
+  btMultiBodyDynamicsWorld& world_;
+  btMultiBody* mb_ = nullptr;
+  std::vector<Eigen::Isometry3d> com_frame_in_body_;  // principal-axes COM frame per body
+  std::vector<btMultiBodyLinkCollider*> colliders_;   // per body
+  std::vector<std::unique_ptr<btCollisionShape>> shapes_;
+  std::vector<btMultiBodyJointLimitConstraint*> limits_;
+  std::vector<btMultiBodyJointMotor*> motors_;         // per actuated joint
+  std::vector<int> joint_body_;                        // actuated joint -> body
+  std::vector<std::string> joint_names_;
+  Eigen::VectorXd target_q_, target_qd_, kp_, kd_, effort_;
+  Eigen::VectorXd lower_, upper_;
+};
+
+}  // namespace cpgwalk::sim

@@ -1,0 +1,341 @@
+#include "cpgwalk/sim/multibody_robot.h"
+
+#include <BulletCollision/CollisionShapes/btBoxShape.h>
+#include <BulletCollision/CollisionShapes/btCapsuleShape.h>
+#include <BulletCollision/CollisionShapes/btCompoundShape.h>
+#include <BulletCollision/CollisionShapes/btCylinderShape.h>
+#include <BulletCollision/CollisionShapes/btSphereShape.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "bullet_eigen.h"
+
+namespace cpgwalk::sim {
+namespace {
+
+/// Principal-axes COM frame of a body, in the body frame, and its diagonal inertia.
+Eigen::Isometry3d principal_frame(const RigidBody& b, Eigen::Vector3d* inertia_diag) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(b.inertia_about_com_kgm2);
+  Eigen::Matrix3d axes = eig.eigenvectors();
+  if (axes.determinant() < 0.0) axes.col(2) = -axes.col(2);  // keep it a rotation
+  *inertia_diag = eig.eigenvalues();
+  Eigen::Isometry3d f = Eigen::Isometry3d::Identity();
+  f.linear() = axes;
+  f.translation() = b.com_in_body_m;
+  return f;
+}
+
+std::unique_ptr<btCollisionShape> make_shape(const CollisionShape& s, double margin) {
+  std::unique_ptr<btCollisionShape> shape;
+  switch (s.type) {
+    case ShapeType::kBox:
+      shape = std::make_unique<btBoxShape>(to_bt(Eigen::Vector3d(0.5 * s.box_size_m)));
+      break;
+    case ShapeType::kSphere:
+      shape = std::make_unique<btSphereShape>(s.radius_m);
+      break;
+    case ShapeType::kCylinder:
+      shape = std::make_unique<btCylinderShapeZ>(btVector3(s.radius_m, s.radius_m, 0.5 * s.length_m));
+      break;
+    case ShapeType::kCapsule:
+      shape = std::make_unique<btCapsuleShapeZ>(s.radius_m, s.length_m);
+      break;
+  }
+  if (s.type != ShapeType::kSphere && s.type != ShapeType::kCapsule) shape->setMargin(margin);
+  return shape;
+}
+
+Eigen::VectorXd checked(const Eigen::VectorXd& v, int n, const char* what) {
+  if (v.size() != n) {
+    throw std::invalid_argument(std::string(what) + ": expected " + std::to_string(n) +
+                                " values, got " + std::to_string(v.size()));
+  }
+  return v;
+}
+
+}  // namespace
+
+MultiBodyRobot::MultiBodyRobot(const ArticulatedModel& model, btMultiBodyDynamicsWorld& world,
+                               const PhysicsSettings& settings, const Options& options)
+    : model_(model), world_(world) {
+  const int n_bodies = static_cast<int>(model_.bodies.size());
+  const int n_links = n_bodies - 1;
+  std::vector<Eigen::Vector3d> inertia_diag(n_bodies);
+  for (int b = 0; b < n_bodies; ++b) {
+    com_frame_in_body_.push_back(principal_frame(model_.bodies[b], &inertia_diag[b]));
+  }
+  const RigidBody& base = model_.bodies[0];
+  mb_ = new btMultiBody(n_links, base.mass_kg, to_bt(inertia_diag[0]), options.fixed_base,
+                        /*canSleep=*/false);
+  for (int b = 1; b < n_bodies; ++b) {
+    const RigidBody& body = model_.bodies[b];
+    const Eigen::Isometry3d& parent_com = com_frame_in_body_[body.parent];
+    const Eigen::Isometry3d& com = com_frame_in_body_[b];
+    // Joint frame seen from the parent's COM frame, and this COM frame in the joint frame.
+    const Eigen::Isometry3d joint_in_parent_com = parent_com.inverse() * body.joint_origin;
+    const Eigen::Matrix3d parent_com_to_com = joint_in_parent_com.linear() * com.linear();
+    const Eigen::Quaterniond rot_parent_to_this(parent_com_to_com.transpose());
+    mb_->setupRevolute(b - 1, body.mass_kg, to_bt(inertia_diag[b]), body.parent - 1,
+                       to_bt(rot_parent_to_this),
+                       to_bt(Eigen::Vector3d(com.linear().transpose() * body.axis_in_body)),
+                       to_bt(joint_in_parent_com.translation()),
+                       to_bt(Eigen::Vector3d(com.linear().transpose() * com.translation())),
+                       /*disableParentCollision=*/true);
+  }
+  mb_->finalizeMultiDof();
+  mb_->setHasSelfCollision(true);
+  mb_->setLinearDamping(0.0);
+  mb_->setAngularDamping(0.0);
+  mb_->setUseGyroTerm(true);
+  world_.addMultiBody(mb_);
+
+  // Collision groups: a body inherits its parent's group unless its joint roots a leg.
+  std::vector<int> group(n_bodies, kGroupBody);
+  auto in = [](const std::vector<std::string>& v, const std::string& s) {
+    return std::find(v.begin(), v.end(), s) != v.end();
+  };
+  for (int b = 1; b < n_bodies; ++b) {
+    const std::string& j = model_.bodies[b].joint_name;
+    group[b] = in(options.right_leg_roots, j)  ? kGroupRightLeg
+               : in(options.left_leg_roots, j) ? kGroupLeftLeg
+                                                : group[model_.bodies[b].parent];
+  }
+  colliders_.resize(n_bodies, nullptr);
+  for (int b = 0; b < n_bodies; ++b) {
+    auto compound = std::make_unique<btCompoundShape>();
+    for (const CollisionShape& s : model_.bodies[b].collisions) {
+      shapes_.push_back(make_shape(s, settings.collision_margin_m));
+      compound->addChildShape(to_bt(Eigen::Isometry3d(com_frame_in_body_[b].inverse() * s.origin)),
+                              shapes_.back().get());
+    }
+    compound->setMargin(settings.collision_margin_m);
+    auto* col = new btMultiBodyLinkCollider(mb_, b - 1);
+    col->setCollisionShape(compound.get());
+    shapes_.push_back(std::move(compound));
+    col->setFriction(settings.body_friction);
+    col->setRestitution(0.0);
+    int mask = kGroupTerrain | kGroupWater;
+    if (group[b] == kGroupRightLeg) mask |= kGroupLeftLeg;
+    if (group[b] == kGroupLeftLeg) mask |= kGroupRightLeg;
+    world_.addCollisionObject(col, group[b], mask);
+    if (b == 0) {
+      mb_->setBaseCollider(col);
+    } else {
+      mb_->getLink(b - 1).m_collider = col;
+    }
+    colliders_[b] = col;
+  }
+
+  // Actuated joints in the requested order.
+  std::vector<std::string> order = options.joint_order;
+  if (order.empty()) {
+    for (int b = 1; b < n_bodies; ++b) order.push_back(model_.bodies[b].joint_name);
+  }
+  for (const std::string& name : order) {
+    const int b = model_.body_of_joint(name);
+    if (b < 0) throw ModelError(model_.source + ": no revolute joint named '" + name + "'");
+    joint_body_.push_back(b);
+    joint_names_.push_back(name);
+  }
+  const int n = num_joints();
+  target_q_ = Eigen::VectorXd::Zero(n);
+  target_qd_ = Eigen::VectorXd::Zero(n);
+  kp_ = Eigen::VectorXd::Constant(n, 40.0);
+  kd_ = Eigen::VectorXd::Ones(n);
+  effort_ = effort_limits_urdf();
+  lower_ = lower_limits();
+  upper_ = upper_limits();
+  for (int j = 0; j < n; ++j) {
+    const RigidBody& body = model_.bodies[joint_body_[j]];
+    auto* motor = new btMultiBodyJointMotor(mb_, joint_body_[j] - 1, 0, 0.0, 0.0);
+    motor->finalizeMultiDof();  // getAppliedImpulse() needs it
+    world_.addMultiBodyConstraint(motor);
+    motors_.push_back(motor);
+    if (!body.continuous) {
+      auto* limit = new btMultiBodyJointLimitConstraint(mb_, joint_body_[j] - 1, body.lower_rad,
+                                                        body.upper_rad);
+      world_.addMultiBodyConstraint(limit);
+      limits_.push_back(limit);
+    }
+  }
+}
+
+MultiBodyRobot::~MultiBodyRobot() {
+  for (auto* m : motors_) {
+    world_.removeMultiBodyConstraint(m);
+    delete m;
+  }
+  for (auto* l : limits_) {
+    world_.removeMultiBodyConstraint(l);
+    delete l;
+  }
+  for (auto* c : colliders_) {
+    world_.removeCollisionObject(c);
+    delete c;
+  }
+  world_.removeMultiBody(mb_);
+  delete mb_;
+}
+
+Eigen::VectorXd MultiBodyRobot::lower_limits() const {
+  Eigen::VectorXd v(num_joints());
+  for (int j = 0; j < num_joints(); ++j) {
+    const RigidBody& b = model_.bodies[joint_body_[j]];
+    v[j] = b.continuous ? -INFINITY : b.lower_rad;
+  }
+  return v;
+}
+
+Eigen::VectorXd MultiBodyRobot::upper_limits() const {
+  Eigen::VectorXd v(num_joints());
+  for (int j = 0; j < num_joints(); ++j) {
+    const RigidBody& b = model_.bodies[joint_body_[j]];
+    v[j] = b.continuous ? INFINITY : b.upper_rad;
+  }
+  return v;
+}
+
+Eigen::VectorXd MultiBodyRobot::effort_limits_urdf() const {
+  Eigen::VectorXd v(num_joints());
+  for (int j = 0; j < num_joints(); ++j) v[j] = model_.bodies[joint_body_[j]].effort_nm;
+  return v;
+}
+
+void MultiBodyRobot::reset(const Eigen::Isometry3d& base_in_world, const Eigen::VectorXd& q_rad) {
+  checked(q_rad, num_joints(), "joint positions");
+  mb_->setBaseWorldTransform(to_bt(Eigen::Isometry3d(base_in_world * com_frame_in_body_[0])));
+  mb_->setBaseVel(btVector3(0, 0, 0));
+  mb_->setBaseOmega(btVector3(0, 0, 0));
+  for (int i = 0; i < mb_->getNumLinks(); ++i) {
+    mb_->setJointPos(i, 0.0);
+    mb_->setJointVel(i, 0.0);
+  }
+  for (int j = 0; j < num_joints(); ++j) mb_->setJointPos(joint_body_[j] - 1, q_rad[j]);
+  mb_->clearForcesAndTorques();
+  btAlignedObjectArray<btQuaternion> scratch_q;
+  btAlignedObjectArray<btVector3> scratch_v;
+  mb_->forwardKinematics(scratch_q, scratch_v);
+  mb_->updateCollisionObjectWorldTransforms(scratch_q, scratch_v);
+  set_targets(q_rad, Eigen::VectorXd::Zero(num_joints()));
+}
+
+void MultiBodyRobot::set_targets(const Eigen::VectorXd& q_rad, const Eigen::VectorXd& qd_rad_s) {
+  target_q_ = checked(q_rad, num_joints(), "joint targets")
+                  .cwiseMax(lower_)
+                  .cwiseMin(upper_);  // a target beyond a limit fights the limit
+  target_qd_ = checked(qd_rad_s, num_joints(), "joint velocity targets");
+}
+
+void MultiBodyRobot::set_gains(const Eigen::VectorXd& kp_per_s, const Eigen::VectorXd& kd) {
+  kp_ = checked(kp_per_s, num_joints(), "kp");
+  kd_ = checked(kd, num_joints(), "kd");
+}
+
+void MultiBodyRobot::set_effort_limits(const Eigen::VectorXd& effort_nm) {
+  effort_ = checked(effort_nm, num_joints(), "effort limits");
+}
+
+void MultiBodyRobot::apply_servos(double dt_s) {
+  for (int j = 0; j < num_joints(); ++j) {
+    // Bullet's motor drives the joint velocity to kp_bt*(q*-q)/dt + qd + kd*(qd*-qd);
+    // kp_bt = kp*dt makes kp a rate in 1/s, independent of the time step.
+    motors_[j]->setPositionTarget(target_q_[j], kp_[j] * dt_s);
+    motors_[j]->setVelocityTarget(target_qd_[j], kd_[j]);
+    motors_[j]->setMaxAppliedImpulse(effort_[j] * dt_s);
+  }
+}
+
+Eigen::VectorXd MultiBodyRobot::joint_torques(double dt_s) const {
+  Eigen::VectorXd t(num_joints());
+  for (int j = 0; j < num_joints(); ++j) t[j] = motors_[j]->getAppliedImpulse(0) / dt_s;
+  return t;
+}
+
+Eigen::VectorXd MultiBodyRobot::joint_positions() const {
+  Eigen::VectorXd q(num_joints());
+  for (int j = 0; j < num_joints(); ++j) q[j] = mb_->getJointPos(joint_body_[j] - 1);
+  return q;
+}
+
+Eigen::VectorXd MultiBodyRobot::joint_velocities() const {
+  Eigen::VectorXd qd(num_joints());
+  for (int j = 0; j < num_joints(); ++j) qd[j] = mb_->getJointVel(joint_body_[j] - 1);
+  return qd;
+}
+
+Eigen::Isometry3d MultiBodyRobot::com_frame_pose(int body) const {
+  return to_eigen(colliders_[body]->getWorldTransform());
+}
+
+Eigen::Isometry3d MultiBodyRobot::body_pose(int body) const {
+  return com_frame_pose(body) * com_frame_in_body_[body].inverse();
+}
+
+Eigen::Vector3d MultiBodyRobot::base_com_velocity() const { return to_eigen(mb_->getBaseVel()); }
+
+Eigen::Vector3d MultiBodyRobot::base_angular_velocity() const {
+  return to_eigen(mb_->getBaseOmega());
+}
+
+Eigen::Vector3d MultiBodyRobot::base_point_velocity(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d com = com_frame_pose(0).translation();
+  return base_com_velocity() + base_angular_velocity().cross(p - com);
+}
+
+Eigen::Vector3d MultiBodyRobot::com_position() const {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (size_t b = 0; b < colliders_.size(); ++b) {
+    c += model_.bodies[b].mass_kg * com_frame_pose(static_cast<int>(b)).translation();
+  }
+  return c / model_.total_mass_kg();
+}
+
+Eigen::Vector3d MultiBodyRobot::linear_momentum() const {
+  const int n = mb_->getNumLinks();
+  btAlignedObjectArray<btVector3> omega, vel;
+  omega.resize(n + 1);
+  vel.resize(n + 1);
+  mb_->compTreeLinkVelocities(&omega[0], &vel[0]);  // each in its link's COM frame
+  Eigen::Vector3d p = model_.bodies[0].mass_kg * base_com_velocity();
+  for (int b = 1; b <= n; ++b) {
+    p += model_.bodies[b].mass_kg * (com_frame_pose(b).linear() * to_eigen(vel[b]));
+  }
+  return p;
+}
+
+void MultiBodyRobot::add_force(int body, const Eigen::Vector3d& f, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d torque = (p - com_frame_pose(body).translation()).cross(f);
+  if (body == 0) {
+    mb_->addBaseForce(to_bt(f));
+    mb_->addBaseTorque(to_bt(torque));
+  } else {
+    mb_->addLinkForce(body - 1, to_bt(f));
+    mb_->addLinkTorque(body - 1, to_bt(torque));
+  }
+}
+
+int MultiBodyRobot::body_of(const btCollisionObject* obj) const {
+  for (size_t b = 0; b < colliders_.size(); ++b) {
+    if (colliders_[b] == obj) return static_cast<int>(b);
+  }
+  return -1;
+}
+
+bool MultiBodyRobot::state_is_finite() const {
+  const btTransform t = mb_->getBaseWorldTransform();
+  bool ok = std::isfinite(t.getOrigin().length2()) && std::isfinite(mb_->getBaseVel().length2()) &&
+            std::isfinite(mb_->getBaseOmega().length2());
+  for (int i = 0; ok && i < mb_->getNumLinks(); ++i) {
+    ok = std::isfinite(mb_->getJointPos(i)) && std::isfinite(mb_->getJointVel(i));
+  }
+  return ok;
+}
+
+}  // namespace cpgwalk::sim

@@ -1,0 +1,43 @@
+// Ownership of the static and moving objects a scenario adds to a world.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include <BulletCollision/CollisionShapes/btCollisionShape.h>
+#include <BulletDynamics/ConstraintSolver/btTypedConstraint.h>
+#include <BulletDynamics/Dynamics/btRigidBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+
+#include "cpgwalk/sim/physics_settings.h"
+
+namespace cpgwalk::sim {
+
+class TerrainParts {
+ public:
+  /// Static (or kinematic, with `kinematic`) body; returns it for later posing.
+  btRigidBody* add_static(btMultiBodyDynamicsWorld& w, std::unique_ptr<btCollisionShape> shape,
+                          const Eigen::Isometry3d& pose, double friction, bool kinematic = false);
+  /// Dynamic rigid body of a given mass (kg).
+  btRigidBody* add_dynamic(btMultiBodyDynamicsWorld& w, std::unique_ptr<btCollisionShape> shape,
+                           const Eigen::Isometry3d& pose, double mass_kg, double friction);
+  /// A no-response volume the robot can touch (water).
+  btCollisionObject* add_sensor_volume(btMultiBodyDynamicsWorld& w,
+                                       std::unique_ptr<btCollisionShape> shape,
+                                       const Eigen::Isometry3d& pose);
+  void add_constraint(btMultiBodyDynamicsWorld& w, std::unique_ptr<btTypedConstraint> c);
+  /// Heightfield over [x0, x0 + (nx-1) h] x [y0, y0 + (ny-1) h]; heights[j * nx + i] (m).
+  btRigidBody* add_heightfield(btMultiBodyDynamicsWorld& w, int nx, int ny, double spacing_m,
+                               double x0, double y0, std::vector<double> heights, double friction);
+  void destroy(btMultiBodyDynamicsWorld& w);
+
+ private:
+  std::vector<std::unique_ptr<btCollisionShape>> shapes_;
+  std::vector<std::unique_ptr<btCollisionObject>> objects_;
+  std::vector<std::unique_ptr<btTypedConstraint>> constraints_;
+  std::vector<std::unique_ptr<std::vector<double>>> height_data_;  // heightfields keep a pointer
+};
+
+}  // namespace cpgwalk::sim

@@ -1,0 +1,63 @@
+// Same seed, same trajectory, bit for bit; threads change nothing.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <thread>
+
+#include "cpgwalk/sim/coman_spec.h"
+#include "test_util.h"
+
+namespace cpgwalk::sim {
+namespace {
+
+/// Steps a world with moving joint targets and a push; returns its final state.
+std::vector<double> run(const WorldConfig& cfg) {
+  World w(cfg);
+  const auto& nominal = coman_spec().nominal_pose_rad;
+  Eigen::VectorXd q0 = Eigen::Map<const Eigen::VectorXd>(nominal.data(), nominal.size());
+  for (int k = 0; k < 400; ++k) {
+    Eigen::VectorXd target = q0;
+    for (int j = 0; j < target.size(); ++j) target[j] += 0.1 * std::sin(0.05 * k + j);
+    w.robot().set_targets(target, Eigen::VectorXd::Zero(target.size()));
+    if (k == 100) w.push(Eigen::Vector3d(80, 30, 0), 0.025, Eigen::Vector3d::Zero());
+    w.step(2);
+  }
+  std::vector<double> out;
+  const SensorReadings s = w.sensors(true);
+  for (int j = 0; j < s.joint_pos_rad.size(); ++j) out.push_back(s.joint_pos_rad[j]);
+  const BaseState b = w.base_state();
+  for (int i = 0; i < 3; ++i) out.push_back(b.position_m[i]);
+  out.push_back(b.orientation.w());
+  out.push_back(s.right_foot.force_world_n.z());
+  return out;
+}
+
+WorldConfig noisy(const std::string& scenario, std::uint64_t seed) {
+  WorldConfig c = test::coman_config(scenario, seed);
+  c.observation_noise = 0.1;
+  return c;
+}
+
+TEST(Determinism, SameSeedSameTrajectoryBitForBit) {
+  for (const std::string s : {"b", "c", "d"}) {
+    EXPECT_EQ(run(noisy(s, 11)), run(noisy(s, 11))) << s;
+  }
+}
+
+TEST(Determinism, DifferentSeedsDiffer) {
+  EXPECT_NE(run(noisy("b", 11)), run(noisy("b", 12)));
+}
+
+TEST(Determinism, TwoThreadsEqualSequential) {
+  const std::vector<double> a = run(noisy("b", 5)), b = run(noisy("d", 6));
+  std::vector<double> ta, tb;
+  std::thread t1([&] { ta = run(noisy("b", 5)); });
+  std::thread t2([&] { tb = run(noisy("d", 6)); });
+  t1.join();
+  t2.join();
+  EXPECT_EQ(a, ta);
+  EXPECT_EQ(b, tb);
+}
+
+}  // namespace
+}  // namespace cpgwalk::sim

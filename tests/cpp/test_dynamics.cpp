@@ -1,0 +1,68 @@
+// Torque sensing against an analytic gravity torque; pushes against their impulse.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_util.h"
+
+namespace cpgwalk::sim {
+namespace {
+
+WorldConfig pendulum_config() {
+  WorldConfig c;
+  c.scenario = "a";
+  c.model_path = test::test_data("pendulum.urdf");
+  c.coman = false;
+  c.fixed_base = true;
+  c.base_position_m = Eigen::Vector3d(0, 0, 1.5);
+  return c;
+}
+
+TEST(JointTorque, MatchesAnalyticGravityTorque) {
+  for (double angle : {0.0, 0.5, -0.8}) {
+    World w(pendulum_config());
+    Eigen::VectorXd target(1), zero = Eigen::VectorXd::Zero(1);
+    target << angle;
+    w.robot().set_effort_limits(Eigen::VectorXd::Constant(1, 100.0));
+    w.robot().reset(w.robot().body_pose(0), target);
+    w.robot().set_targets(target, zero);
+    w.step(2000);
+    // At rest the servo torque balances gravity. Arm along +x rotated by q about +y:
+    // lever 0.5 cos(q); gravity torque about +y is +m g l cos(q).
+    const double q = w.robot().joint_positions()[0];
+    ASSERT_NEAR(q, angle, 1e-3);
+    ASSERT_LT(std::abs(w.robot().joint_velocities()[0]), 1e-6);
+    const double expected = -2.0 * 9.81 * 0.5 * std::cos(q);
+    EXPECT_NEAR(w.robot().joint_torques(w.time_step_s())[0], expected, 1e-3 * std::abs(expected))
+        << "angle " << angle;
+  }
+}
+
+TEST(Push, ChangesMomentumByItsImpulseInTheAir) {
+  WorldConfig c = test::coman_config("a");
+  c.physics.gravity_mps2 = 0.0;  // in the air: no weight, no contacts
+  World w(c);
+  Eigen::Isometry3d lifted = w.robot().body_pose(0);
+  lifted.translation().z() += 1.0;  // well clear of the ground whatever it rotates
+  w.robot().reset(lifted, w.robot().joint_positions());
+  w.step(10);
+  const Eigen::Vector3d p0 = w.robot().linear_momentum();
+  const Eigen::Vector3d force(60.0, -40.0, 150.0);  // upwards, away from the ground
+  const double duration = 0.1;
+  w.push(force, duration, Eigen::Vector3d(0.0, 0.0, 0.1));
+  w.step(static_cast<int>(std::lround(duration / w.time_step_s())) + 20);
+  EXPECT_FALSE(w.push_active());
+  EXPECT_FALSE(w.non_foot_contact());
+  const Eigen::Vector3d dp = w.robot().linear_momentum() - p0;
+  EXPECT_LT((dp - force * duration).norm(), 0.01 * (force * duration).norm())
+      << "dp = " << dp.transpose();
+  // The same from the whole-body COM velocity, by finite differences.
+  const Eigen::Vector3d c0 = w.robot().com_position();
+  w.step(40);
+  const double mass = w.robot().model().total_mass_kg();
+  const Eigen::Vector3d v = (w.robot().com_position() - c0) / (40 * w.time_step_s());
+  EXPECT_LT((mass * v - p0 - force * duration).norm(), 0.01 * (force * duration).norm());
+}
+
+}  // namespace
+}  // namespace cpgwalk::sim

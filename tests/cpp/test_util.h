@@ -1,0 +1,23 @@
+// Shared helpers for the C++ tests.
+#pragma once
+
+#include <string>
+
+#include "cpgwalk/sim/world.h"
+
+namespace cpgwalk::test {
+
+inline std::string coman_urdf() { return std::string(CPGWALK_ASSETS_DIR) + "/coman/coman.urdf"; }
+inline std::string test_data(const std::string& name) {
+  return std::string(CPGWALK_TEST_DATA_DIR) + "/" + name;
+}
+
+inline sim::WorldConfig coman_config(const std::string& scenario, std::uint64_t seed = 1) {
+  sim::WorldConfig c;
+  c.scenario = scenario;
+  c.seed = seed;
+  c.model_path = coman_urdf();
+  return c;
+}
+
+}  // namespace cpgwalk::test
