@@ -7,6 +7,7 @@ add_library(cpgwalk_sim STATIC
   src/terrain_parts.cpp
   src/scenarios.cpp
   src/world.cpp
+  src/benchmark.cpp
 )
 target_include_directories(cpgwalk_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

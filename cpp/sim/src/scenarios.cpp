@@ -171,8 +171,9 @@ class IslandsScenario : public ScenarioBase {
       hinge->setLimit(-kSeesawMax_rad, kSeesawMax_rad);
       parts_.add_constraint(w, std::move(hinge));
     }
-    auto water = std::make_unique<btBoxShape>(btVector3(10.0, 10.0, 0.05));
-    water_ = parts_.add_sensor_volume(w, std::move(water), at(0, 0, 0.0));
+    // A volume from the sea floor to the surface (z = 0), so nothing passes through it.
+    auto water = std::make_unique<btBoxShape>(btVector3(10.0, 10.0, 0.25));
+    water_ = parts_.add_sensor_volume(w, std::move(water), at(0, 0, -0.25));
     add_floor(parts_, w, -0.5, s.ground_friction);
   }
   Eigen::Vector3d start_xy_yaw() const override {

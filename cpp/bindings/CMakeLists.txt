@@ -1,0 +1,8 @@
+# The pybind11 module cpgwalk._core: binds the simulator, adds nothing else.
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG REQUIRED)
+pybind11_add_module(_core module.cpp)
+target_link_libraries(_core PRIVATE cpgwalk_sim)
+if(DEFINED SKBUILD)
+  install(TARGETS _core DESTINATION cpgwalk)
+endif()
