@@ -64,5 +64,24 @@ TEST(Push, ChangesMomentumByItsImpulseInTheAir) {
   EXPECT_LT((mass * v - p0 - force * duration).norm(), 0.01 * (force * duration).norm());
 }
 
+TEST(Inertia, NonDiagonalTensorGivesTheRightAngularResponse) {
+  WorldConfig c;
+  c.scenario = "a";
+  c.model_path = test::test_data("skewed_inertia.urdf");
+  c.coman = false;
+  c.base_position_m = Eigen::Vector3d(0, 0, 2);
+  c.physics.gravity_mps2 = 0.0;
+  World w(c);
+  // Force (0, 0, 10) N at (0.1, 0, 0) m from the COM for 0.1 s: angular impulse
+  // r x F * T = (0, -0.1, 0) N m s.
+  w.push(Eigen::Vector3d(0, 0, 10), 0.1, Eigen::Vector3d(0.1, 0, 0));
+  w.step(static_cast<int>(std::lround(0.1 / w.time_step_s())));
+  Eigen::Matrix3d inertia;
+  inertia << 1.0, 0.3, -0.2, 0.3, 2.0, 0.1, -0.2, 0.1, 3.0;
+  const Eigen::Vector3d expected = inertia.inverse() * Eigen::Vector3d(0, -0.1, 0);
+  const Eigen::Vector3d omega = w.base_state().angular_velocity_rad_s;
+  EXPECT_LT((omega - expected).norm(), 0.02 * expected.norm()) << omega.transpose();
+}
+
 }  // namespace
 }  // namespace cpgwalk::sim
