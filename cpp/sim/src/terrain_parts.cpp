@@ -12,19 +12,21 @@ namespace {
 constexpr int kRobotGroups = kGroupBody | kGroupRightLeg | kGroupLeftLeg;
 }
 
-btRigidBody* TerrainParts::add_static(btMultiBodyDynamicsWorld& w,
-                                      std::unique_ptr<btCollisionShape> shape,
-                                      const Eigen::Isometry3d& pose, double friction,
-                                      bool kinematic) {
-  btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, shape.get());
+btRigidBody* TerrainParts::add_body(btMultiBodyDynamicsWorld& w,
+                                    std::unique_ptr<btCollisionShape> shape,
+                                    const Eigen::Isometry3d& pose, double mass_kg, double friction,
+                                    bool kinematic) {
+  btVector3 inertia(0, 0, 0);
+  if (mass_kg > 0.0) shape->calculateLocalInertia(mass_kg, inertia);
+  btRigidBody::btRigidBodyConstructionInfo info(mass_kg, nullptr, shape.get(), inertia);
   auto body = std::make_unique<btRigidBody>(info);
   body->setWorldTransform(to_bt(pose));
   body->setFriction(friction);
   body->setRestitution(0.0);
   if (kinematic) {
     body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
-    body->setActivationState(DISABLE_DEACTIVATION);
   }
+  if (kinematic || mass_kg > 0.0) body->setActivationState(DISABLE_DEACTIVATION);
   btRigidBody* raw = body.get();
   w.addRigidBody(raw, kGroupTerrain, kRobotGroups);
   shapes_.push_back(std::move(shape));
@@ -32,23 +34,18 @@ btRigidBody* TerrainParts::add_static(btMultiBodyDynamicsWorld& w,
   return raw;
 }
 
+btRigidBody* TerrainParts::add_static(btMultiBodyDynamicsWorld& w,
+                                      std::unique_ptr<btCollisionShape> shape,
+                                      const Eigen::Isometry3d& pose, double friction,
+                                      bool kinematic) {
+  return add_body(w, std::move(shape), pose, 0.0, friction, kinematic);
+}
+
 btRigidBody* TerrainParts::add_dynamic(btMultiBodyDynamicsWorld& w,
                                        std::unique_ptr<btCollisionShape> shape,
                                        const Eigen::Isometry3d& pose, double mass_kg,
                                        double friction) {
-  btVector3 inertia(0, 0, 0);
-  shape->calculateLocalInertia(mass_kg, inertia);
-  btRigidBody::btRigidBodyConstructionInfo info(mass_kg, nullptr, shape.get(), inertia);
-  auto body = std::make_unique<btRigidBody>(info);
-  body->setWorldTransform(to_bt(pose));
-  body->setFriction(friction);
-  body->setRestitution(0.0);
-  body->setActivationState(DISABLE_DEACTIVATION);
-  btRigidBody* raw = body.get();
-  w.addRigidBody(raw, kGroupTerrain, kRobotGroups);
-  shapes_.push_back(std::move(shape));
-  objects_.push_back(std::move(body));
-  return raw;
+  return add_body(w, std::move(shape), pose, mass_kg, friction, false);
 }
 
 btCollisionObject* TerrainParts::add_sensor_volume(btMultiBodyDynamicsWorld& w,

@@ -34,6 +34,10 @@ class TerrainParts {
   void destroy(btMultiBodyDynamicsWorld& w);
 
  private:
+  btRigidBody* add_body(btMultiBodyDynamicsWorld& w, std::unique_ptr<btCollisionShape> shape,
+                        const Eigen::Isometry3d& pose, double mass_kg, double friction,
+                        bool kinematic);
+
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<std::unique_ptr<btCollisionObject>> objects_;
   std::vector<std::unique_ptr<btTypedConstraint>> constraints_;
