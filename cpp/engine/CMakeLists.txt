@@ -1,4 +1,8 @@
 # The walk engine: Eigen only. It knows nothing of Bullet and could drive a real COMAN.
-add_library(cpgwalk_engine INTERFACE)
-target_include_directories(cpgwalk_engine INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(cpgwalk_engine INTERFACE Eigen3::Eigen)
+add_library(cpgwalk_engine STATIC
+  src/walk_command.cpp
+  src/walk_state_machine.cpp
+)
+target_include_directories(cpgwalk_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(cpgwalk_engine PUBLIC Eigen3::Eigen)
+target_compile_options(cpgwalk_engine PRIVATE -Wall -Wextra)

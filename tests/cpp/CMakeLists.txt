@@ -5,6 +5,8 @@ add_executable(cpgwalk_tests
   test_dynamics.cpp
   test_determinism.cpp
   test_errors.cpp
+  test_walk_command.cpp
+  test_walk_state_machine.cpp
 )
 target_link_libraries(cpgwalk_tests PRIVATE cpgwalk_sim GTest::gtest_main Threads::Threads)
 target_compile_definitions(cpgwalk_tests PRIVATE
