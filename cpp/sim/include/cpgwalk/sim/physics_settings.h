@@ -1,12 +1,11 @@
 // Physics rate and solver settings, chosen once for the whole project.
 #pragma once
 
-#include <Eigen/Core>
-
 namespace cpgwalk::sim {
 
-/// Defaults are the project's chosen settings; tests/cpp/test_timestep.cpp shows that
-/// halving `time_step_s` leaves standing (and walking) outcomes within tolerance.
+/// Defaults are the project's chosen settings. TimeStep.* in tests/cpp/test_standing.cpp
+/// shows that halving `time_step_s` leaves the standing outcome within tolerance
+/// (walking follows with the walk engine).
 struct PhysicsSettings {
   /// Physics step (s). 1/400 s keeps the joint servos stiff while leaving the
   /// engine at 200 Hz two physics steps per control tick.
