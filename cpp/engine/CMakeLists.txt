@@ -2,6 +2,12 @@
 add_library(cpgwalk_engine STATIC
   src/walk_command.cpp
   src/walk_state_machine.cpp
+  src/walk_parameters.cpp
+  src/leg_kinematics.cpp
+  src/pfs.cpp
+  src/footstep_planner.cpp
+  src/stabilizer.cpp
+  src/walk_engine.cpp
 )
 target_include_directories(cpgwalk_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cpgwalk_engine PUBLIC Eigen3::Eigen)

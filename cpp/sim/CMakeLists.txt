@@ -8,6 +8,7 @@ add_library(cpgwalk_sim STATIC
   src/scenarios.cpp
   src/world.cpp
   src/benchmark.cpp
+  src/walk_controller.cpp
 )
 target_include_directories(cpgwalk_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -47,6 +47,12 @@ const WalkCommand& CommandFilter::advance() {
   return filtered_;
 }
 
+WalkCommand CommandFilter::preview() const {
+  WalkCommand next = filtered_;
+  for_each_field(next, target_, target_, [this](double& f, double t, double) { f += gain_ * (t - f); });
+  return next;
+}
+
 void CommandFilter::reset(const WalkCommand& value) {
   filtered_ = target_ = clamp(value, limits_);
 }

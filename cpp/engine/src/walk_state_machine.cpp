@@ -17,12 +17,15 @@ std::string_view to_string(WalkState s) {
   return "?";
 }
 
-WalkStateMachine::WalkStateMachine(PhaseShares shares) : shares_(shares) {
+WalkStateMachine::WalkStateMachine(PhaseShares shares) { set_phase_shares(shares); step_shares_ = shares_; }
+
+void WalkStateMachine::set_phase_shares(const PhaseShares& shares) {
   const double sum = shares.init_single_support + shares.init_double_support + shares.double_support;
-  if (shares.init_single_support < 0 || shares.init_double_support < 0 ||
-      shares.double_support < 0 || !(sum < 1.0)) {
+  if (!(shares.init_single_support >= 0) || !(shares.init_double_support >= 0) ||
+      !(shares.double_support >= 0) || !(sum < 1.0)) {
     throw std::invalid_argument("phase shares must be >= 0 and leave time for single support");
   }
+  shares_ = shares;
 }
 
 void WalkStateMachine::enter(WalkState s, double step_duration_s) {
@@ -31,6 +34,7 @@ void WalkStateMachine::enter(WalkState s, double step_duration_s) {
     // A new step: latch its duration, swap the support foot (the first step stands on
     // the right foot and swings the left).
     step_duration_s_ = step_duration_s;
+    step_shares_ = shares_;
     step_elapsed_s_ = 0.0;
     support_ = support_ == Foot::kLeft ? Foot::kRight : Foot::kLeft;
     ++steps_;
@@ -38,13 +42,13 @@ void WalkStateMachine::enter(WalkState s, double step_duration_s) {
   const double t = step_duration_s_;
   switch (s) {
     case WalkState::kIdle: duration_s_ = 0.0; step_elapsed_s_ = 0.0; break;
-    case WalkState::kInitSingleSupport: duration_s_ = shares_.init_single_support * t; break;
+    case WalkState::kInitSingleSupport: duration_s_ = step_shares_.init_single_support * t; break;
     case WalkState::kSingleSupport:
-      duration_s_ = (1.0 - shares_.init_single_support - shares_.init_double_support -
-                     shares_.double_support) * t;
+      duration_s_ = (1.0 - step_shares_.init_single_support - step_shares_.init_double_support -
+                     step_shares_.double_support) * t;
       break;
-    case WalkState::kInitDoubleSupport: duration_s_ = shares_.init_double_support * t; break;
-    case WalkState::kDoubleSupport: duration_s_ = shares_.double_support * t; break;
+    case WalkState::kInitDoubleSupport: duration_s_ = step_shares_.init_double_support * t; break;
+    case WalkState::kDoubleSupport: duration_s_ = step_shares_.double_support * t; break;
   }
 }
 

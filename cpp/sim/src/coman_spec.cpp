@@ -1,23 +1,15 @@
 #include "cpgwalk/sim/coman_spec.h"
 
+#include "cpgwalk/engine/walk_engine.h"
+
 namespace cpgwalk::sim {
 namespace {
 
 ComanSpec make_spec() {
   ComanSpec s;
-  JointArray& q = s.nominal_pose_rad;
-  q.fill(0.0);
-  // Legs: thigh forward, knee flexed, foot kept flat (ankle = hip - knee).
-  for (int first : {kRightLegFirst, kLeftLegFirst}) {
-    q[first + 0] = -0.35;  // HipSag
-    q[first + 3] = 0.70;   // KneeSag
-    q[first + 5] = -0.35;  // AnkSag
-  }
-  // Arms slightly out and elbows slightly bent, clear of the hips.
-  q[kRShLat] = -0.15;
-  q[kLShLat] = 0.15;
-  q[kRElbj] = -0.4;
-  q[kLElbj] = -0.4;
+  // The walk engine's Idle pose at its default parameters: knees bent to the default COM
+  // height, feet flat and apart by the default separation. One source for both.
+  s.nominal_pose_rad = engine::WalkEngine::standing_pose();
   s.default_kp_per_s.fill(40.0);
   s.default_kd.fill(1.0);
   return s;

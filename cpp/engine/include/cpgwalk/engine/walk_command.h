@@ -27,6 +27,8 @@ class CommandFilter {
   void set_target(const WalkCommand& target);
   /// One filter update; the engine calls it at the start of Init Single Support.
   const WalkCommand& advance();
+  /// What advance() would return, without changing the filter.
+  WalkCommand preview() const;
   void reset(const WalkCommand& value);
   const WalkCommand& filtered() const { return filtered_; }
   const WalkCommand& target() const { return target_; }

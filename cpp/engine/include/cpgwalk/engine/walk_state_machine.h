@@ -27,6 +27,10 @@ class WalkStateMachine {
   /// in Idle and at the end of Double Support. Returns true when a new step starts (the
   /// moment a new command must be latched).
   bool update(double dt_s, bool step_requested, double step_duration_s);
+  /// Shares for the steps that start from now on (the current step keeps its own).
+  /// Throws std::invalid_argument like the constructor.
+  void set_phase_shares(const PhaseShares& shares);
+  const PhaseShares& phase_shares() const { return step_shares_; }
   /// Early transition Single Support -> Init Double Support (swing foot touched down).
   void touchdown();
 
@@ -36,12 +40,16 @@ class WalkStateMachine {
   double state_duration_s() const { return duration_s_; }
   /// Progress through the current step in [0, 1), 0 in Idle.
   double step_phase() const;
+  /// Time since the current step began (s), 0 in Idle; jumps forward on an early touchdown.
+  double step_time_s() const { return state_ == WalkState::kIdle ? 0.0 : step_elapsed_s_; }
+  double step_duration_s() const { return step_duration_s_; }
   long steps_started() const { return steps_; }
 
  private:
   void enter(WalkState s, double step_duration_s);
 
-  PhaseShares shares_;
+  PhaseShares shares_;       // requested for the next steps
+  PhaseShares step_shares_;  // latched by the step in progress
   WalkState state_ = WalkState::kIdle;
   Foot support_ = Foot::kLeft;  // the first step swings the right foot... after the swap
   double timer_s_ = 0.0, duration_s_ = 0.0, step_duration_s_ = 0.0, step_elapsed_s_ = 0.0;

@@ -91,6 +91,8 @@ class World {
   bool push_active() const { return push_steps_left_ > 0; }
 
   SensorReadings sensors(bool noisy = false);
+  /// Where the IMU sits on the base link (COMAN: mounted on the Waist).
+  const Eigen::Isometry3d& imu_in_base() const { return imu_frame_.pose_in_body; }
   BaseState base_state() const;
   bool touching_water();
   /// A robot body other than the feet touches the terrain.

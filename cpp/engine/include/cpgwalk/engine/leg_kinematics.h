@@ -1,0 +1,59 @@
+// Analytic inverse and forward kinematics of COMAN's legs, in the Waist (pelvis) frame.
+// Chain, from the waist: HipSag (y) at the hip-pitch offset, HipLat (x) further out, then
+// the thigh with HipYaw (z) about its own axis, KneeSag (y), the shank, AnkLat (x) and
+// AnkSag (y) on one point, and the sole below it. The hip-pitch and hip-roll joints are
+// offset only along y, so the hip-roll centre is a fixed point of the waist frame.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <array>
+#include <string>
+
+#include "cpgwalk/engine/joint_layout.h"
+
+namespace cpgwalk::engine {
+
+/// Link lengths (m) of one leg; `side` is +1 for the left leg, -1 for the right.
+struct LegGeometry {
+  double hip_pitch_offset_y_m = 0.023;  // Waist origin -> HipSag joint, along y
+  double hip_roll_offset_y_m = 0.0496;  // HipSag -> HipLat joint, along y
+  double thigh_upper_m = 0.1024;        // HipLat -> HipYaw joint, along -z
+  double thigh_lower_m = 0.1234;        // HipYaw -> KneeSag joint, along -z
+  double shank_m = 0.201;               // KneeSag -> ankle joints, along -z
+  double ankle_to_sole_m = 0.11;        // ankle joints -> sole frame, along -z
+  double thigh_m() const { return thigh_upper_m + thigh_lower_m; }
+  /// Hip-roll centre (fixed in the waist frame) of the leg on `side`.
+  Eigen::Vector3d hip_centre(int side) const;
+};
+
+/// COMAN's figures (from the published model, the same numbers as assets/coman/coman.urdf).
+const LegGeometry& coman_leg_geometry();
+
+/// Joint angles (rad) of one leg in IK order: HipSag, HipLat, HipYaw, KneeSag, AnkLat, AnkSag.
+using LegAngles = std::array<double, kLegJointCount>;
+
+/// Joint limits (rad) of one leg, IK order (COMAN's are the same for both legs).
+struct LegLimits {
+  LegAngles lower{-1.9199, -1.0472, -0.8727, -0.1745, -0.6109, -1.2217};
+  LegAngles upper{0.7854, 0.4363, 0.8727, 1.9199, 0.6109, 1.2217};
+};
+/// The left leg's HipLat range is the mirror of the right's.
+LegLimits coman_leg_limits(int side);
+
+struct IkResult {
+  bool ok = false;
+  LegAngles angles{};
+  std::string failure;  // why not, when !ok (e.g. "out of reach: 0.452 m > 0.427 m")
+};
+
+/// Sole pose (position m, orientation) in the waist frame -> joint angles. Fails, without
+/// producing angles, if the ankle is beyond the leg's reach (or too close to the hip), or
+/// if a solution needs a joint outside `limits`.
+IkResult solve_leg_ik(const Eigen::Isometry3d& sole_in_waist, int side,
+                      const LegGeometry& g = coman_leg_geometry(),
+                      const LegLimits* limits = nullptr);
+
+/// Joint angles -> sole pose in the waist frame.
+Eigen::Isometry3d leg_fk(const LegAngles& q, int side, const LegGeometry& g = coman_leg_geometry());
+
+}  // namespace cpgwalk::engine

@@ -1,0 +1,145 @@
+// The CPG-ZMP walk engine: command filter, five-state machine, footstep planner, LIPM
+// COM/ZMP oscillators fitted per step, swing-foot and arm oscillators, leg IK and the
+// IMU stabilizer. Eigen only: it reads attitude and foot forces, and writes joint
+// targets, so the same object can drive a simulated or a real COMAN.
+//
+// Frames: the "plan" frame is fixed to the ground where the engine was reset, x forward,
+// z up; feet and COM references are given in it. A step's oscillators live in the frame
+// of its support foot (origin at the sole centre, heading of the foot).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <string>
+
+#include "cpgwalk/engine/footstep_planner.h"
+#include "cpgwalk/engine/joint_layout.h"
+#include "cpgwalk/engine/leg_kinematics.h"
+#include "cpgwalk/engine/pfs.h"
+#include "cpgwalk/engine/stabilizer.h"
+#include "cpgwalk/engine/walk_command.h"
+#include "cpgwalk/engine/walk_parameters.h"
+#include "cpgwalk/engine/walk_state_machine.h"
+
+namespace cpgwalk::engine {
+
+using JointTargets = std::array<double, kJointCount>;
+
+/// Fixed facts about the robot and the engine's numerics (not tuned while walking).
+struct EngineConfig {
+  LegGeometry legs = coman_leg_geometry();
+  double com_above_waist_m = 0.0318;  // whole-body COM above the Waist origin, standing
+  double gravity_mps2 = 9.81;
+  int com_harmonics = 4;          // N of the COM oscillators
+  int fit_samples = 48;           // ZMP reference samples per step
+  double idle_com_rate_per_s = 6.0;  // first-order return of the COM to the feet midpoint in Idle
+  double command_filter_gain = 0.2;
+  CommandLimits limits;
+};
+
+/// What the engine reads each control step.
+struct EngineInput {
+  double dt_s = 0.0;
+  TorsoAttitude attitude;
+  double right_foot_force_n = 0.0;  // normal ground force on each sole (N)
+  double left_foot_force_n = 0.0;
+};
+
+struct FootReference {
+  Pose2 pose;       // plan frame
+  double z_m = 0.0; // sole height above the ground plane
+};
+
+/// The trajectories of the step in progress: everything needed to replay or plot it.
+struct StepPlan {
+  Foot support_foot = Foot::kRight;
+  Pose2 support, swing_start, swing_target;  // plan frame
+  WalkCommand command;
+  double duration_s = 0.0, single_support_begin_s = 0.0, single_support_end_s = 0.0;
+  double omega0_rad_s = 0.0;
+  PfsOscillator com_x, com_y;  // support-foot frame, t in [0, duration]
+  PfsOscillator zmp_x, zmp_y;  // their LIPM ZMP
+  PfsOscillator swing_x, swing_y, swing_z, swing_yaw;  // support frame, tau = t - single_support_begin
+  PfsOscillator arm;           // shoulder pitch of the swing side (rad), tau as above
+  double waist_yaw_start_rad = 0.0, waist_yaw_end_rad = 0.0;  // relative to the support foot
+  double fit_rms_zmp_error_m = 0.0;
+  double fit_boundary_error_m = 0.0;
+  int fit_iterations = 0;
+};
+
+struct EngineOutput {
+  JointTargets joint_targets_rad{};
+  WalkState state = WalkState::kIdle;
+  Foot support_foot = Foot::kRight;
+  double phase = 0.0;          // progress through the step, [0, 1)
+  double step_time_s = 0.0;    // time since the step began
+  long steps = 0;
+  bool step_started = false;   // this update latched a new command
+  bool early_touchdown = false;
+  Eigen::Vector2d com_m = Eigen::Vector2d::Zero();  // plan frame
+  Eigen::Vector2d com_velocity_mps = Eigen::Vector2d::Zero();
+  Eigen::Vector2d zmp_m = Eigen::Vector2d::Zero();  // the LIPM ZMP of the COM oscillators
+  double waist_height_m = 0.0;
+  double waist_yaw_rad = 0.0;
+  FootReference right_foot, left_foot;
+  StabilizerOutput stabilizer;
+  bool ik_ok = true;            // both legs solved this update
+  long ik_failures = 0;         // updates with a leg that could not be solved, since reset
+  std::string last_ik_failure;  // e.g. "right leg: out of reach: ..."
+};
+
+class WalkEngine {
+ public:
+  explicit WalkEngine(EngineConfig config = {});
+
+  /// The target command; the engine filters it and latches it at each step start.
+  /// Throws std::invalid_argument on non-finite components.
+  void set_command(const WalkCommand& target) { filter_.set_target(target); }
+  const WalkCommand& command_target() const { return filter_.target(); }
+  const WalkCommand& command_filtered() const { return filter_.filtered(); }
+  /// Keep stepping (true), or return to Idle at the end of the current step (false).
+  void set_walking(bool walking) { walking_ = walking; }
+  bool walking() const { return walking_; }
+
+  WalkParameters& parameters() { return params_; }
+  const WalkParameters& parameters() const { return params_; }
+  const EngineConfig& config() const { return config_; }
+
+  /// Idle, feet side by side at the origin of the plan frame, command filter at zero.
+  void reset();
+  /// One control step. Throws std::invalid_argument on a bad dt or non-finite input.
+  const EngineOutput& update(const EngineInput& input);
+  const EngineOutput& output() const { return out_; }
+  const StepPlan& step_plan() const { return plan_; }
+  const WalkStateMachine& state_machine() const { return sm_; }
+
+  /// Joint targets of the standing (Idle) pose for the given parameters.
+  static JointTargets standing_pose(const WalkParameters& params = {}, const EngineConfig& config = {});
+
+ private:
+  void begin_step();
+  void evaluate(double dt_s);
+  void solve_joints(const TorsoAttitude& attitude);
+  Pose2& foot_pose(Foot f) { return f == Foot::kRight ? right_pose_ : left_pose_; }
+  PhaseShares shares() const;
+
+  EngineConfig config_;
+  WalkParameters params_;
+  CommandFilter filter_;
+  WalkStateMachine sm_;
+  bool walking_ = false;
+  StepPlan plan_;
+  bool have_plan_ = false;
+  Pose2 right_pose_, left_pose_;  // where each foot stands (plan frame)
+  Eigen::Vector2d com_ = Eigen::Vector2d::Zero(), com_vel_ = Eigen::Vector2d::Zero();
+  // Warm starts of the COM fits, per axis and per support foot (the lateral fit flips sign).
+  PfsOscillator warm_[2][2];
+  bool warm_valid_[2][2] = {{false, false}, {false, false}};
+  LegAngles last_right_{}, last_left_{};
+  EngineOutput out_;
+};
+
+/// Waist, arm and elbow angles of the standing pose (rad), `Joint` order, legs zero.
+JointTargets upper_body_pose();
+
+}  // namespace cpgwalk::engine

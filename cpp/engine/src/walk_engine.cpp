@@ -1,0 +1,315 @@
+#include "cpgwalk/engine/walk_engine.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace cpgwalk::engine {
+namespace {
+
+double side_sign(Foot f) { return f == Foot::kLeft ? 1.0 : -1.0; }
+Foot other(Foot f) { return f == Foot::kLeft ? Foot::kRight : Foot::kLeft; }
+
+/// A PFS S-curve from a to b over tau in [0, T]: a + (b - a) (1 - cos(pi tau / T)) / 2.
+PfsOscillator s_curve(double a, double b, double duration_s) {
+  return PfsOscillator(M_PI / duration_s, {{0.5 * (a + b), M_PI / 2}, {0.5 * (b - a), -M_PI / 2}});
+}
+
+/// Piecewise-linear ZMP reference of one step in the support frame: from the midpoint of
+/// the feet at the step start onto the support foot during Init Single Support, held
+/// there through single support and Init Double Support, then on to the next midpoint.
+double zmp_reference(double t, double t_on, double t_off, double t_end, double from, double at, double to) {
+  if (t < t_on) return from + (at - from) * t / t_on;
+  if (t < t_off || t_end <= t_off) return at;
+  return at + (to - at) * (t - t_off) / (t_end - t_off);
+}
+
+}  // namespace
+
+JointTargets upper_body_pose() {
+  JointTargets q{};
+  q[kRShLat] = -0.15;  // arms slightly out, clear of the hips
+  q[kLShLat] = 0.15;
+  q[kRElbj] = -0.4;    // elbows slightly bent
+  q[kLElbj] = -0.4;
+  return q;
+}
+
+WalkEngine::WalkEngine(EngineConfig config)
+    : config_(config), filter_(config.command_filter_gain, config.limits) {
+  if (config_.com_harmonics < 1 || config_.fit_samples < 8) {
+    throw std::invalid_argument("engine config: com_harmonics >= 1 and fit_samples >= 8 required");
+  }
+  reset();
+}
+
+PhaseShares WalkEngine::shares() const {
+  const double third = params_[Param::kDoubleSupportRatio] / 3.0;
+  return {third, third, third};
+}
+
+void WalkEngine::reset() {
+  filter_.reset(WalkCommand{0.0, 0.0, WalkCommand{}.step_height_m, 0.0, WalkCommand{}.duration_s});
+  sm_ = WalkStateMachine(shares());
+  walking_ = false;
+  const double half = 0.5 * params_[Param::kFootSeparation];
+  right_pose_ = {0.0, -half, 0.0};
+  left_pose_ = {0.0, half, 0.0};
+  com_.setZero();
+  com_vel_.setZero();
+  have_plan_ = false;
+  plan_ = StepPlan{};
+  for (auto& axis : warm_valid_) axis[0] = axis[1] = false;
+  out_ = EngineOutput{};
+  const JointTargets standing = standing_pose(params_, config_);
+  for (int i = 0; i < kLegJointCount; ++i) {
+    last_right_[i] = standing[kRightLegFirst + i];
+    last_left_[i] = standing[kLeftLegFirst + i];
+  }
+  evaluate(0.0);
+  solve_joints(TorsoAttitude{0.0, params_[Param::kTorsoPitch]});  // no correction
+}
+
+JointTargets WalkEngine::standing_pose(const WalkParameters& params, const EngineConfig& config) {
+  JointTargets q = upper_body_pose();
+  const double half = 0.5 * params[Param::kFootSeparation];
+  const double waist_z = params[Param::kComHeight] - config.com_above_waist_m;
+  const Eigen::Isometry3d waist =
+      Eigen::Translation3d(0, 0, waist_z) *
+      Eigen::AngleAxisd(params[Param::kTorsoPitch], Eigen::Vector3d::UnitY());
+  for (Foot f : {Foot::kRight, Foot::kLeft}) {
+    const Eigen::Isometry3d sole(Eigen::Translation3d(0, side_sign(f) * half, 0));
+    const IkResult ik = solve_leg_ik(waist.inverse() * sole, static_cast<int>(side_sign(f)), config.legs);
+    if (!ik.ok) throw std::invalid_argument("standing pose unreachable: " + ik.failure);
+    const int first = f == Foot::kRight ? kRightLegFirst : kLeftLegFirst;
+    for (int i = 0; i < kLegJointCount; ++i) q[first + i] = ik.angles[i];
+  }
+  return q;
+}
+
+void WalkEngine::begin_step() {
+  const WalkCommand cmd = filter_.advance();
+  StepPlan p;
+  p.support_foot = sm_.support_foot();
+  p.support = foot_pose(p.support_foot);
+  p.swing_start = foot_pose(other(p.support_foot));
+  p.command = cmd;
+  p.swing_target = plan_footstep(p.support, p.support_foot, cmd, params_[Param::kFootSeparation]);
+  const PhaseShares& sh = sm_.phase_shares();
+  p.duration_s = sm_.step_duration_s();
+  p.single_support_begin_s = sh.init_single_support * p.duration_s;
+  p.single_support_end_s = (1.0 - sh.init_double_support - sh.double_support) * p.duration_s;
+  p.omega0_rad_s = std::sqrt(config_.gravity_mps2 / params_[Param::kComHeight]);
+
+  // Everything below in the support-foot frame.
+  const Pose2 to_support = p.support.inverse();
+  const Eigen::Vector2d c0 = to_support.transform(com_);
+  const Eigen::Vector2d v0 = to_support.rotate(com_vel_);
+  const Pose2 start_mid = to_support.compose(midpoint(p.support, p.swing_start));
+  const Pose2 end_mid = to_support.compose(midpoint(p.support, p.swing_target));
+  const double swing_side = -side_sign(p.support_foot);  // +1: swing foot on the left
+  const Eigen::Vector2d zmp_at(0.0, swing_side * params_[Param::kZmpInset]);
+
+  const int m = config_.fit_samples;
+  ComFitProblem prob;
+  prob.omega0_rad_s = p.omega0_rad_s;
+  prob.beta_rad_s = M_PI / p.duration_s;
+  prob.harmonics = config_.com_harmonics;
+  prob.sample_times_s.resize(m);
+  prob.zmp_reference_m.resize(m);
+  const double t_off = p.single_support_end_s + sh.init_double_support * p.duration_s;
+  const int side = p.support_foot == Foot::kLeft ? 1 : 0;
+  double rms = 0.0, boundary = 0.0;
+  int iterations = 0;
+  for (int axis = 0; axis < 2; ++axis) {
+    const double from = axis == 0 ? start_mid.x_m : start_mid.y_m;
+    const double to = axis == 0 ? end_mid.x_m : end_mid.y_m;
+    for (int i = 0; i < m; ++i) {
+      const double t = (i + 0.5) * p.duration_s / m;
+      prob.sample_times_s[i] = t;
+      prob.zmp_reference_m[i] =
+          zmp_reference(t, p.single_support_begin_s, t_off, p.duration_s, from, zmp_at[axis], to);
+    }
+    prob.start_position_m = c0[axis];
+    prob.start_velocity_mps = v0[axis];
+    prob.end_position_m = to;
+    const ComFitResult fit = fit_com(prob, warm_valid_[axis][side] ? &warm_[axis][side] : nullptr);
+    warm_[axis][side] = fit.com;
+    warm_valid_[axis][side] = true;
+    (axis == 0 ? p.com_x : p.com_y) = fit.com;
+    rms = std::fmax(rms, fit.rms_zmp_error_m);
+    boundary = std::fmax(boundary, fit.boundary_error_m);
+    iterations += fit.iterations;
+  }
+  p.zmp_x = p.com_x.lipm_zmp(p.omega0_rad_s);
+  p.zmp_y = p.com_y.lipm_zmp(p.omega0_rad_s);
+  p.fit_rms_zmp_error_m = rms;
+  p.fit_boundary_error_m = boundary;
+  p.fit_iterations = iterations;
+
+  // Swing foot: S-curves in x, y and yaw; a lift-and-land arc in z.
+  const Pose2 start = to_support.compose(p.swing_start);
+  const Pose2 target = to_support.compose(p.swing_target);
+  const double t_ss = p.single_support_end_s - p.single_support_begin_s;
+  p.swing_x = s_curve(start.x_m, target.x_m, t_ss);
+  p.swing_y = s_curve(start.y_m, target.y_m, t_ss);
+  p.swing_yaw = s_curve(start.yaw_rad, start.yaw_rad + std::remainder(target.yaw_rad - start.yaw_rad, 2 * M_PI), t_ss);
+  const double h = cmd.step_height_m;
+  p.swing_z = PfsOscillator(M_PI / t_ss, {{0.0, 0.0}, {h, 0.0}, {h * params_[Param::kSwingLandingSoftening], 0.0}});
+  // Arm swing: the swing side's shoulder pitch follows its foot, backwards as it goes forward.
+  const double k_arm = params_[Param::kArmSwing] * 0.5;
+  p.arm = s_curve(k_arm * start.x_m, k_arm * target.x_m, t_ss);
+  p.waist_yaw_start_rad = start_mid.yaw_rad;
+  p.waist_yaw_end_rad = end_mid.yaw_rad;
+  plan_ = p;
+  have_plan_ = true;
+}
+
+void WalkEngine::evaluate(double dt_s) {
+  out_.state = sm_.state();
+  out_.support_foot = sm_.support_foot();
+  out_.phase = sm_.step_phase();
+  out_.step_time_s = sm_.step_time_s();
+  out_.steps = sm_.steps_started();
+  out_.waist_height_m = params_[Param::kComHeight] - config_.com_above_waist_m;
+
+  if (sm_.state() == WalkState::kIdle || !have_plan_) {
+    // Standing: the COM settles over the midpoint of the feet.
+    const Pose2 mid = midpoint(right_pose_, left_pose_);
+    const Eigen::Vector2d prev = com_;
+    const double a = dt_s > 0 ? 1.0 - std::exp(-config_.idle_com_rate_per_s * dt_s) : 1.0;
+    com_ += a * (mid.position() - com_);
+    com_vel_ = dt_s > 0 ? Eigen::Vector2d((com_ - prev) / dt_s) : Eigen::Vector2d::Zero();
+    out_.com_m = com_;
+    out_.com_velocity_mps = com_vel_;
+    out_.zmp_m = com_;
+    out_.waist_yaw_rad = mid.yaw_rad;
+    out_.right_foot = {right_pose_, 0.0};
+    out_.left_foot = {left_pose_, 0.0};
+    return;
+  }
+
+  const StepPlan& p = plan_;
+  const double t = std::fmin(out_.step_time_s, p.duration_s);
+  const Eigen::Vector2d c_local(p.com_x.value(t), p.com_y.value(t));
+  const Eigen::Vector2d v_local(p.com_x.derivative(t), p.com_y.derivative(t));
+  const Eigen::Vector2d zmp_local(p.zmp_x.value(t), p.zmp_y.value(t));
+  com_ = p.support.transform(c_local);
+  com_vel_ = p.support.rotate(v_local);
+  out_.com_m = com_;
+  out_.com_velocity_mps = com_vel_;
+  out_.zmp_m = p.support.transform(zmp_local);
+  const double u = 0.5 * (1.0 - std::cos(M_PI * t / p.duration_s));
+  out_.waist_yaw_rad = std::remainder(
+      p.support.yaw_rad + p.waist_yaw_start_rad + u * (p.waist_yaw_end_rad - p.waist_yaw_start_rad), 2 * M_PI);
+
+  // Swing foot, support frame.
+  Pose2 swing_local;
+  double swing_z = 0.0;
+  const double t_ss = p.single_support_end_s - p.single_support_begin_s;
+  const WalkState s = sm_.state();
+  if (s == WalkState::kInitSingleSupport) {
+    swing_local = p.support.inverse().compose(p.swing_start);
+  } else if (s == WalkState::kSingleSupport) {
+    const double tau = std::fmin(sm_.time_in_state_s(), t_ss);
+    swing_local = {p.swing_x.value(tau), p.swing_y.value(tau), p.swing_yaw.value(tau)};
+    swing_z = p.swing_z.value(tau);
+  } else {
+    swing_local = p.support.inverse().compose(p.swing_target);
+  }
+  const Pose2 swing = p.support.compose(swing_local);
+  const FootReference support_ref{p.support, 0.0}, swing_ref{swing, swing_z};
+  out_.right_foot = p.support_foot == Foot::kRight ? support_ref : swing_ref;
+  out_.left_foot = p.support_foot == Foot::kLeft ? support_ref : swing_ref;
+}
+
+void WalkEngine::solve_joints(const TorsoAttitude& attitude) {
+  JointTargets q = upper_body_pose();
+  const double yaw = out_.waist_yaw_rad;
+  const Eigen::Vector2d hip_xy =
+      out_.com_m + Eigen::Vector2d(std::cos(yaw), std::sin(yaw)) * params_[Param::kHipOffsetX];
+  const Eigen::Isometry3d waist = Eigen::Translation3d(hip_xy.x(), hip_xy.y(), out_.waist_height_m) *
+                                  Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                                  Eigen::AngleAxisd(params_[Param::kTorsoPitch], Eigen::Vector3d::UnitY());
+  const Eigen::Isometry3d to_waist = waist.inverse();
+  out_.ik_ok = true;
+  for (Foot f : {Foot::kRight, Foot::kLeft}) {
+    const FootReference& ref = f == Foot::kRight ? out_.right_foot : out_.left_foot;
+    const Eigen::Isometry3d sole = Eigen::Translation3d(ref.pose.x_m, ref.pose.y_m, ref.z_m) *
+                                   Eigen::AngleAxisd(ref.pose.yaw_rad, Eigen::Vector3d::UnitZ());
+    const IkResult ik = solve_leg_ik(to_waist * sole, static_cast<int>(side_sign(f)), config_.legs);
+    LegAngles& last = f == Foot::kRight ? last_right_ : last_left_;
+    if (ik.ok) {
+      last = ik.angles;
+    } else {
+      // Degrade gracefully: hold the last reachable solution of this leg.
+      out_.ik_ok = false;
+      out_.last_ik_failure = std::string(f == Foot::kRight ? "right" : "left") + " leg: " + ik.failure;
+    }
+    const int first = f == Foot::kRight ? kRightLegFirst : kLeftLegFirst;
+    for (int i = 0; i < kLegJointCount; ++i) q[first + i] = last[i];
+  }
+  if (!out_.ik_ok) ++out_.ik_failures;
+
+  // Arm swing: the swing side's shoulder follows its foot, the other side mirrors it.
+  if (have_plan_ && sm_.state() != WalkState::kIdle) {
+    const StepPlan& p = plan_;
+    const double t_ss = p.single_support_end_s - p.single_support_begin_s;
+    double tau = 0.0;
+    if (sm_.state() == WalkState::kSingleSupport) tau = std::fmin(sm_.time_in_state_s(), t_ss);
+    else if (sm_.state() != WalkState::kInitSingleSupport) tau = t_ss;
+    const double a = p.arm.value(tau);
+    const bool swing_left = p.support_foot == Foot::kRight;
+    q[swing_left ? kLShSag : kRShSag] += a;
+    q[swing_left ? kRShSag : kLShSag] -= a;
+  }
+
+  out_.stabilizer = stabilize(attitude, params_);
+  for (int j = 0; j < kNumJoints; ++j) q[j] += out_.stabilizer.joint_offsets_rad[j];
+  out_.joint_targets_rad = q;
+}
+
+const EngineOutput& WalkEngine::update(const EngineInput& in) {
+  if (!(in.dt_s > 0.0) || !std::isfinite(in.dt_s)) {
+    throw std::invalid_argument("engine update: dt_s must be positive and finite, got " + std::to_string(in.dt_s));
+  }
+  const TorsoAttitude& a = in.attitude;
+  if (!std::isfinite(a.roll_rad) || !std::isfinite(a.pitch_rad) || !std::isfinite(a.roll_rate_rad_s) ||
+      !std::isfinite(a.pitch_rate_rad_s) || !std::isfinite(in.right_foot_force_n) ||
+      !std::isfinite(in.left_foot_force_n)) {
+    throw std::invalid_argument("engine update: non-finite attitude or foot force");
+  }
+  out_.step_started = false;
+  out_.early_touchdown = false;
+
+  // Closed loop: the swing foot touching down in the second half of its swing ends single
+  // support at once, and the foot is planned to stay where it landed.
+  if (sm_.state() == WalkState::kSingleSupport && have_plan_ &&
+      sm_.time_in_state_s() > 0.5 * sm_.state_duration_s()) {
+    const double swing_force = plan_.support_foot == Foot::kRight ? in.left_foot_force_n : in.right_foot_force_n;
+    if (swing_force > params_[Param::kTouchdownForce]) {
+      const FootReference& swing = plan_.support_foot == Foot::kRight ? out_.left_foot : out_.right_foot;
+      plan_.swing_target = swing.pose;
+      sm_.touchdown();
+      out_.early_touchdown = true;
+    }
+  }
+
+  sm_.set_phase_shares(shares());
+  const WalkState before = sm_.state();
+  const bool started = sm_.update(in.dt_s, walking_, filter_.preview().duration_s);
+  if (before != WalkState::kIdle && (started || sm_.state() == WalkState::kIdle) && have_plan_) {
+    // The step just ended: its swing foot stands at its target now.
+    foot_pose(other(plan_.support_foot)) = plan_.swing_target;
+  }
+  if (started) {
+    begin_step();
+    out_.step_started = true;
+  }
+  evaluate(in.dt_s);
+  solve_joints(a);
+  return out_;
+}
+
+}  // namespace cpgwalk::engine

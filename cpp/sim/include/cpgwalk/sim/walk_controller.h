@@ -1,0 +1,63 @@
+// Couples the walk engine to a simulated world: reads the sensors, runs the engine at
+// its control rate, adds joint residuals after IK, sends the targets to the servos and
+// steps the physics in between. This is the baseline controller of the paper, and the
+// inner loop of the learning environment.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "cpgwalk/engine/walk_engine.h"
+#include "cpgwalk/sim/world.h"
+
+namespace cpgwalk::sim {
+
+struct WalkControllerConfig {
+  /// Physics steps per engine update: 2 at the default 1/400 s gives a 200 Hz engine.
+  int physics_steps_per_update = 2;
+  /// Read sensors with the world's observation noise (the engine sees what a robot would).
+  bool noisy_sensors = true;
+  engine::EngineConfig engine;
+};
+
+class WalkController {
+ public:
+  /// `world` must outlive the controller and hold COMAN.
+  explicit WalkController(World& world, WalkControllerConfig config = {});
+
+  engine::WalkEngine& engine() { return engine_; }
+  const engine::WalkEngine& engine() const { return engine_; }
+  World& world() { return world_; }
+  const WalkControllerConfig& config() const { return config_; }
+  double update_period_s() const { return config_.physics_steps_per_update * world_.time_step_s(); }
+
+  /// Robot back at the scenario start in the standing pose, engine Idle, residuals zero.
+  void reset();
+  /// One engine update, then `physics_steps_per_update` physics steps. Returns the
+  /// physics steps taken (fewer if the world diverged).
+  int step();
+
+  /// Joint-position offsets (rad, `Joint` order) added to the engine's targets after IK.
+  void set_joint_residuals(const engine::JointTargets& residuals_rad);
+  const engine::JointTargets& joint_residuals() const { return residuals_; }
+
+  const engine::EngineOutput& last_output() const { return engine_.output(); }
+  /// The targets last sent to the servos (engine + residuals), rad.
+  const engine::JointTargets& last_targets() const { return targets_; }
+  const SensorReadings& last_sensors() const { return sensors_; }
+
+  /// The engine's plan frame in the world (ground plane): the start pose of the robot.
+  const engine::Pose2& plan_in_world() const { return plan_in_world_; }
+  /// A plan-frame point (x, y) in world coordinates.
+  Eigen::Vector2d plan_to_world(const Eigen::Vector2d& p) const { return plan_in_world_.transform(p); }
+
+ private:
+  World& world_;
+  WalkControllerConfig config_;
+  engine::WalkEngine engine_;
+  engine::JointTargets residuals_{}, targets_{};
+  SensorReadings sensors_;
+  engine::Pose2 plan_in_world_;
+  Eigen::Quaterniond imu_in_waist_ = Eigen::Quaterniond::Identity();
+};
+
+}  // namespace cpgwalk::sim

@@ -1,0 +1,56 @@
+#include "cpgwalk/sim/walk_controller.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace cpgwalk::sim {
+
+WalkController::WalkController(World& world, WalkControllerConfig config)
+    : world_(world), config_(config), engine_(config.engine) {
+  if (!world.config().coman) throw std::invalid_argument("WalkController needs a COMAN world");
+  if (config_.physics_steps_per_update < 1) {
+    throw std::invalid_argument("physics_steps_per_update must be >= 1, got " +
+                                std::to_string(config_.physics_steps_per_update));
+  }
+  imu_in_waist_ = Eigen::Quaterniond(world_.imu_in_base().linear());
+  reset();
+}
+
+void WalkController::reset() {
+  world_.reset_robot();
+  engine_.reset();
+  residuals_.fill(0.0);
+  const Eigen::Vector3d start = world_.scenario().start_xy_yaw();
+  plan_in_world_ = {start.x(), start.y(), start.z()};
+  targets_ = engine_.output().joint_targets_rad;
+  sensors_ = world_.sensors(config_.noisy_sensors);
+}
+
+void WalkController::set_joint_residuals(const engine::JointTargets& r) {
+  for (double v : r) {
+    if (!std::isfinite(v)) throw std::invalid_argument("joint residuals hold a non-finite value");
+  }
+  residuals_ = r;
+}
+
+int WalkController::step() {
+  sensors_ = world_.sensors(config_.noisy_sensors);
+  engine::EngineInput in;
+  in.dt_s = update_period_s();
+  // The IMU is mounted on the waist: waist orientation = IMU orientation * (IMU in waist)^-1.
+  const Eigen::Quaterniond waist = sensors_.imu_orientation * imu_in_waist_.conjugate();
+  const Eigen::Vector3d gyro_waist = imu_in_waist_ * sensors_.imu_angular_velocity_rad_s;
+  in.attitude = engine::attitude_from_waist(waist, gyro_waist);
+  in.right_foot_force_n = sensors_.right_foot.force_world_n.z();
+  in.left_foot_force_n = sensors_.left_foot.force_world_n.z();
+  const engine::EngineOutput& out = engine_.update(in);
+  Eigen::VectorXd q(kJointCount);
+  for (int j = 0; j < kNumJoints; ++j) {
+    targets_[j] = out.joint_targets_rad[j] + residuals_[j];
+    q[j] = targets_[j];
+  }
+  world_.robot().set_targets(q, Eigen::VectorXd::Zero(kJointCount));
+  return world_.step(config_.physics_steps_per_update);
+}
+
+}  // namespace cpgwalk::sim
