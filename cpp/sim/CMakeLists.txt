@@ -9,6 +9,8 @@ add_library(cpgwalk_sim STATIC
   src/world.cpp
   src/benchmark.cpp
   src/walk_controller.cpp
+  src/fall_detector.cpp
+  src/gait_meter.cpp
 )
 target_include_directories(cpgwalk_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -7,6 +7,10 @@ add_executable(cpgwalk_tests
   test_errors.cpp
   test_walk_command.cpp
   test_walk_state_machine.cpp
+  test_leg_kinematics.cpp
+  test_pfs.cpp
+  test_walk_engine.cpp
+  test_walking.cpp
 )
 target_link_libraries(cpgwalk_tests PRIVATE cpgwalk_sim GTest::gtest_main Threads::Threads)
 target_compile_definitions(cpgwalk_tests PRIVATE

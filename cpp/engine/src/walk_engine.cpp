@@ -62,11 +62,10 @@ void WalkEngine::reset() {
   plan_ = StepPlan{};
   for (auto& axis : warm_valid_) axis[0] = axis[1] = false;
   out_ = EngineOutput{};
-  const JointTargets standing = standing_pose(params_, config_);
-  for (int i = 0; i < kLegJointCount; ++i) {
-    last_right_[i] = standing[kRightLegFirst + i];
-    last_left_[i] = standing[kLeftLegFirst + i];
-  }
+  // Start the IK fallback at zero legs; solve_joints below fills in the standing pose, or
+  // reports why it cannot (an unreachable geometry/parameter combination).
+  last_right_.fill(0.0);
+  last_left_.fill(0.0);
   evaluate(0.0);
   solve_joints(TorsoAttitude{0.0, params_[Param::kTorsoPitch]});  // no correction
 }

@@ -30,7 +30,7 @@ struct EngineConfig {
   LegGeometry legs = coman_leg_geometry();
   double com_above_waist_m = 0.0318;  // whole-body COM above the Waist origin, standing
   double gravity_mps2 = 9.81;
-  int com_harmonics = 4;          // N of the COM oscillators
+  int com_harmonics = 6;          // N of the COM oscillators (4 lets the ZMP leave the sole at extreme commands)
   int fit_samples = 48;           // ZMP reference samples per step
   double idle_com_rate_per_s = 6.0;  // first-order return of the COM to the feet midpoint in Idle
   double command_filter_gain = 0.2;

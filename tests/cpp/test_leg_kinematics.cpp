@@ -1,0 +1,91 @@
+// Leg IK/FK: round trips, reported failures, and agreement with the simulated model.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "cpgwalk/engine/leg_kinematics.h"
+#include "test_util.h"
+
+namespace cpgwalk::engine {
+namespace {
+
+LegAngles random_reachable(std::mt19937& rng, int side) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  // Inside the limits and away from the straight knee (where the solution is unique but
+  // ill-conditioned).
+  LegAngles q{-0.6 + 0.7 * u(rng), side * 0.15 + 0.2 * u(rng), 0.6 * u(rng),
+              0.9 + 0.7 * u(rng), 0.45 * u(rng), 0.8 * u(rng)};
+  return q;
+}
+
+TEST(LegKinematics, RoundTripBelowMicrometreOverRandomPoses) {
+  std::mt19937 rng(42);
+  double worst_pose = 0.0, worst_angle = 0.0;
+  for (int k = 0; k < 20000; ++k) {
+    const int side = k % 2 ? 1 : -1;
+    const LegAngles q = random_reachable(rng, side);
+    const Eigen::Isometry3d sole = leg_fk(q, side);
+    const IkResult ik = solve_leg_ik(sole, side);
+    ASSERT_TRUE(ik.ok) << ik.failure;
+    const Eigen::Isometry3d again = leg_fk(ik.angles, side);
+    worst_pose = std::max(worst_pose, (sole.matrix() - again.matrix()).cwiseAbs().maxCoeff());
+    for (int i = 0; i < kLegJointCount; ++i) worst_angle = std::max(worst_angle, std::fabs(ik.angles[i] - q[i]));
+  }
+  EXPECT_LT(worst_pose, 1e-6);
+  EXPECT_LT(worst_angle, 1e-6);  // the solution is unique for a flexed knee
+}
+
+TEST(LegKinematics, UnreachableTargetsAreReportedNotSolved) {
+  const LegGeometry& g = coman_leg_geometry();
+  Eigen::Isometry3d too_far = Eigen::Isometry3d::Identity();
+  too_far.translation() = g.hip_centre(-1) + Eigen::Vector3d(0, 0, -(g.thigh_m() + g.shank_m + g.ankle_to_sole_m + 0.01));
+  IkResult r = solve_leg_ik(too_far, -1);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.failure.find("out of reach"), std::string::npos) << r.failure;
+
+  Eigen::Isometry3d too_close = Eigen::Isometry3d::Identity();
+  too_close.translation() = g.hip_centre(1) + Eigen::Vector3d(0, 0, -g.ankle_to_sole_m);
+  r = solve_leg_ik(too_close, 1);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.failure.find("too close"), std::string::npos) << r.failure;
+
+  // Reachable by the geometry but beyond a joint limit: the pose of a leg whose HipYaw is
+  // 1.1 rad (limit 0.8727); the solution is unique, so IK must refuse it.
+  const Eigen::Isometry3d yawed = leg_fk(LegAngles{-0.4, 0.0, 1.1, 0.9, 0.0, -0.5}, -1);
+  r = solve_leg_ik(yawed, -1);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.failure.find("HipYaw 1.1000 rad outside its limit"), std::string::npos) << r.failure;
+
+  Eigen::Isometry3d nan_target = Eigen::Isometry3d::Identity();
+  nan_target.translation().x() = NAN;
+  EXPECT_FALSE(solve_leg_ik(nan_target, 1).ok);
+}
+
+// The engine's kinematics (written from link lengths) must agree with the simulated
+// robot built from the URDF: same sole pose in the waist frame for random joint angles.
+TEST(LegKinematics, MatchesTheSimulatedModel) {
+  sim::World world(test::coman_config("a"));
+  sim::MultiBodyRobot& robot = world.robot();
+  const sim::ArticulatedModel& model = robot.model();
+  std::mt19937 rng(7);
+  double worst = 0.0;
+  for (int k = 0; k < 50; ++k) {
+    const LegAngles qr = random_reachable(rng, -1), ql = random_reachable(rng, 1);
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(kJointCount);
+    for (int i = 0; i < kLegJointCount; ++i) {
+      q[kRightLegFirst + i] = qr[i];
+      q[kLeftLegFirst + i] = ql[i];
+    }
+    robot.reset(Eigen::Isometry3d::Identity(), q);
+    const Eigen::Isometry3d base = robot.body_pose(0).inverse();
+    for (int side : {-1, 1}) {
+      const Eigen::Isometry3d sim_sole = base * robot.frame_pose(model.frame(side < 0 ? "r_sole" : "l_sole"));
+      const Eigen::Isometry3d eng_sole = leg_fk(side < 0 ? qr : ql, side);
+      worst = std::max(worst, (sim_sole.matrix() - eng_sole.matrix()).cwiseAbs().maxCoeff());
+    }
+  }
+  EXPECT_LT(worst, 1e-9);
+}
+
+}  // namespace
+}  // namespace cpgwalk::engine
