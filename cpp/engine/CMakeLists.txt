@@ -8,6 +8,7 @@ add_library(cpgwalk_engine STATIC
   src/footstep_planner.cpp
   src/stabilizer.cpp
   src/walk_engine.cpp
+  src/velocity_command.cpp
 )
 target_include_directories(cpgwalk_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cpgwalk_engine PUBLIC Eigen3::Eigen)
