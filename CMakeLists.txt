@@ -36,15 +36,20 @@ find_package(Threads REQUIRED)
 # Where the default COMAN model lives for binaries run from the build tree.
 set(CPGWALK_SOURCE_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
 
+# Before any add_subdirectory: cpp/sim/apps registers its own tests with add_test.
+if(CPGWALK_BUILD_TESTS)
+  enable_testing()
+endif()
+
 add_subdirectory(cpp/engine)
 add_subdirectory(cpp/sim)
+add_subdirectory(cpp/sim/apps)
 
 if(CPGWALK_BUILD_PYTHON)
   add_subdirectory(cpp/bindings)
 endif()
 
 if(CPGWALK_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests/cpp)
 endif()
 

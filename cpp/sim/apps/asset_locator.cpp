@@ -1,0 +1,62 @@
+#include "asset_locator.h"
+
+#include <cstdlib>
+#include <glob.h>
+#include <limits.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace cpgwalk::apps {
+namespace {
+
+std::string executable_dir() {
+  char buf[PATH_MAX];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return {};
+  std::string exe(buf, static_cast<std::size_t>(n));
+  const std::size_t slash = exe.rfind('/');
+  return slash == std::string::npos ? std::string() : exe.substr(0, slash);
+}
+
+std::vector<std::string> glob_paths(const std::string& pattern) {
+  std::vector<std::string> out;
+  glob_t g{};
+  if (::glob(pattern.c_str(), 0, nullptr, &g) == 0) {
+    for (std::size_t i = 0; i < g.gl_pathc; ++i) out.emplace_back(g.gl_pathv[i]);
+  }
+  ::globfree(&g);
+  return out;  // glob sorts its matches, so the choice is reproducible
+}
+
+}  // namespace
+
+bool is_regular_file(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+std::string find_coman_model(std::vector<std::string>* searched) {
+  auto tried = [&](const std::string& what) {
+    if (searched) searched->push_back(what);
+  };
+  if (const char* env = std::getenv("CPGWALK_ASSETS"); env && *env) {
+    const std::string path = std::string(env) + "/" + kComanInAssets;
+    tried(path + " (from CPGWALK_ASSETS)");
+    return is_regular_file(path) ? path : std::string();
+  }
+  if (const std::string dir = executable_dir(); !dir.empty()) {
+    const std::string pattern = dir + "/../lib*/python3*/*-packages/cpgwalk/assets/" + kComanInAssets;
+    tried(pattern);
+    for (const std::string& path : glob_paths(pattern)) {
+      if (is_regular_file(path)) return path;
+    }
+  }
+#ifdef CPGWALK_DEFAULT_ASSETS_DIR
+  const std::string source = std::string(CPGWALK_DEFAULT_ASSETS_DIR) + "/" + kComanInAssets;
+  tried(source);
+  if (is_regular_file(source)) return source;
+#endif
+  return {};
+}
+
+}  // namespace cpgwalk::apps

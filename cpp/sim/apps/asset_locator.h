@@ -1,0 +1,26 @@
+// Where cpgwalk-gait finds the COMAN model when --model is not given. The binary runs
+// from two places: the CMake build tree (next to the sources) and a Python environment's
+// scripts directory (<prefix>/bin, with the assets in the package's site-packages).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace cpgwalk::apps {
+
+/// The URDF's path inside an assets directory.
+inline constexpr const char* kComanInAssets = "coman/coman.urdf";
+
+/// True if `path` exists and is a regular file (or a link to one).
+bool is_regular_file(const std::string& path);
+
+/// Searches, in order:
+///  1. $CPGWALK_ASSETS/coman/coman.urdf, if the variable is set (and only there: a set
+///     but wrong variable is an error, not silently skipped);
+///  2. <dir of /proc/self/exe>/../lib{,64}/python3*/{site,dist}-packages/cpgwalk/assets
+///     (a pip install into a virtual environment or prefix);
+///  3. the source tree's assets, if compiled in (CPGWALK_DEFAULT_ASSETS_DIR).
+/// Returns the first existing file, or "" with `searched` listing what was tried.
+std::string find_coman_model(std::vector<std::string>* searched);
+
+}  // namespace cpgwalk::apps

@@ -1,0 +1,16 @@
+// The JSON summary of a cpgwalk-gait run.
+#pragma once
+
+#include <string>
+
+#include "gait_options.h"
+#include "gait_run.h"
+
+namespace cpgwalk::apps {
+
+/// The summary document: results first (fell, velocities, steps...), then the settings
+/// that produced them, so that a summary alone says how to rerun it.
+std::string gait_summary_json(const GaitSummary& summary, const GaitOptions& options,
+                              const std::string& model_path);
+
+}  // namespace cpgwalk::apps
