@@ -22,3 +22,7 @@ else()
   # Build-tree runs fall back to the source assets.
   target_compile_definitions(cpgwalk-gait PRIVATE CPGWALK_DEFAULT_ASSETS_DIR="${CPGWALK_SOURCE_ASSETS_DIR}")
 endif()
+
+if(CPGWALK_BUILD_TESTS)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/tests/gait_tests.cmake)
+endif()

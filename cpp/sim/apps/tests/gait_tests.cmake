@@ -1,0 +1,87 @@
+# ctest tests of cpgwalk-gait, included from cpp/sim/apps/CMakeLists.txt when
+# CPGWALK_BUILD_TESTS is on. Bad input must exit 2 with a message that names the problem;
+# a real short walk must not fall and must walk at the expected speed.
+set(_gait_tests_dir ${CMAKE_CURRENT_LIST_DIR})
+set(_gait_data_dir ${PROJECT_SOURCE_DIR}/tests/cpp/data)
+set(_gait_out_dir ${CMAKE_CURRENT_BINARY_DIR}/test_output)
+file(MAKE_DIRECTORY ${_gait_out_dir})
+
+# gait_expect_usage_error(<name> <regex> <args>...): exit code 2, stderr matches <regex>.
+function(gait_expect_usage_error name regex)
+  add_test(NAME gait.${name}
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:cpgwalk-gait> -DEXPECT_RC=2
+                   "-DEXPECT_REGEX=${regex}" -P ${_gait_tests_dir}/expect_exit.cmake -- ${ARGN})
+  set_tests_properties(gait.${name} PROPERTIES LABELS "gait" TIMEOUT 60)
+endfunction()
+
+gait_expect_usage_error(flag.unknown "unknown flag '--bogus'" --bogus)
+gait_expect_usage_error(flag.missing_value "--vx: missing value" --vx)
+gait_expect_usage_error(flag.value_is_a_flag "--seconds: missing value" --seconds --quiet)
+gait_expect_usage_error(flag.non_numeric "--vx: expected a finite number, got 'fast'" --vx fast)
+gait_expect_usage_error(flag.non_finite "--vy: expected a finite number, got 'nan'" --vy nan)
+gait_expect_usage_error(flag.negative_seconds "--seconds: -1 must be in" --seconds -1)
+gait_expect_usage_error(flag.negative_stand "--stand-seconds: -0.5 must be >= 0" --stand-seconds -0.5)
+gait_expect_usage_error(flag.negative_seed "--seed: expected a non-negative integer" --seed -3)
+gait_expect_usage_error(flag.unknown_scenario "--scenario: unknown scenario 'q'" --scenario q)
+gait_expect_usage_error(flag.vx_out_of_range
+  "--vx = 0.5 m/s is outside the allowed range \\[-0.2, 0.266667\\] m/s" --vx 0.5)
+gait_expect_usage_error(flag.vtheta_out_of_range "--vtheta = -1 rad/s is outside the allowed range"
+  --vtheta -1)
+gait_expect_usage_error(flag.step_duration "--step-duration: 0.6 s is outside" --step-duration 0.6)
+gait_expect_usage_error(flag.unknown_param "--param: unknown walk parameter 'stiffness'"
+  --param stiffness=1)
+gait_expect_usage_error(flag.param_out_of_range "--param: walk parameter 'com_height'"
+  --param com_height=0.9)
+gait_expect_usage_error(flag.schedule_and_velocity "--schedule and --vx/--vy/--vtheta are exclusive"
+  --vx 0.1 --schedule ${_gait_data_dir}/gait_schedule_ok.txt)
+gait_expect_usage_error(flag.model_missing "--model: cannot read" --model ${_gait_out_dir}/no_such.urdf)
+
+gait_expect_usage_error(schedule.unreadable "no_such_schedule.txt: cannot read the schedule file"
+  --schedule ${_gait_data_dir}/no_such_schedule.txt)
+gait_expect_usage_error(schedule.bad_columns "gait_schedule_bad_columns.txt:3: expected 4 columns"
+  --schedule ${_gait_data_dir}/gait_schedule_bad_columns.txt)
+gait_expect_usage_error(schedule.bad_number
+  "gait_schedule_bad_number.txt:2: vx: expected a finite number, got 'fast'"
+  --schedule ${_gait_data_dir}/gait_schedule_bad_number.txt)
+gait_expect_usage_error(schedule.non_increasing
+  "gait_schedule_nonincreasing.txt:4: t_start_s must increase strictly"
+  --schedule ${_gait_data_dir}/gait_schedule_nonincreasing.txt)
+gait_expect_usage_error(schedule.out_of_range
+  "gait_schedule_out_of_range.txt:3: vy = 0.2 m/s is outside the allowed range"
+  --schedule ${_gait_data_dir}/gait_schedule_out_of_range.txt)
+gait_expect_usage_error(schedule.empty "gait_schedule_empty.txt: no command in the schedule"
+  --schedule ${_gait_data_dir}/gait_schedule_empty.txt)
+
+add_test(NAME gait.help COMMAND cpgwalk-gait --help)
+set_tests_properties(gait.help PROPERTIES LABELS "gait"
+                     PASS_REGULAR_EXPRESSION "Schedule file: one command per line")
+
+# A real 10 s walk on flat ground at vx = 0.2 m/s (1 s standing, 9 s walking).
+# Measured: mean vx 0.156 m/s for seeds 0 and 1, observation noise 0, 0.05 and 0.1, and
+# 0.157 m/s at half the physics step: the spread is under 0.002 m/s. It is below 0.2
+# because the engine's command filter (gain 0.2 per step) ramps the latched command up:
+# its time average over these 9 s is 0.173 m/s (planned_velocity), and COMAN tracks the
+# latched command at ~0.9-0.93 of it (0.186 m/s steady state in a 60 s walk). The window
+# [0.14, 0.18] is +-0.02 m/s around the measurement: it catches a robot that shuffles or
+# runs away from its plan, not Bullet's noise. Heading drift measured 0.011 rad/s.
+add_test(NAME gait.walk_forward_10s
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:cpgwalk-gait>
+                 -DSUMMARY=${_gait_out_dir}/walk_forward_10s.json
+                 -DCSV=${_gait_out_dir}/walk_forward_10s.csv
+                 "-DCSV_COLUMNS=time_s|state|support_foot|phase|com_ref_x_m|zmp_ref_y_m|rfoot_ref_yaw_rad|base_x_m|com_x_m|rcop_x_m|target_RKneeSag_rad|q_LElbj_rad"
+                 -DCSV_MIN_ROWS=2001
+                 "-DCHECKS=fell=OFF|scenario=a|sim_seconds=9.999..10.001|mean_velocity/0=0.14..0.18|mean_velocity/1=-0.02..0.02|mean_velocity/2=-0.03..0.03|commanded_velocity/0=0.2..0.2|steps_taken=28..32|mean_step_duration_s=0.29..0.31|ik_failures=0..0"
+                 -P ${_gait_tests_dir}/check_summary.cmake
+                 -- --scenario a --vx 0.2 --vy 0 --vtheta 0 --seconds 10 --quiet)
+set_tests_properties(gait.walk_forward_10s PROPERTIES LABELS "gait" TIMEOUT 300)
+
+# The sample schedule: three segments (forward, forward + turn, in place), no fall, and
+# the commanded velocity is the time average of the schedule over the 5 s of walking:
+# vx (2 x 0.15 + 1.5 x 0.15 + 1.5 x 0) / 5 = 0.105, vtheta 1.5 x 0.2 / 5 = 0.06.
+add_test(NAME gait.schedule_walk
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:cpgwalk-gait>
+                 -DSUMMARY=${_gait_out_dir}/schedule_walk.json
+                 "-DCHECKS=fell=OFF|segments#3|segments/0/schedule_line=3|segments/2/schedule_line=5|commanded_velocity/0=0.10499..0.10501|commanded_velocity/2=0.05999..0.06001"
+                 -P ${_gait_tests_dir}/check_summary.cmake
+                 -- --schedule ${_gait_data_dir}/gait_schedule_ok.txt --seconds 6 --quiet)
+set_tests_properties(gait.schedule_walk PROPERTIES LABELS "gait" TIMEOUT 300)
