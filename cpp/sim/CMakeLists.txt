@@ -11,6 +11,12 @@ add_library(cpgwalk_sim STATIC
   src/walk_controller.cpp
   src/fall_detector.cpp
   src/gait_meter.cpp
+  src/env_layout.cpp
+  src/objective_task.cpp
+  src/steering.cpp
+  src/locomotion_env.cpp
+  src/thread_pool.cpp
+  src/batched_env.cpp
 )
 target_include_directories(cpgwalk_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -49,9 +49,10 @@ PhaseShares WalkEngine::shares() const {
   return {third, third, third};
 }
 
-void WalkEngine::reset() {
+void WalkEngine::reset(Foot first_support) {
   filter_.reset(WalkCommand{0.0, 0.0, WalkCommand{}.step_height_m, 0.0, WalkCommand{}.duration_s});
   sm_ = WalkStateMachine(shares());
+  sm_.set_first_support(first_support);
   walking_ = false;
   const double half = 0.5 * params_[Param::kFootSeparation];
   right_pose_ = {0.0, -half, 0.0};

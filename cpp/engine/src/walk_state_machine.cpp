@@ -90,6 +90,11 @@ bool WalkStateMachine::update(double dt_s, bool step_requested, double step_dura
   return started;
 }
 
+void WalkStateMachine::set_first_support(Foot f) {
+  if (state_ != WalkState::kIdle) throw std::logic_error("set_first_support: only in Idle");
+  support_ = f == Foot::kLeft ? Foot::kRight : Foot::kLeft;  // swapped at the step start
+}
+
 void WalkStateMachine::touchdown() {
   if (state_ != WalkState::kSingleSupport) return;
   step_elapsed_s_ += duration_s_ - timer_s_;  // the step skips the rest of its swing

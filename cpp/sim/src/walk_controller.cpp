@@ -8,6 +8,9 @@ namespace cpgwalk::sim {
 WalkController::WalkController(World& world, WalkControllerConfig config)
     : world_(world), config_(config), engine_(config.engine) {
   if (!world.config().coman) throw std::invalid_argument("WalkController needs a COMAN world");
+  if (!(config_.residual_cutoff_hz >= 0.0)) {
+    throw std::invalid_argument("residual_cutoff_hz must be >= 0");
+  }
   if (config_.physics_steps_per_update < 1) {
     throw std::invalid_argument("physics_steps_per_update must be >= 1, got " +
                                 std::to_string(config_.physics_steps_per_update));
@@ -16,10 +19,11 @@ WalkController::WalkController(World& world, WalkControllerConfig config)
   reset();
 }
 
-void WalkController::reset() {
+void WalkController::reset(engine::Foot first_support) {
   world_.reset_robot();
-  engine_.reset();
+  engine_.reset(first_support);
   residuals_.fill(0.0);
+  filtered_residuals_.fill(0.0);
   const Eigen::Vector3d start = world_.scenario().start_xy_yaw();
   plan_in_world_ = {start.x(), start.y(), start.z()};
   targets_ = engine_.output().joint_targets_rad;
@@ -44,9 +48,13 @@ int WalkController::step() {
   in.right_foot_force_n = sensors_.right_foot.force_world_n.z();
   in.left_foot_force_n = sensors_.left_foot.force_world_n.z();
   const engine::EngineOutput& out = engine_.update(in);
+  const double alpha = config_.residual_cutoff_hz > 0.0
+                           ? 1.0 - std::exp(-2.0 * M_PI * config_.residual_cutoff_hz * in.dt_s)
+                           : 1.0;
   Eigen::VectorXd q(kJointCount);
   for (int j = 0; j < kNumJoints; ++j) {
-    targets_[j] = out.joint_targets_rad[j] + residuals_[j];
+    filtered_residuals_[j] += alpha * (residuals_[j] - filtered_residuals_[j]);
+    targets_[j] = out.joint_targets_rad[j] + filtered_residuals_[j];
     q[j] = targets_[j];
   }
   world_.robot().set_targets(q, Eigen::VectorXd::Zero(kJointCount));

@@ -41,4 +41,25 @@ constexpr bool is_right_leg_joint(int j) { return j >= kRHipSag && j <= kRAnkSag
 constexpr bool is_left_leg_joint(int j) { return j >= kLHipSag && j <= kLAnkSag; }
 constexpr bool is_arm_joint(int j) { return j >= kRShSag; }
 
+/// The sagittal mirror (y -> -y) of a joint vector: mirrored[i] = sign[i] * q[source[i]].
+/// Left and right swap; joints about x (Lat, roll) and z (Yaw) change sign, joints about
+/// y (Sag, pitch) keep it. WaistLat's axis is (0.94, 0, 0.34): both of its components
+/// flip under the mirror, so its angle flips too.
+struct JointMirror {
+  std::array<int, kJointCount> source;
+  std::array<double, kJointCount> sign;
+};
+
+inline constexpr JointMirror kJointMirror = {
+    {kWaistLat, kWaistSag, kWaistYaw,
+     kLHipSag, kLHipLat, kLHipYaw, kLKneeSag, kLAnkLat, kLAnkSag,
+     kRHipSag, kRHipLat, kRHipYaw, kRKneeSag, kRAnkLat, kRAnkSag,
+     kLShSag, kLShLat, kLShYaw, kLElbj,
+     kRShSag, kRShLat, kRShYaw, kRElbj},
+    {-1, 1, -1,
+     1, -1, -1, 1, -1, 1,
+     1, -1, -1, 1, -1, 1,
+     1, -1, -1, 1,
+     1, -1, -1, 1}};
+
 }  // namespace cpgwalk

@@ -105,8 +105,9 @@ class WalkEngine {
   const WalkParameters& parameters() const { return params_; }
   const EngineConfig& config() const { return config_; }
 
-  /// Idle, feet side by side at the origin of the plan frame, command filter at zero.
-  void reset();
+  /// Idle, feet side by side at the origin of the plan frame, command filter at zero;
+  /// the first step will stand on `first_support`.
+  void reset(Foot first_support = Foot::kRight);
   /// One control step. Throws std::invalid_argument on a bad dt or non-finite input.
   const EngineOutput& update(const EngineInput& input);
   const EngineOutput& output() const { return out_; }

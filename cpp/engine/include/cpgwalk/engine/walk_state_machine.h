@@ -31,6 +31,9 @@ class WalkStateMachine {
   /// Throws std::invalid_argument like the constructor.
   void set_phase_shares(const PhaseShares& shares);
   const PhaseShares& phase_shares() const { return step_shares_; }
+  /// The support foot of the next first step (default: right, swinging the left foot
+  /// first). Only in Idle; the mirror image of a walk starts on the other foot.
+  void set_first_support(Foot f);
   /// Early transition Single Support -> Init Double Support (swing foot touched down).
   void touchdown();
 

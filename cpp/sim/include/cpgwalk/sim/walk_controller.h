@@ -16,6 +16,9 @@ struct WalkControllerConfig {
   int physics_steps_per_update = 2;
   /// Read sensors with the world's observation noise (the engine sees what a robot would).
   bool noisy_sensors = true;
+  /// Cut-off (Hz) of the first-order low-pass filter the joint residuals go through,
+  /// evaluated at the engine rate; 0 passes them unfiltered.
+  double residual_cutoff_hz = 4.0;
   engine::EngineConfig engine;
 };
 
@@ -30,15 +33,18 @@ class WalkController {
   const WalkControllerConfig& config() const { return config_; }
   double update_period_s() const { return config_.physics_steps_per_update * world_.time_step_s(); }
 
-  /// Robot back at the scenario start in the standing pose, engine Idle, residuals zero.
-  void reset();
+  /// Robot back at the scenario start in the standing pose, engine Idle, residuals zero;
+  /// the first step stands on `first_support`.
+  void reset(engine::Foot first_support = engine::Foot::kRight);
   /// One engine update, then `physics_steps_per_update` physics steps. Returns the
   /// physics steps taken (fewer if the world diverged).
   int step();
 
-  /// Joint-position offsets (rad, `Joint` order) added to the engine's targets after IK.
+  /// Joint-position offsets (rad, `Joint` order) added to the engine's targets after IK,
+  /// through the low-pass filter. Throws std::invalid_argument on non-finite values.
   void set_joint_residuals(const engine::JointTargets& residuals_rad);
   const engine::JointTargets& joint_residuals() const { return residuals_; }
+  const engine::JointTargets& filtered_residuals() const { return filtered_residuals_; }
 
   const engine::EngineOutput& last_output() const { return engine_.output(); }
   /// The targets last sent to the servos (engine + residuals), rad.
@@ -54,7 +60,7 @@ class WalkController {
   World& world_;
   WalkControllerConfig config_;
   engine::WalkEngine engine_;
-  engine::JointTargets residuals_{}, targets_{};
+  engine::JointTargets residuals_{}, filtered_residuals_{}, targets_{};
   SensorReadings sensors_;
   engine::Pose2 plan_in_world_;
   Eigen::Quaterniond imu_in_waist_ = Eigen::Quaterniond::Identity();

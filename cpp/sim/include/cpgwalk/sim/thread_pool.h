@@ -1,0 +1,40 @@
+// A fixed set of worker threads that run one parallel-for at a time. The caller's thread
+// works too, so N threads means N - 1 workers. Exceptions thrown by a task are rethrown
+// in the caller (the first one; the remaining tasks of that call still run).
+#pragma once
+
+#include <condition_variable>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace cpgwalk::sim {
+
+class ThreadPool {
+ public:
+  explicit ThreadPool(int num_threads);
+  ~ThreadPool();
+  ThreadPool(const ThreadPool&) = delete;
+  ThreadPool& operator=(const ThreadPool&) = delete;
+
+  int num_threads() const { return static_cast<int>(workers_.size()) + 1; }
+  /// Runs task(i) for i in [0, n), split into contiguous chunks, one per thread.
+  void parallel_for(int n, const std::function<void(int)>& task);
+
+ private:
+  void worker_loop(int index);
+  void run_chunk(int thread_index);
+
+  std::vector<std::thread> workers_;
+  std::mutex mutex_;
+  std::condition_variable start_cv_, done_cv_;
+  const std::function<void(int)>* task_ = nullptr;
+  int n_ = 0, pending_ = 0;
+  long generation_ = 0;
+  bool stop_ = false;
+  std::exception_ptr error_;
+};
+
+}  // namespace cpgwalk::sim

@@ -1,0 +1,283 @@
+// The learning environment: symmetry maps (algebra and physics), the zero action as the
+// baseline, action checks, the objective task, and the batched env.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "cpgwalk/sim/batched_env.h"
+#include "cpgwalk/sim/env_layout.h"
+#include "cpgwalk/sim/locomotion_env.h"
+#include "test_util.h"
+
+namespace cpgwalk::sim {
+namespace {
+
+EnvConfig env_config(const std::string& scenario) {
+  EnvConfig c;
+  c.scenario = scenario;
+  c.model_path = test::coman_urdf();
+  return c;
+}
+
+using Obs = std::array<float, kObservationSize>;
+using Act = std::array<float, kActionSize>;
+
+TEST(Symmetry, MapsAreSignedPermutationsAndInvolutions) {
+  ASSERT_FALSE(symmetries().empty());
+  std::mt19937 rng(3);
+  std::normal_distribution<float> n;
+  for (const Symmetry& s : symmetries()) {
+    for (const SignedPermutation* p : {&s.observation, &s.action}) {
+      std::vector<int> sorted = p->source;
+      std::sort(sorted.begin(), sorted.end());
+      for (int i = 0; i < static_cast<int>(sorted.size()); ++i) ASSERT_EQ(sorted[i], i) << p->name;
+      for (double sign : p->sign) ASSERT_TRUE(sign == 1.0 || sign == -1.0);
+    }
+    Obs o;
+    Act a;
+    for (float& v : o) v = n(rng);
+    for (float& v : a) v = n(rng);
+    EXPECT_EQ(s.observation.apply(s.observation.apply(o)), o);
+    EXPECT_EQ(s.action.apply(s.action.apply(a)), a);
+  }
+  EXPECT_EQ(symmetries()[0].observation.source.size(), static_cast<std::size_t>(kObservationSize));
+}
+
+// The proof that the maps are right: a walk and its mirror image stay mirror images.
+// Scenario (a) is mirror-symmetric about the robot's start (x axis); the mirrored episode
+// starts on the other foot and walks to the mirrored objective under mirrored actions.
+struct MirrorRun {
+  double joint_pos = 0, torso = 0, objective = 0, base_xy = 0;  // worst over the run
+  double mean_feet = 0, mean_rates = 0;  // worst entry of the time-averaged difference
+};
+
+MirrorRun run_mirrored(const SignedPermutation& f, const SignedPermutation& g, double seconds, float amplitude) {
+  LocomotionEnv a_env(env_config("a"), 1), b_env(env_config("a"), 1);
+  Obs oa, ob;
+  a_env.reset_with(engine::Foot::kRight, {2.0, 1.0, 0.6}, oa.data());
+  b_env.reset_with(engine::Foot::kLeft, {2.0, -1.0, -0.6}, ob.data());
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-amplitude, amplitude);
+  MirrorRun r;
+  std::vector<double> mean_diff(kObservationSize, 0.0);
+  const int steps = static_cast<int>(seconds / a_env.control_period_s());
+  auto worst = [&](const Obs& mo, int offset, int size) {
+    double w = 0;
+    for (int i = offset; i < offset + size; ++i) w = std::max(w, double(std::fabs(mo[i] - ob[i])));
+    return w;
+  };
+  for (int t = 0; t < steps; ++t) {
+    Act a;
+    for (float& v : a) v = u(rng);
+    const Act ma = g.apply(a);
+    bool te = false, tr = false;
+    StepInfo info;
+    a_env.step(a.data(), oa.data(), te, tr, info);
+    EXPECT_FALSE(te) << to_string(info.fall);
+    b_env.step(ma.data(), ob.data(), te, tr, info);
+    EXPECT_FALSE(te) << to_string(info.fall);
+    const Obs mo = f.apply(oa);
+    r.joint_pos = std::max(r.joint_pos, worst(mo, obs::kJointPos, kNumJoints));
+    r.torso = std::max(r.torso, worst(mo, obs::kTorsoRollPitch, 2));
+    r.objective = std::max(r.objective, worst(mo, obs::kObjective, 3));
+    for (int i = 0; i < kObservationSize; ++i) mean_diff[i] += (mo[i] - ob[i]) / steps;
+    const Eigen::Vector3d pa = a_env.robot_xy_yaw(), pb = b_env.robot_xy_yaw();
+    r.base_xy = std::max({r.base_xy, std::fabs(pa.x() - pb.x()), std::fabs(pa.y() + pb.y())});
+  }
+  for (int i = obs::kJointVel; i < obs::kJointVel + kNumJoints; ++i) r.mean_rates = std::max(r.mean_rates, std::fabs(mean_diff[i]));
+  for (int i = obs::kGyro; i < obs::kGyro + 3; ++i) r.mean_rates = std::max(r.mean_rates, std::fabs(mean_diff[i]));
+  for (int i = obs::kRightFoot; i < obs::kLeftFoot + 3; ++i) r.mean_feet = std::max(r.mean_feet, std::fabs(mean_diff[i]));
+  return r;
+}
+
+// Stated tolerances over 1.5 s of walking under random residual actions (|a| <= 0.1):
+// joint angles 0.04 rad, torso roll/pitch 0.02 rad, base position 1 cm, objective 0.1
+// (m, rad); impact-driven entries (joint rates, gyro, foot forces and CoP) differ at
+// single touchdown instants, so their time averages are compared: within 0.03 (rates)
+// and 0.06 (feet). Larger actions make the gait more chaotic, and the gap grows. The runs
+// are not bitwise mirrors: Bullet's solver visits contacts in a fixed order (it also
+// gives every walk a slow counter-clockwise yaw drift) and the torso's inertials are
+// asymmetric by a few millimetres.
+TEST(Symmetry, MirroredEpisodesStayMirrorImagesInTheSimulator) {
+  const Symmetry& m = symmetries()[0];
+  const MirrorRun r = run_mirrored(m.observation, m.action, 1.5, 0.1f);
+  EXPECT_LT(r.joint_pos, 0.04);
+  EXPECT_LT(r.torso, 0.02);
+  EXPECT_LT(r.base_xy, 0.01);
+  EXPECT_LT(r.objective, 0.1);
+  EXPECT_LT(r.mean_rates, 0.03);
+  EXPECT_LT(r.mean_feet, 0.06);
+}
+
+// The same check catches a wrong map: mirroring HipLat without flipping its sign.
+TEST(Symmetry, TheMirrorTestDetectsAWrongSign) {
+  const Symmetry& m = symmetries()[0];
+  SignedPermutation f = m.observation, g = m.action;
+  for (int leg : {kRHipLat, kLHipLat}) {
+    f.sign[obs::kJointPos + leg] = 1.0;
+    g.sign[act::kJointResiduals + leg] = 1.0;
+  }
+  const MirrorRun r = run_mirrored(f, g, 1.5, 0.1f);
+  EXPECT_GT(r.joint_pos, 0.04);
+}
+
+TEST(LocomotionEnv, TheZeroActionIsTheBaseline) {
+  EnvConfig cfg = env_config("a");
+  LocomotionEnv env(cfg, 4);
+  Obs o;
+  env.reset_with(engine::Foot::kRight, {1.5, 0.5, 0.3}, o.data());
+  // The same walk, by hand: the controller with the steering command and nothing else.
+  World world([&] {
+    WorldConfig w;
+    w.scenario = "a";
+    w.seed = 4;
+    w.model_path = cfg.model_path;
+    return w;
+  }());
+  WalkControllerConfig cc;
+  cc.noisy_sensors = false;
+  WalkController baseline(world, cc);
+  baseline.engine().set_walking(true);
+  ObjectiveTask task(world.scenario().objective_regions());
+  const Act zero = LocomotionEnv::zero_action();
+  for (int t = 0; t < 100; ++t) {
+    const BaseState b = world.base_state();
+    const Eigen::Vector3d h = b.orientation * Eigen::Vector3d::UnitX();
+    task.set_objective({1.5, 0.5, 0.3}, b.position_m.head<2>(), std::atan2(h.y(), h.x()));
+    const engine::BodyVelocity v = steer(task.objective_in_robot(b.position_m.head<2>(), std::atan2(h.y(), h.x())));
+    baseline.engine().set_command(engine::command_from_velocity(v.vx_mps, v.vy_mps, v.vtheta_rad_s, 0.3));
+    for (int k = 0; k < cfg.engine_updates_per_step; ++k) baseline.step();
+    bool te, tr;
+    StepInfo info;
+    env.step(zero.data(), o.data(), te, tr, info);
+  }
+  EXPECT_EQ(env.world().base_state().position_m, world.base_state().position_m);
+  for (std::size_t i = 0; i < engine::kParamCount; ++i) {
+    EXPECT_EQ(env.controller().engine().parameters().values()[i], engine::param_table()[i].default_value);
+  }
+  for (double r : env.controller().filtered_residuals()) EXPECT_EQ(r, 0.0);
+}
+
+TEST(LocomotionEnv, ActionsAreCheckedAndObservationsBounded) {
+  LocomotionEnv env(env_config("b"), 2);
+  Obs o;
+  env.reset(std::nullopt, o.data());
+  Act a = LocomotionEnv::zero_action();
+  a[act::kJointResiduals + 3] = NAN;
+  bool te, tr;
+  StepInfo info;
+  try {
+    env.step(a.data(), o.data(), te, tr, info);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("action[12]"), std::string::npos) << e.what();
+  }
+  a.fill(5.0f);  // clipped to 1: the previous-action entries show it
+  env.step(a.data(), o.data(), te, tr, info);
+  for (int i = 0; i < kActionSize; ++i) EXPECT_EQ(o[obs::kPreviousAction + i], 1.0f);
+  for (float v : o) {
+    EXPECT_TRUE(std::isfinite(v));
+    EXPECT_LE(std::fabs(v), kObservationClip);
+  }
+}
+
+TEST(ObjectiveTask, ObjectivesAreReachableAndInsideTheRegions) {
+  for (const std::string s : {"a", "c", "d"}) {
+    World w(test::coman_config(s, 9));
+    ObjectiveTask task(w.scenario().objective_regions());
+    std::mt19937_64 rng(5);
+    const Eigen::Vector3d start = w.scenario().start_xy_yaw();
+    Eigen::Vector2d from = start.head<2>();
+    task.reset(from, 0.0, rng);
+    for (int k = 0; k < 200; ++k) {
+      const Objective& o = task.objective();
+      const Eigen::Vector2d p(o.x_m, o.y_m);
+      EXPECT_LE((p - from).norm(), 5.0 + 1e-9) << s;
+      EXPECT_TRUE(task.allowed(p)) << s;
+      EXPECT_TRUE(task.segment_allowed(from, p)) << s;
+      // Stand on it long enough to conquer it: a new objective follows.
+      const int before = task.conquered();
+      for (double t = 0; t < 1.6; t += 0.02) task.update(p, o.theta_rad, 0.02, rng);
+      EXPECT_EQ(task.conquered(), before + 1);
+      from = p;
+    }
+  }
+}
+
+TEST(ObjectiveTask, RewardIsProgressInDistanceAndAngle) {
+  ObjectiveTask task({{-8, 8, -8, 8}});
+  std::mt19937_64 rng(1);
+  task.set_objective({3.0, 0.0, 1.0}, {0.0, 0.0}, 0.0);
+  const double r = task.update({0.5, 0.0}, 0.2, 0.02, rng);
+  EXPECT_NEAR(r, 2.0 * 0.5 + 3.5 * 0.2, 1e-12);
+  // Conquest needs 1.5 s inside 15 cm, continuously.
+  task.set_objective({1.0, 0.0, 0.0}, {0.0, 0.0}, 0.0);
+  for (int i = 0; i < 70; ++i) task.update({1.1, 0.0}, 0.0, 0.02, rng);
+  task.update({1.3, 0.0}, 0.0, 0.02, rng);  // steps out: the clock restarts
+  for (int i = 0; i < 70; ++i) task.update({1.1, 0.0}, 0.0, 0.02, rng);
+  EXPECT_EQ(task.conquered(), 0);
+  for (int i = 0; i < 10; ++i) task.update({1.1, 0.0}, 0.0, 0.02, rng);
+  EXPECT_EQ(task.conquered(), 1);
+}
+
+struct Buffers {
+  std::vector<float> obs, rew, final_obs, secs;
+  std::vector<std::uint8_t> term, trunc;
+  std::vector<std::int32_t> fall, conq;
+  explicit Buffers(int n)
+      : obs(n * kObservationSize), rew(n), final_obs(n * kObservationSize), secs(n), term(n), trunc(n), fall(n), conq(n) {}
+  BatchOutputs outputs() {
+    return {obs.data(), rew.data(), term.data(), trunc.data(), final_obs.data(), fall.data(), secs.data(), conq.data()};
+  }
+};
+
+TEST(BatchedEnv, ThreadsGiveTheSameResultsAsOneThread) {
+  EnvConfig cfg = env_config("b");
+  cfg.observation_noise = 0.1;
+  cfg.push_force_n = 100.0;
+  BatchedEnv one(cfg, 3, 1, 20), two(cfg, 3, 2, 20);
+  Buffers a(3), b(3);
+  one.reset(std::nullopt, a.obs.data());
+  two.reset(std::nullopt, b.obs.data());
+  std::vector<float> actions(3 * kActionSize);
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<float> u(-0.3f, 0.3f);
+  for (int t = 0; t < 60; ++t) {
+    for (float& v : actions) v = u(rng);
+    one.step(actions.data(), a.outputs());
+    two.step(actions.data(), b.outputs());
+    ASSERT_EQ(a.obs, b.obs);
+    ASSERT_EQ(a.rew, b.rew);
+  }
+}
+
+TEST(BatchedEnv, EndedEpisodesResetInTheSameStep) {
+  EnvConfig cfg = env_config("a");
+  cfg.max_episode_s = 0.4;  // 20 steps
+  BatchedEnv envs(cfg, 2, 2, 1);
+  Buffers b(2);
+  envs.reset(std::nullopt, b.obs.data());
+  const std::vector<float> actions(2 * kActionSize, 0.0f);
+  int ended = 0;
+  for (int t = 0; t < 20; ++t) {
+    envs.step(actions.data(), b.outputs());
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_FALSE(b.term[i]);
+      if (b.trunc[i]) {
+        ++ended;
+        EXPECT_NEAR(b.secs[i], 0.4, 1e-6);
+        // The next episode starts standing, Idle: phase 0 (sin 0, cos 1).
+        EXPECT_EQ(b.obs[i * kObservationSize + obs::kPhase + 1], 1.0f);
+        EXPECT_EQ(envs.env(i).world().time_s(), 0.0);
+      }
+    }
+  }
+  EXPECT_EQ(ended, 2);
+  std::vector<float> bad(actions);
+  bad[kActionSize + 2] = INFINITY;
+  EXPECT_THROW(envs.step(bad.data(), b.outputs()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cpgwalk::sim
