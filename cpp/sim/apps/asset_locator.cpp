@@ -28,6 +28,12 @@ std::vector<std::string> glob_paths(const std::string& pattern) {
   return out;  // glob sorts its matches, so the choice is reproducible
 }
 
+/// "/venv/bin/../lib/..." -> "/venv/lib/...", for readable summaries; unchanged on failure.
+std::string canonical(const std::string& path) {
+  char buf[PATH_MAX];
+  return ::realpath(path.c_str(), buf) ? std::string(buf) : path;
+}
+
 }  // namespace
 
 bool is_regular_file(const std::string& path) {
@@ -48,7 +54,7 @@ std::string find_coman_model(std::vector<std::string>* searched) {
     const std::string pattern = dir + "/../lib*/python3*/*-packages/cpgwalk/assets/" + kComanInAssets;
     tried(pattern);
     for (const std::string& path : glob_paths(pattern)) {
-      if (is_regular_file(path)) return path;
+      if (is_regular_file(path)) return canonical(path);
     }
   }
 #ifdef CPGWALK_DEFAULT_ASSETS_DIR
