@@ -9,6 +9,7 @@ add_library(cpgwalk_sim STATIC
   src/world.cpp
   src/benchmark.cpp
   src/walk_controller.cpp
+  src/engine_bench.cpp
   src/fall_detector.cpp
   src/gait_meter.cpp
   src/env_layout.cpp
