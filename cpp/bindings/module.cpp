@@ -1,15 +1,12 @@
-// Python bindings of the simulator: thin wrappers that check shapes, dtypes and ranges,
-// release the GIL while stepping, and return numpy arrays.
+// The pybind11 module cpgwalk._core: thin wrappers that check shapes, dtypes and ranges,
+// release the GIL while stepping, and return numpy arrays. Logic stays in C++; each
+// bind_*.cpp binds one part (see bind.h).
 #include <pybind11/eigen.h>
-#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <cmath>
-#include <sstream>
-
+#include "bind.h"
 #include "cpgwalk/engine/joint_layout.h"
-#include "cpgwalk/sim/benchmark.h"
 #include "cpgwalk/sim/coman_spec.h"
 #include "cpgwalk/sim/world.h"
 
@@ -17,90 +14,8 @@ namespace py = pybind11;
 using namespace cpgwalk;
 using namespace cpgwalk::sim;
 
-namespace {
-
-/// A 1-D float array of length n as an Eigen vector; errors name the argument.
-Eigen::VectorXd vector_arg(const py::handle& obj, Eigen::Index n, const char* name) {
-  py::array arr = py::array::ensure(obj);
-  if (!arr) throw py::type_error(std::string(name) + ": expected a numpy array or sequence of floats");
-  if (arr.dtype().kind() != 'f' && arr.dtype().kind() != 'i' && arr.dtype().kind() != 'u') {
-    throw py::type_error(std::string(name) + ": expected a float array, got dtype " +
-                         std::string(py::str(arr.dtype())));
-  }
-  if (arr.ndim() != 1 || arr.shape(0) != n) {
-    std::ostringstream s;
-    s << name << ": expected shape (" << n << ",), got (";
-    for (py::ssize_t i = 0; i < arr.ndim(); ++i) s << (i ? ", " : "") << arr.shape(i);
-    s << (arr.ndim() == 1 ? ",)" : ")");
-    throw py::value_error(s.str());
-  }
-  auto f = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(arr);
-  Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(f.data(), n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    if (!std::isfinite(v[i])) {
-      throw py::value_error(std::string(name) + "[" + std::to_string(i) + "] is not finite (" +
-                            std::to_string(v[i]) + ")");
-    }
-  }
-  return v;
-}
-
-void check_range(const Eigen::VectorXd& v, double lo, double hi, const char* name) {
-  for (Eigen::Index i = 0; i < v.size(); ++i) {
-    if (v[i] < lo || v[i] > hi) {
-      throw py::value_error(std::string(name) + "[" + std::to_string(i) + "] = " +
-                            std::to_string(v[i]) + " is outside [" + std::to_string(lo) + ", " +
-                            std::to_string(hi) + "]");
-    }
-  }
-}
-
-py::dict foot_dict(const FootContact& f) {
-  py::dict d;
-  d["in_contact"] = f.in_contact;
-  d["force_world_n"] = f.force_world_n;
-  d["cop_world_m"] = f.cop_world_m;
-  return d;
-}
-
-py::dict quat(const Eigen::Quaterniond& q, py::dict d, const char* key) {
-  Eigen::Vector4d xyzw(q.x(), q.y(), q.z(), q.w());
-  d[key] = xyzw;
-  return d;
-}
-
-WorldConfig make_config(const std::string& scenario, std::uint64_t seed, const std::string& model,
-                        std::optional<double> dt, std::optional<int> iterations, double noise,
-                        bool coman, bool fixed_base, std::optional<Eigen::Vector3d> base_position,
-                        std::optional<double> gravity) {
-  WorldConfig c;
-  c.scenario = scenario;
-  c.seed = seed;
-  c.model_path = model;
-  if (dt) c.physics.time_step_s = *dt;
-  if (iterations) c.physics.solver_iterations = *iterations;
-  if (gravity) c.physics.gravity_mps2 = *gravity;
-  c.observation_noise = noise;
-  c.coman = coman;
-  c.fixed_base = fixed_base;
-  if (base_position) c.base_position_m = *base_position;
-  return c;
-}
-
-py::dict bench_dict(const PhysicsBenchResult& r) {
-  py::dict d;
-  d["steps"] = r.steps;
-  d["wall_s"] = r.wall_s;
-  d["sim_s"] = r.sim_s;
-  d["steps_per_s"] = r.steps_per_s();
-  d["real_time_factor"] = r.real_time_factor();
-  return d;
-}
-
-}  // namespace
-
 PYBIND11_MODULE(_core, m) {
-  m.doc() = "cpgwalk simulator core (Bullet, double precision)";
+  m.doc() = "cpgwalk core: the CPG-ZMP walk engine and the Bullet simulator (double precision)";
   py::register_exception<ModelError>(m, "ModelError", PyExc_ValueError);
 
   std::vector<std::string> names(kJointNames.begin(), kJointNames.end());
@@ -112,141 +27,11 @@ PYBIND11_MODULE(_core, m) {
   m.attr("NOMINAL_POSE_RAD") = Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(
       coman_spec().nominal_pose_rad.data(), kJointCount));
 
-  py::class_<World>(m, "World", "One simulated world: COMAN (or a test model) in a scenario.")
-      .def(py::init([](const std::string& scenario, std::uint64_t seed, const std::string& model_path,
-                       std::optional<double> time_step_s, std::optional<int> solver_iterations,
-                       double observation_noise, bool coman, bool fixed_base,
-                       std::optional<Eigen::Vector3d> base_position, std::optional<double> gravity) {
-             return std::make_unique<World>(make_config(scenario, seed, model_path, time_step_s,
-                                                        solver_iterations, observation_noise, coman,
-                                                        fixed_base, base_position, gravity));
-           }),
-           py::arg("scenario") = "a", py::arg("seed") = 0, py::kw_only(), py::arg("model_path"),
-           py::arg("time_step_s") = py::none(), py::arg("solver_iterations") = py::none(),
-           py::arg("observation_noise") = 0.0, py::arg("coman") = true,
-           py::arg("fixed_base") = false, py::arg("base_position") = py::none(),
-           py::arg("gravity_mps2") = py::none())
-      .def_property_readonly("scenario", [](const World& w) { return scenario_letter(w.scenario().id()); })
-      .def_property_readonly("seed", [](const World& w) { return w.config().seed; })
-      .def_property_readonly("time_s", &World::time_s)
-      .def_property_readonly("time_step_s", &World::time_step_s)
-      .def_property_readonly("step_count", &World::step_count)
-      .def_property_readonly("diverged", &World::diverged)
-      .def_property_readonly("num_joints", [](const World& w) { return w.robot().num_joints(); })
-      .def_property_readonly("joint_names", [](const World& w) { return w.robot().joint_names(); })
-      .def_property_readonly("lower_limits", [](const World& w) { return w.robot().lower_limits(); })
-      .def_property_readonly("upper_limits", [](const World& w) { return w.robot().upper_limits(); })
-      .def_property_readonly("urdf_effort_limits", [](const World& w) { return w.robot().effort_limits_urdf(); })
-      .def_property_readonly("total_mass_kg", [](const World& w) { return w.robot().model().total_mass_kg(); })
-      .def_property_readonly("body_masses_kg", [](const World& w) {
-        py::dict d;
-        for (const auto& b : w.robot().model().bodies) d[py::str(b.name)] = b.mass_kg;
-        return d;
-      })
-      .def("step", &World::step, py::arg("n") = 1, py::call_guard<py::gil_scoped_release>(),
-           "Advances n physics steps (GIL released); returns the steps taken.")
-      .def("reset", &World::reset_robot, "Robot back to the start pose; clock to zero.")
-      .def("set_joint_targets",
-           [](World& w, const py::object& q, const py::object& qd) {
-             const int n = w.robot().num_joints();
-             const Eigen::VectorXd target = vector_arg(q, n, "targets");
-             const Eigen::VectorXd vel = qd.is_none() ? Eigen::VectorXd::Zero(n)
-                                                      : vector_arg(qd, n, "velocity_targets");
-             w.robot().set_targets(target, vel);
-           },
-           py::arg("targets"), py::arg("velocity_targets") = py::none(),
-           "Joint position targets (rad), clamped to the limits; optional velocity targets (rad/s).")
-      .def("set_joint_gains",
-           [](World& w, const py::object& kp, const py::object& kd) {
-             const int n = w.robot().num_joints();
-             const Eigen::VectorXd p = vector_arg(kp, n, "kp"), d = vector_arg(kd, n, "kd");
-             check_range(p, 0.0, 1.0 / w.time_step_s(), "kp (1/s)");
-             check_range(d, 0.0, 1.0, "kd");
-             w.robot().set_gains(p, d);
-           },
-           py::arg("kp"), py::arg("kd"),
-           "Servo gains: kp in [0, 1/dt] (1/s), kd in [0, 1] (share of velocity error per step).")
-      .def("set_effort_limits",
-           [](World& w, const py::object& effort) {
-             const Eigen::VectorXd e = vector_arg(effort, w.robot().num_joints(), "effort_limits");
-             check_range(e, 0.0, 1000.0, "effort_limits (N m)");
-             w.robot().set_effort_limits(e);
-           },
-           py::arg("effort_limits"))
-      .def_property_readonly("joint_positions", [](const World& w) { return w.robot().joint_positions(); })
-      .def_property_readonly("joint_velocities", [](const World& w) { return w.robot().joint_velocities(); })
-      .def_property_readonly("joint_torques", [](const World& w) { return w.robot().joint_torques(w.time_step_s()); })
-      .def_property_readonly("joint_targets", [](const World& w) { return w.robot().target_positions(); })
-      .def("push",
-           [](World& w, const py::object& force, double duration_s, const py::object& point) {
-             const Eigen::Vector3d f = vector_arg(force, 3, "force_world_n");
-             const Eigen::Vector3d p = point.is_none() ? Eigen::Vector3d::Zero()
-                                                       : Eigen::Vector3d(vector_arg(point, 3, "point_in_torso_m"));
-             w.push(f, duration_s, p);
-           },
-           py::arg("force_world_n"), py::arg("duration_s"), py::arg("point_in_torso_m") = py::none(),
-           "A force (N, world frame) on the torso for duration_s, re-applied every physics step.")
-      .def_property_readonly("push_active", &World::push_active)
-      .def("sensors",
-           [](World& w, bool noisy) {
-             const SensorReadings s = w.sensors(noisy);
-             py::dict d;
-             d["time_s"] = s.time_s;
-             d["joint_pos_rad"] = s.joint_pos_rad;
-             d["joint_vel_rad_s"] = s.joint_vel_rad_s;
-             d["joint_torque_nm"] = s.joint_torque_nm;
-             quat(s.imu_orientation, d, "imu_orientation_xyzw");
-             d["imu_angular_velocity_rad_s"] = s.imu_angular_velocity_rad_s;
-             d["imu_linear_acceleration_mps2"] = s.imu_linear_acceleration_mps2;
-             d["right_foot"] = foot_dict(s.right_foot);
-             d["left_foot"] = foot_dict(s.left_foot);
-             return d;
-           },
-           py::arg("noisy") = false,
-           "Every sensor; with noisy=True, multiplicative noise U[1-n, 1+n] from the world's RNG.")
-      .def("base_state",
-           [](const World& w) {
-             const BaseState b = w.base_state();
-             py::dict d;
-             d["position_m"] = b.position_m;
-             quat(b.orientation, d, "orientation_xyzw");
-             d["linear_velocity_mps"] = b.linear_velocity_mps;
-             d["angular_velocity_rad_s"] = b.angular_velocity_rad_s;
-             return d;
-           },
-           "Ground truth of the base frame (world), for rewards and tests.")
-      .def("com_position", [](const World& w) { return w.robot().com_position(); })
-      .def("linear_momentum", [](const World& w) { return w.robot().linear_momentum(); })
-      .def("touching_water", &World::touching_water)
-      .def("non_foot_contact", &World::non_foot_contact)
-      .def("terrain_height", &World::terrain_height, py::arg("x"), py::arg("y"))
-      .def("support_pose",
-           [](const World& w) { return Eigen::Matrix4d(w.scenario().support_pose().matrix()); })
-      .def("objective_regions", [](const World& w) {
-        std::vector<std::tuple<double, double, double, double>> out;
-        for (const Rect& r : w.scenario().objective_regions()) {
-          out.emplace_back(r.x_min, r.x_max, r.y_min, r.y_max);
-        }
-        return out;
-      }, "Rectangles (x_min, x_max, y_min, y_max) in metres where objectives may be placed.");
-
-  m.def("bench_physics",
-        [](const std::string& scenario, const std::string& model_path, double sim_seconds,
-           bool moving_targets, int threads, std::optional<double> dt, std::optional<int> iterations) {
-          if (threads < 1 || threads > 256) throw py::value_error("threads must be in [1, 256]");
-          if (!(sim_seconds > 0.0)) throw py::value_error("sim_seconds must be positive");
-          const WorldConfig c = make_config(scenario, 1, model_path, dt, iterations, 0.0, true, false,
-                                            std::nullopt, std::nullopt);
-          PhysicsBenchResult r;
-          {
-            py::gil_scoped_release release;
-            r = threads == 1 ? bench_world(c, sim_seconds, moving_targets)
-                             : bench_threads(c, threads, sim_seconds, moving_targets);
-          }
-          return bench_dict(r);
-        },
-        py::arg("scenario"), py::arg("model_path"), py::arg("sim_seconds") = 10.0,
-        py::arg("moving_targets") = false, py::arg("threads") = 1, py::arg("time_step_s") = py::none(),
-        py::arg("solver_iterations") = py::none(),
-        "Physics throughput, measured in C++ with one world per thread.");
+  bindings::bind_world(m);
+  bindings::bind_engine_types(m);
+  bindings::bind_pfs(m);
+  bindings::bind_kinematics(m);
+  bindings::bind_walk_engine(m);
+  bindings::bind_controller(m);
+  bindings::bind_bench(m);
 }

@@ -1,0 +1,28 @@
+// Conversions shared by several binding files: sensor snapshots to dicts, world configs
+// from keyword arguments.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "cpgwalk/sim/world.h"
+
+namespace cpgwalk::bindings {
+
+/// Every reading as a dict of numpy arrays (quaternions as x, y, z, w).
+pybind11::dict sensors_dict(const sim::SensorReadings& s);
+
+/// Quaternion as a numpy (x, y, z, w).
+Eigen::Vector4d quat_xyzw(const Eigen::Quaterniond& q);
+
+/// A world configuration; unset optionals keep the C++ defaults.
+sim::WorldConfig make_config(const std::string& scenario, std::uint64_t seed, const std::string& model,
+                             std::optional<double> dt, std::optional<int> iterations, double noise,
+                             bool coman, bool fixed_base, std::optional<Eigen::Vector3d> base_position,
+                             std::optional<double> gravity);
+
+}  // namespace cpgwalk::bindings
