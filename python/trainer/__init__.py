@@ -1,8 +1,8 @@
 """cpgwalk: a CPG-ZMP walk engine, a Bullet simulation of the COMAN humanoid, and (in
 later modules) residual reinforcement learning with symmetry losses.
 
-The simulator core is C++ (`cpgwalk._core`); this package adds the default model path
-and the command-line tool.
+The walk engine and the simulator are C++ (`cpgwalk._core`); this package re-exports
+them, adds the default model path, the command-line tool and its figures.
 """
 from __future__ import annotations
 
@@ -17,9 +17,39 @@ from ._core import (  # noqa: F401  (re-exported)
     SCENARIOS,
     ModelError,
 )
+from ._core import (  # noqa: F401  (re-exported: the walk engine)
+    LEG_GEOMETRY,
+    LEG_JOINT_ORDER,
+    PARAMETER_NAMES,
+    PARAMETERS,
+    CommandLimits,
+    EngineConfig,
+    EngineOutput,
+    Foot,
+    IkResult,
+    PfsOscillator,
+    Pose2,
+    StepPlan,
+    WalkCommand,
+    WalkController,
+    WalkEngine,
+    WalkParameters,
+    WalkState,
+    command_from_velocity,
+    command_limit_violation,
+    leg_fk,
+    leg_ik,
+    upper_body_pose,
+    velocity_limits,
+)
 
 __all__ = ["World", "ModelError", "JOINT_NAMES", "SCENARIOS", "NOMINAL_POSE_RAD",
-           "DEFAULT_TIME_STEP_S", "DEFAULT_SOLVER_ITERATIONS", "assets_dir", "coman_urdf"]
+           "DEFAULT_TIME_STEP_S", "DEFAULT_SOLVER_ITERATIONS", "assets_dir", "coman_urdf",
+           "PARAMETERS", "PARAMETER_NAMES", "WalkParameters", "WalkCommand", "CommandLimits",
+           "WalkState", "Foot", "Pose2", "PfsOscillator", "StepPlan", "EngineConfig", "EngineOutput",
+           "WalkEngine", "WalkController", "IkResult", "leg_ik", "leg_fk", "LEG_JOINT_ORDER",
+           "LEG_GEOMETRY", "command_from_velocity", "velocity_limits", "command_limit_violation",
+           "upper_body_pose"]
 
 
 def assets_dir() -> Path:

@@ -1,5 +1,6 @@
-"""`cpgwalk bench`: physics throughput per core, thread scaling, memory per world, and the
-same measurement with PyBullet on the project's own URDF. Figures, never assertions."""
+"""`cpgwalk bench`: physics throughput per core, thread scaling, memory per world, the walk
+engine alone and the whole controller loop, and the same physics measurement with PyBullet
+on the project's own URDF. Figures, never assertions."""
 from __future__ import annotations
 
 import json
@@ -29,6 +30,16 @@ def physics(seconds: float) -> dict:
         for s in _core.SCENARIOS
     }
     return out
+
+
+def engine_and_controller(seconds: float) -> dict:
+    """The walk engine alone (ns per update, COM fits cold/warm) and WalkController.step
+    (engine + 2 physics steps) on scenario a, both walking forward at 0.2 m/s."""
+    # The engine alone is cheap: walk it at least 20 s (67 steps), so that the first, cold
+    # fits and the command filter's ramp do not dominate the means.
+    eng = _core.bench_engine(sim_seconds=max(seconds, 20.0))
+    ctl = _core.bench_controller("a", coman_urdf(), seconds)
+    return {"engine": eng, "controller": ctl}
 
 
 def _rss_bytes() -> int:
@@ -113,6 +124,7 @@ def run_benchmarks(seconds: float = 20.0, with_pybullet: bool = True) -> dict:
         "settings": {"time_step_s": DEFAULT_TIME_STEP_S,
                      "solver_iterations": DEFAULT_SOLVER_ITERATIONS, "sim_seconds": seconds},
         "physics": ours,
+        **engine_and_controller(seconds),
         "memory_mb_per_world": {s: memory_per_world(s) for s in _core.SCENARIOS},
     }
     if with_pybullet:
@@ -141,6 +153,15 @@ def format_table(r: dict) -> str:
                      f"RTF {v['real_time_factor_1_thread']:6.1f}x  2 threads "
                      f"{v['steps_per_s_2_threads']:9.0f} steps/s "
                      f"({100 * v['scaling_efficiency_1_to_2']:.0f}% scaling)")
+    e, c = r["engine"], r["controller"]
+    lines.append(f"walk engine alone {e['ns_per_update']:9.0f} ns/update (no step start "
+                 f"{e['ns_per_other_update']:.0f} ns, step start {e['ns_per_step_start_update'] / 1e3:.0f} us)")
+    lines.append(f"COM fit ({e['com_harmonics']} harmonics, {e['fit_samples']} samples): cold "
+                 f"{e['fit_cold_us']:.0f} us ({e['fit_cold_iterations']:.1f} LM iterations), warm "
+                 f"{e['fit_warm_us']:.0f} us ({e['fit_warm_iterations']:.1f} LM iterations)")
+    lines.append(f"WalkController.step (engine + {c['physics_steps'] // max(c['steps'], 1)} physics steps) "
+                 f"{c['steps_per_s']:9.0f} steps/s  RTF {c['real_time_factor']:6.1f}x  "
+                 f"walked {c['distance_m']:.2f} m in {c['sim_s']:.1f} s")
     for s, mb in r["memory_mb_per_world"].items():
         lines.append(f"memory per world, scenario {s}: {mb:.2f} MB")
     if isinstance(r.get("pybullet"), dict):

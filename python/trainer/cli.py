@@ -5,6 +5,8 @@ import argparse
 import json
 import sys
 
+from .walk_trace import WARMUP_STEPS
+
 
 def _demo(args: argparse.Namespace) -> int:
     from .demo import stand_summary
@@ -27,6 +29,14 @@ def _bench(args: argparse.Namespace) -> int:
     return 0
 
 
+def _figure(args: argparse.Namespace) -> int:
+    from .figures import trajectories_figure
+
+    summary = trajectories_figure(args.out, steps=args.steps, warmup_steps=args.warmup_steps)
+    print(json.dumps(summary, indent=2))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="cpgwalk", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True)
@@ -37,11 +47,20 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--seed", type=int, default=0)
     d.set_defaults(func=_demo)
 
-    b = sub.add_parser("bench", help="physics throughput, threads scaling, memory; vs PyBullet")
+    b = sub.add_parser("bench", help="physics, engine and controller throughput, memory; vs PyBullet")
     b.add_argument("--json", action="store_true", help="print the figures as JSON")
     b.add_argument("--seconds", type=float, default=20.0, help="simulated seconds per measurement")
     b.add_argument("--no-pybullet", action="store_true", help="skip the PyBullet comparison")
     b.set_defaults(func=_bench)
+
+    f = sub.add_parser("figure", help="draw a figure of the paper from this code")
+    f.add_argument("name", choices=["trajectories"],
+                   help="trajectories: the walk engine's oscillators for a four-step walk (Fig. traj)")
+    f.add_argument("--out", required=True, help="PNG file to write")
+    f.add_argument("--steps", type=int, default=4, help="steps to draw")
+    f.add_argument("--warmup-steps", type=int, default=WARMUP_STEPS,
+                   help="steps walked first so that the command filter reaches the command")
+    f.set_defaults(func=_figure)
     return p
 
 
