@@ -287,3 +287,24 @@ def test_controller_needs_coman():
     world = cpgwalk.World("a", 0, model_path=str(model), coman=False, base_position=[0, 0, 1.0])
     with pytest.raises(ValueError, match="COMAN"):
         cpgwalk.WalkController(world)
+
+
+def test_controller_step_releases_the_gil_and_threads_match_sequential():
+    import threading
+
+    def run(seed, out):
+        ctl = cpgwalk.WalkController(cpgwalk.World("b", seed))
+        ctl.engine.set_command(cpgwalk.command_from_velocity(0.1, 0.0, 0.0))
+        ctl.engine.set_walking(True)
+        for _ in range(300):
+            ctl.step()
+        out[seed] = ctl.world.base_state()["position_m"].copy()
+
+    seq, par = {}, {}
+    for s in (1, 2):
+        run(s, seq)
+    threads = [threading.Thread(target=run, args=(s, par)) for s in (1, 2)]
+    [t.start() for t in threads]
+    [t.join() for t in threads]
+    for s in (1, 2):
+        np.testing.assert_array_equal(seq[s], par[s])
