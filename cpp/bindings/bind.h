@@ -14,6 +14,7 @@ void bind_pfs(pybind11::module_& m);            // bind_pfs.cpp: PfsOscillator
 void bind_kinematics(pybind11::module_& m);     // bind_kinematics.cpp: leg IK/FK
 void bind_walk_engine(pybind11::module_& m);    // bind_walk_engine.cpp: WalkEngine and its output
 void bind_controller(pybind11::module_& m);     // bind_controller.cpp: sim::WalkController
+void bind_env(pybind11::module_& m);            // bind_env.cpp: BatchedEnv, layouts, symmetries
 void bind_bench(pybind11::module_& m);          // bind_bench.cpp: physics, engine, controller benchmarks
 
 }  // namespace cpgwalk::bindings

@@ -33,5 +33,6 @@ PYBIND11_MODULE(_core, m) {
   bindings::bind_kinematics(m);
   bindings::bind_walk_engine(m);
   bindings::bind_controller(m);
+  bindings::bind_env(m);
   bindings::bind_bench(m);
 }

@@ -12,6 +12,7 @@ add_executable(cpgwalk_tests
   test_walk_engine.cpp
   test_walking.cpp
   test_env.cpp
+  test_velocity_command.cpp
 )
 target_link_libraries(cpgwalk_tests PRIVATE cpgwalk_sim GTest::gtest_main Threads::Threads)
 target_compile_definitions(cpgwalk_tests PRIVATE

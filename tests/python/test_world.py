@@ -80,7 +80,7 @@ def test_island_water_is_detected():
     assert not w.touching_water()
     # Drop the robot into the sea off the island's edge: it must touch the water.
     w2 = cpgwalk.World("d", 0, gravity_mps2=9.81)
-    w2.push([0.0, 800.0, 0.0], 0.2)
+    w2.push([0.0, 800.0, 0.0], 0.4)  # 320 N s: enough to carry it 2.5 m sideways off the shore
     for _ in range(400):
         w2.step(5)
         if w2.touching_water():

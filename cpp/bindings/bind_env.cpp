@@ -1,0 +1,163 @@
+// The learning environment: BatchedEnv (N C++ envs on a thread pool) writing into numpy
+// buffers it owns, plus the layouts and symmetry maps as module constants.
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <optional>
+
+#include "bind.h"
+#include "checks.h"
+#include "cpgwalk/sim/batched_env.h"
+#include "cpgwalk/sim/coman_spec.h"
+#include "cpgwalk/sim/env_layout.h"
+
+namespace cpgwalk::bindings {
+
+using namespace cpgwalk::sim;
+
+namespace {
+
+/// BatchedEnv plus its output buffers. The arrays returned by reset/step are these
+/// buffers: they are overwritten by the next call (copy what you keep).
+struct PyBatchedEnv {
+  std::unique_ptr<BatchedEnv> env;
+  py::array_t<float> obs, rewards, final_obs, episode_s;
+  py::array_t<bool> terminated, truncated;
+  py::array_t<std::int32_t> fall_reasons, conquered;
+
+  PyBatchedEnv(const EnvConfig& cfg, int n, int threads, std::uint64_t seed) {
+    {
+      py::gil_scoped_release release;
+      env = std::make_unique<BatchedEnv>(cfg, n, threads, seed);
+    }
+    obs = py::array_t<float>({n, kObservationSize});
+    final_obs = py::array_t<float>({n, kObservationSize});
+    std::fill(final_obs.mutable_data(), final_obs.mutable_data() + final_obs.size(), 0.0f);
+    rewards = py::array_t<float>(n);
+    episode_s = py::array_t<float>(n);
+    terminated = py::array_t<bool>(n);
+    truncated = py::array_t<bool>(n);
+    fall_reasons = py::array_t<std::int32_t>(n);
+    conquered = py::array_t<std::int32_t>(n);
+  }
+};
+
+py::list blocks(const std::vector<LayoutBlock>& bs) {
+  py::list out;
+  for (const LayoutBlock& b : bs) {
+    py::dict d;
+    d["name"] = b.name;
+    d["offset"] = b.offset;
+    d["size"] = b.size;
+    d["unit"] = b.unit;
+    d["scale"] = b.scale;
+    d["doc"] = b.doc;
+    out.append(d);
+  }
+  return out;
+}
+
+}  // namespace
+
+void bind_env(py::module_& m) {
+  m.attr("OBSERVATION_SIZE") = kObservationSize;
+  m.attr("ACTION_SIZE") = kActionSize;
+  m.attr("OBSERVATION_CLIP") = kObservationClip;
+  m.attr("OBSERVATION_BLOCKS") = blocks(observation_blocks());
+  m.attr("ACTION_BLOCKS") = blocks(action_blocks());
+  m.attr("ACTION_SCALES") = action_scales();
+  py::list syms;
+  for (const Symmetry& s : symmetries()) {
+    py::dict d;
+    d["name"] = s.observation.name;
+    d["obs_source"] = s.observation.source;
+    d["obs_sign"] = s.observation.sign;
+    d["act_source"] = s.action.source;
+    d["act_sign"] = s.action.sign;
+    syms.append(d);
+  }
+  m.attr("SYMMETRIES") = syms;
+  py::list reasons;
+  for (FallReason r : {FallReason::kNone, FallReason::kDiverged, FallReason::kWater, FallReason::kNonFootContact,
+                       FallReason::kTooLow, FallReason::kTilted}) {
+    reasons.append(std::string(to_string(r)));
+  }
+  m.attr("FALL_REASONS") = reasons;
+
+  py::class_<PyBatchedEnv>(m, "BatchedEnv",
+                           "N learning environments stepped in C++ by a thread pool, with auto-reset.")
+      .def(py::init([](const std::string& scenario, int num_envs, int num_threads, std::uint64_t seed,
+                       const std::string& model_path, double max_episode_s, double observation_noise,
+                       double push_force_n, double push_interval_s, double push_duration_s,
+                       int engine_updates_per_step, double residual_cutoff_hz) {
+             EnvConfig c;
+             c.scenario = scenario;
+             c.model_path = model_path;
+             c.max_episode_s = finite_arg(max_episode_s, "max_episode_s");
+             c.observation_noise = finite_arg(observation_noise, "observation_noise");
+             c.push_force_n = finite_arg(push_force_n, "push_force_n");
+             c.push_interval_s = finite_arg(push_interval_s, "push_interval_s");
+             c.push_duration_s = finite_arg(push_duration_s, "push_duration_s");
+             c.engine_updates_per_step = engine_updates_per_step;
+             c.residual_cutoff_hz = finite_arg(residual_cutoff_hz, "residual_cutoff_hz");
+             return std::make_unique<PyBatchedEnv>(c, num_envs, num_threads, seed);
+           }),
+           py::arg("scenario") = "b", py::arg("num_envs") = 1, py::arg("num_threads") = 1,
+           py::arg("seed") = 0, py::kw_only(), py::arg("model_path"), py::arg("max_episode_s") = 0.0,
+           py::arg("observation_noise") = 0.0, py::arg("push_force_n") = 0.0,
+           py::arg("push_interval_s") = 4.0, py::arg("push_duration_s") = 0.025,
+           py::arg("engine_updates_per_step") = 4, py::arg("residual_cutoff_hz") = 4.0)
+      .def_property_readonly("num_envs", [](const PyBatchedEnv& e) { return e.env->num_envs(); })
+      .def_property_readonly("num_threads", [](const PyBatchedEnv& e) { return e.env->num_threads(); })
+      .def_property_readonly("control_period_s", [](PyBatchedEnv& e) { return e.env->env(0).control_period_s(); })
+      .def("reset",
+           [](PyBatchedEnv& e, std::optional<std::uint64_t> seed) {
+             float* out = e.obs.mutable_data();
+             {
+               py::gil_scoped_release release;
+               e.env->reset(seed, out);
+             }
+             return e.obs;
+           },
+           py::arg("seed") = py::none(),
+           "Resets every env (env i reseeded with seed + i if a seed is given); returns the "
+           "observation buffer [N, OBSERVATION_SIZE].")
+      .def("step",
+           [](PyBatchedEnv& e, const py::handle& actions) {
+             const int n = e.env->num_envs();
+             auto a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(actions);
+             if (!a) throw py::type_error("actions: expected a numeric array");
+             if (a.ndim() != 2 || a.shape(0) != n || a.shape(1) != kActionSize) {
+               throw py::value_error("actions: expected shape (" + std::to_string(n) + ", " +
+                                     std::to_string(kActionSize) + "), got ndim " + std::to_string(a.ndim()));
+             }
+             BatchOutputs out{e.obs.mutable_data(), e.rewards.mutable_data(),
+                              reinterpret_cast<std::uint8_t*>(e.terminated.mutable_data()),
+                              reinterpret_cast<std::uint8_t*>(e.truncated.mutable_data()),
+                              e.final_obs.mutable_data(), e.fall_reasons.mutable_data(),
+                              e.episode_s.mutable_data(), e.conquered.mutable_data()};
+             const float* act = a.data();
+             {
+               py::gil_scoped_release release;
+               e.env->step(act, out);
+             }
+             return py::make_tuple(e.obs, e.rewards, e.terminated, e.truncated, e.final_obs,
+                                   e.fall_reasons, e.episode_s, e.conquered);
+           },
+           py::arg("actions"),
+           "One control step of every env (GIL released). Returns the buffers (observations, "
+           "rewards, terminated, truncated, final_observations, fall_reasons, episode_seconds, "
+           "conquered); an env whose episode ended was reset in the same call.")
+      .def("robot_xy_yaw", [](PyBatchedEnv& e, int i) { return e.env->env(i).robot_xy_yaw(); }, py::arg("i"))
+      .def("objective",
+           [](PyBatchedEnv& e, int i) {
+             const Objective& o = e.env->env(i).task().objective();
+             return py::make_tuple(o.x_m, o.y_m, o.theta_rad);
+           },
+           py::arg("i"), "World-frame objective (x m, y m, theta rad) of env i.")
+      .def("episode_time_s", [](PyBatchedEnv& e, int i) { return e.env->env(i).world().time_s(); }, py::arg("i"));
+}
+
+}  // namespace cpgwalk::bindings
