@@ -61,6 +61,9 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--warmup-steps", type=int, default=WARMUP_STEPS,
                    help="steps walked first so that the command filter reaches the command")
     f.set_defaults(func=_figure)
+
+    from .train_cli import add_commands
+    add_commands(sub)
     return p
 
 
@@ -71,6 +74,6 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         return args.func(args)
-    except (ValueError, TypeError) as e:
+    except (ValueError, TypeError, FileNotFoundError) as e:
         print(f"cpgwalk: error: {e}", file=sys.stderr)
         return 2

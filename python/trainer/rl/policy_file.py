@@ -1,0 +1,54 @@
+"""A trained policy as a small file: weights, observation normalizer and config. It
+loads without the optimizer or the run folder, and exports to plain arrays that the C++
+gait playback binary evaluates with Eigen."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from .checkpoint import save_atomic
+from .config import TrainConfig
+from .networks import GaussianPolicy
+from .normalizer import ObservationNormalizer
+
+FORMAT = "cpgwalk-policy-1"
+
+
+def export_policy(agent, config: TrainConfig, path: Path, note: str = "") -> None:
+    save_atomic({"format": FORMAT, "policy": agent.policy.state_dict(),
+                 "normalizer": agent.normalizer.state_dict(), "config": json.loads(config.to_json()),
+                 "obs_size": agent.policy.mean_net[0].in_features,
+                 "act_size": agent.policy.log_std.numel(), "note": note}, Path(path))
+
+
+class LoadedPolicy:
+    """Deterministic (mean) actions of a saved policy, on raw observations."""
+
+    def __init__(self, path: Path):
+        path = Path(path)
+        if not path.is_file():
+            raise FileNotFoundError(f"{path}: no policy file")
+        d = torch.load(path, map_location="cpu", weights_only=False)
+        if not isinstance(d, dict) or d.get("format") != FORMAT:
+            raise ValueError(f"{path}: not a cpgwalk policy file (format {d.get('format') if isinstance(d, dict) else None!r})")
+        self.path = path
+        self.config = TrainConfig.from_dict(d["config"])
+        self.obs_size, self.act_size = int(d["obs_size"]), int(d["act_size"])
+        self.policy = GaussianPolicy(self.obs_size, self.act_size, self.config.hidden, self.config.activation, 0.0)
+        self.policy.load_state_dict(d["policy"])
+        self.policy.eval()
+        self.normalizer = ObservationNormalizer(self.obs_size)
+        self.normalizer.load_state_dict(d["normalizer"])
+        self.note = d.get("note", "")
+
+    @torch.no_grad()
+    def __call__(self, raw_obs: np.ndarray) -> np.ndarray:
+        raw_obs = np.asarray(raw_obs, dtype=np.float32)
+        if raw_obs.shape[-1] != self.obs_size:
+            raise ValueError(f"policy {self.path.name}: expects {self.obs_size} observation entries, got {raw_obs.shape[-1]}")
+        z = torch.as_tensor(self.normalizer.normalize(raw_obs))
+        mean, _ = self.policy(z)
+        return mean.numpy()

@@ -1,0 +1,204 @@
+"""The training loop: rollouts from the batched C++ environments, PPO updates, logging,
+atomic checkpoints and exact resume.
+
+Exact resume: the environments are reset, from a seed derived from the run seed and the
+update count, right after every checkpoint. A resumed run rebuilds them with the same
+seed, so it continues bit for bit like an uninterrupted one. Episodes therefore also end
+at those resets (every checkpoint_every x steps_per_env steps), besides falls.
+"""
+from __future__ import annotations
+
+import collections
+import csv
+import json
+import math
+import random
+import time
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+import torch
+
+from . import checkpoint as ckpt
+from .agent import Batch, PpoAgent, gae
+from .config import ConfigError, TrainConfig
+from .policy_file import export_policy
+from .progress import ProgressBar
+
+PROGRESS_CSV = "progress.csv"
+CSV_FIELDS = ["update", "steps", "wall_s", "samples_per_s", "episodes", "reward_per_episode",
+              "episode_s", "policy_loss", "value_loss", "symmetry_loss", "entropy", "approx_kl",
+              "clip_fraction", "learning_rate", "std"]
+
+
+def env_seed(run_seed: int, updates_done: int) -> int:
+    return (run_seed * 1_000_003 + updates_done * 7_919) % (2 ** 63)
+
+
+def make_env(config: TrainConfig):
+    from ..envs import BatchedEnv
+    return BatchedEnv(scenario=config.scenario, num_envs=config.num_envs, num_threads=config.num_threads,
+                      seed=config.seed, max_episode_s=config.max_episode_s,
+                      observation_noise=config.observation_noise, push_force_n=config.push_force_n)
+
+
+class Trainer:
+    def __init__(self, config: TrainConfig, run_dir: Path, resume: bool = False,
+                 env_factory: Callable[[TrainConfig], object] = make_env, quiet: bool = False):
+        self.run_dir = Path(run_dir)
+        if resume:
+            if not (self.run_dir / "config.json").is_file():
+                raise ConfigError(f"{self.run_dir}: not a run folder (no config.json) to resume")
+            config = TrainConfig.load(self.run_dir / "config.json")
+        else:
+            config.validate()
+            if (self.run_dir / ckpt.CHECKPOINT).exists():
+                raise ConfigError(f"{self.run_dir}: already holds a run; use --resume to continue it")
+            self.run_dir.mkdir(parents=True, exist_ok=True)
+            (self.run_dir / "config.json").write_text(config.to_json())
+        self.config = config
+        self.quiet = quiet
+        torch.set_num_threads(1)
+        random.seed(config.seed)
+        np.random.seed(config.seed % (2 ** 32))
+        torch.manual_seed(config.seed)
+        self.generator = torch.Generator().manual_seed(config.seed)
+        self.env = env_factory(config)
+        self.agent = PpoAgent(config, self.env.observation_size, self.env.action_size, self.env.mirrors())
+        self.updates_done = 0
+        self.steps_done = 0
+        self.wall_s = 0.0
+        self.best_reward = -math.inf
+        self.recent = collections.deque(maxlen=100)  # (episode reward, episode seconds)
+        if resume and (self.run_dir / ckpt.CHECKPOINT).exists():
+            self._load(ckpt.load(self.run_dir / ckpt.CHECKPOINT))
+        self.n_updates = math.ceil(config.total_steps / config.batch_size)
+        self.writer = None
+        if config.tensorboard:
+            try:
+                from torch.utils.tensorboard import SummaryWriter
+                self.writer = SummaryWriter(str(self.run_dir / "tensorboard"), purge_step=self.updates_done)
+            except ImportError:
+                self.writer = None
+
+    def _state(self) -> dict:
+        return {"agent": self.agent.state_dict(), "rng": ckpt.rng_state(self.generator),
+                "updates_done": self.updates_done, "steps_done": self.steps_done, "wall_s": self.wall_s,
+                "best_reward": self.best_reward, "recent": list(self.recent),
+                "config": json.loads(self.config.to_json())}
+
+    def _load(self, state: dict) -> None:
+        self.agent.load_state_dict(state["agent"])
+        ckpt.restore_rng(state["rng"], self.generator)
+        self.updates_done = state["updates_done"]
+        self.steps_done = state["steps_done"]
+        self.wall_s = state["wall_s"]
+        self.best_reward = state["best_reward"]
+        self.recent.extend(tuple(x) for x in state["recent"])
+
+    def _collect(self, obs: np.ndarray, ep_ret: np.ndarray, ep_len: np.ndarray):
+        cfg, env = self.config, self.env
+        T, N, O, A = cfg.steps_per_env, cfg.num_envs, env.observation_size, env.action_size
+        buf_obs = np.zeros((T, N, O), np.float32)
+        buf_act = np.zeros((T, N, A), np.float32)
+        buf_logp = np.zeros((T, N), np.float32)
+        buf_val = np.zeros((T, N), np.float32)
+        buf_rew = np.zeros((T, N), np.float32)
+        buf_next_val = np.zeros((T, N), np.float32)
+        buf_done = np.zeros((T, N), np.float32)
+        period = env.control_period_s
+        for t in range(T):
+            action, logp, value = self.agent.act(obs, self.generator)
+            step = env.step(action)
+            buf_obs[t], buf_act[t], buf_logp[t], buf_val[t] = obs, action, logp, value
+            buf_rew[t] = step.rewards
+            done = step.terminated | step.truncated
+            next_obs_for_value = np.where(done[:, None], step.final_observations, step.observations)
+            nv = self.agent.values(next_obs_for_value)
+            buf_next_val[t] = np.where(step.terminated, 0.0, nv)
+            buf_done[t] = done
+            ep_ret += step.rewards
+            ep_len += 1
+            for i in np.flatnonzero(done):
+                self.recent.append((float(ep_ret[i]), float(ep_len[i] * period)))
+                ep_ret[i] = 0.0
+                ep_len[i] = 0
+            obs = step.observations.copy()
+        adv, ret = gae(buf_rew, buf_val, buf_next_val, buf_done, cfg.gamma, cfg.gae_lambda)
+        flat = lambda x: torch.as_tensor(x.reshape(T * N, *x.shape[2:]))
+        batch = Batch(flat(buf_obs), flat(buf_act), flat(buf_logp), flat(adv), flat(ret))
+        return batch, obs, buf_obs.reshape(T * N, O)
+
+    def _log(self, stats: dict, samples_per_s: float) -> dict:
+        rewards = [r for r, _ in self.recent]
+        lengths = [s for _, s in self.recent]
+        row = {"update": self.updates_done, "steps": self.steps_done, "wall_s": round(self.wall_s, 3),
+               "samples_per_s": round(samples_per_s, 1), "episodes": len(self.recent),
+               "reward_per_episode": float(np.mean(rewards)) if rewards else float("nan"),
+               "episode_s": float(np.mean(lengths)) if lengths else float("nan"), **stats}
+        path = self.run_dir / PROGRESS_CSV
+        new = not path.exists()
+        with open(path, "a", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=CSV_FIELDS, extrasaction="ignore")
+            if new:
+                w.writeheader()
+            w.writerow(row)
+        if self.writer is not None:
+            for key in CSV_FIELDS[3:]:
+                v = row.get(key)
+                if v is not None and np.isfinite(v):
+                    self.writer.add_scalar(f"train/{key}", v, self.steps_done)
+            self.writer.flush()
+        return row
+
+    def _truncate_progress_log(self) -> None:
+        """After a resume, drop log rows written after the checkpoint (they will be redone)."""
+        path = self.run_dir / PROGRESS_CSV
+        if not path.exists():
+            return
+        with open(path, newline="") as fh:
+            rows = [r for r in csv.DictReader(fh) if int(r["update"]) <= self.updates_done]
+        with open(path, "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=CSV_FIELDS)
+            w.writeheader()
+            w.writerows(rows)
+
+    def run(self) -> dict:
+        cfg = self.config
+        self._truncate_progress_log()
+        bar = None if self.quiet else ProgressBar(cfg.total_steps, start=self.steps_done)
+        obs = self.env.reset(env_seed(cfg.seed, self.updates_done))
+        ep_ret = np.zeros(cfg.num_envs)
+        ep_len = np.zeros(cfg.num_envs)
+        row: dict = {}
+        while self.updates_done < self.n_updates:
+            t0 = time.perf_counter()
+            batch, obs, raw_obs = self._collect(obs, ep_ret, ep_len)
+            stats = self.agent.update(batch, self.generator, progress=self.updates_done / self.n_updates)
+            # Statistics of this rollout serve the next one (frozen within a rollout and update).
+            self.agent.normalizer.update(raw_obs)
+            self.agent.sync_normalizer()
+            self.updates_done += 1
+            self.steps_done += cfg.batch_size
+            dt = time.perf_counter() - t0
+            self.wall_s += dt
+            row = self._log(stats, cfg.batch_size / dt)
+            if bar:
+                bar.update(self.steps_done, **{"reward/ep": row["reward_per_episode"], "ep_s": row["episode_s"]})
+            if self.updates_done % cfg.checkpoint_every == 0 or self.updates_done == self.n_updates:
+                recent = [r for r, _ in list(self.recent)[-20:]]
+                if recent and np.mean(recent) > self.best_reward:
+                    self.best_reward = float(np.mean(recent))
+                    export_policy(self.agent, cfg, self.run_dir / "best_policy.pt",
+                                  note=f"update {self.updates_done}, reward/episode {self.best_reward:.3f}")
+                ckpt.save_atomic(self._state(), self.run_dir / ckpt.CHECKPOINT)
+                obs = self.env.reset(env_seed(cfg.seed, self.updates_done))
+                ep_ret[:] = 0.0
+                ep_len[:] = 0
+        export_policy(self.agent, cfg, self.run_dir / "policy.pt", note=f"final, update {self.updates_done}")
+        if bar:
+            bar.close()
+        if self.writer is not None:
+            self.writer.close()
+        return row
