@@ -12,6 +12,7 @@
 #include "cpgwalk/sim/batched_env.h"
 #include "cpgwalk/sim/coman_spec.h"
 #include "cpgwalk/sim/env_layout.h"
+#include "cpgwalk/sim/mlp_policy.h"
 
 namespace cpgwalk::bindings {
 
@@ -158,6 +159,29 @@ void bind_env(py::module_& m) {
            },
            py::arg("i"), "World-frame objective (x m, y m, theta rad) of env i.")
       .def("episode_time_s", [](PyBatchedEnv& e, int i) { return e.env->env(i).world().time_s(); }, py::arg("i"));
+
+  py::class_<MlpPolicy>(m, "MlpPolicy",
+                        "A policy exported as plain text (cpgwalk export-policy), evaluated in C++ with Eigen.")
+      .def(py::init([](const std::string& path) {
+             try {
+               return std::make_unique<MlpPolicy>(path);
+             } catch (const std::runtime_error& e) {
+               throw py::value_error(e.what());
+             }
+           }),
+           py::arg("path"))
+      .def_property_readonly("observation_size", &MlpPolicy::observation_size)
+      .def_property_readonly("action_size", &MlpPolicy::action_size)
+      .def("act",
+           [](const MlpPolicy& p, const py::handle& obs) {
+             const py::array arr = py::array::ensure(obs);
+             if (!arr || arr.ndim() != 2) throw py::value_error("observations: expected a 2-D array [N, O]");
+             const Eigen::MatrixXd o = matrix_arg(obs, arr.shape(0), p.observation_size(), "observations");
+             Eigen::MatrixXd out(o.rows(), p.action_size());
+             for (Eigen::Index i = 0; i < o.rows(); ++i) out.row(i) = p.act(o.row(i).transpose()).transpose();
+             return out;
+           },
+           py::arg("observations"), "Mean actions [N, A] for raw observations [N, O].");
 }
 
 }  // namespace cpgwalk::bindings

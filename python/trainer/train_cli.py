@@ -73,7 +73,20 @@ def _sweep(args: argparse.Namespace) -> int:
     return 0
 
 
+def _export(args: argparse.Namespace) -> int:
+    from .rl.export import export_mlp_text
+    src = SHIPPED_POLICY if args.policy == "shipped" else Path(args.policy)
+    out = export_mlp_text(src, Path(args.out))
+    print(json.dumps({"policy": str(src), "exported": str(out)}))
+    return 0
+
+
 def add_commands(sub) -> None:
+    x = sub.add_parser("export-policy", help="write a policy as plain text for the C++ binary (cpgwalk-gait --policy)")
+    x.add_argument("policy", help="policy .pt file, or 'shipped'")
+    x.add_argument("--out", required=True, help="text file to write")
+    x.set_defaults(func=_export)
+
     t = sub.add_parser("train", help="train a residual policy with PPO, PPO+MSL or PPO+PSL")
     t.add_argument("--config", help="JSON file with TrainConfig fields (flags override it)")
     t.add_argument("--scenario", help="a, b (the paper's), c or d")

@@ -9,6 +9,7 @@ add_executable(cpgwalk-gait
   csv_writer.cpp
   atomic_file.cpp
   asset_locator.cpp
+  policy_run.cpp
 )
 target_link_libraries(cpgwalk-gait PRIVATE cpgwalk_sim)
 target_compile_options(cpgwalk-gait PRIVATE -Wall -Wextra)

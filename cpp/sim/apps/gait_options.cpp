@@ -199,6 +199,11 @@ GaitOptions parse_gait_options(const std::vector<std::string>& args) {
       o.params.emplace_back(name, v);
     } else if (flag == "--schedule") {
       o.schedule_path = next_path();
+    } else if (flag == "--policy") {
+      o.policy_path = next_path();
+    } else if (flag == "--push") {
+      o.push_force_n = parse_double(flag, next());
+      require(o.push_force_n >= 0 && o.push_force_n <= 5000, flag, o.push_force_n, "must be in [0, 5000] N");
     } else if (flag == "--model") {
       o.model_path = next_path();
     } else if (flag == "--summary") {
@@ -223,6 +228,12 @@ GaitOptions parse_gait_options(const std::vector<std::string>& args) {
   if (!(o.step_duration_s >= limits.lower.duration_s && o.step_duration_s <= limits.upper.duration_s)) {
     throw UsageError("--step-duration: " + fmt(o.step_duration_s) + " s is outside the engine's range [" +
                      fmt(limits.lower.duration_s) + ", " + fmt(limits.upper.duration_s) + "] s");
+  }
+  if (!o.policy_path.empty() && (velocity_given || !o.schedule_path.empty() || !o.csv_path.empty())) {
+    throw UsageError("--policy drives the walk itself: it excludes --vx/--vy/--vtheta, --schedule and --csv");
+  }
+  if (o.push_force_n > 0 && o.policy_path.empty()) {
+    throw UsageError("--push needs --policy (pushes belong to the task episode; use --policy with a policy file)");
   }
   if (!o.schedule_path.empty() && velocity_given) {
     throw UsageError("--schedule and --vx/--vy/--vtheta are exclusive: the schedule sets the command");
@@ -268,6 +279,10 @@ std::string gait_usage() {
        "  --noise F              observation noise half-width (0.1 = +-10 %), default 0\n"
        "  --param NAME=VALUE     set a walk-engine parameter (repeatable), e.g. com_height=0.5\n"
        "  --schedule FILE        a command schedule instead of --vx/--vy/--vtheta (below)\n"
+       "  --policy FILE          play a trained policy (cpgwalk export-policy text file): the\n"
+       "                         walk-to-objective task under residual actions; --seconds is\n"
+       "                         the episode's time cap\n"
+       "  --push N               with --policy: push force every 4 s for 25 ms, default 0\n"
        "  --model PATH           COMAN URDF; default: $CPGWALK_ASSETS/coman/coman.urdf, else the\n"
        "                         installed package's assets, else the source tree's\n"
        "  --summary FILE         write the JSON summary there (default: print it to stdout)\n"

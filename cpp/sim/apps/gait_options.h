@@ -30,6 +30,10 @@ struct GaitOptions {
   double noise = 0.0;             // observation-noise half-width, fraction
   std::vector<std::pair<std::string, double>> params;  // --param name=value, in order
   std::string schedule_path, model_path, summary_path, csv_path;
+  /// --policy: a plain-text MLP export; the episode then runs the learning environment
+  /// (objectives, residual actions) under that policy instead of a command.
+  std::string policy_path;
+  double push_force_n = 0.0;      // --push, with --policy: every 4 s for 25 ms
   int csv_every = 1;              // write every k-th engine update
   double progress_every_s = 5.0;  // sim seconds between progress lines
   bool quiet = false;

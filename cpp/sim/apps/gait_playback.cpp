@@ -12,6 +12,7 @@
 #include "gait_options.h"
 #include "gait_run.h"
 #include "gait_summary.h"
+#include "policy_run.h"
 #include "schedule.h"
 
 namespace {
@@ -65,6 +66,23 @@ int run(int argc, char** argv) {
   const std::unique_ptr<AtomicFile> csv_file = open_output("--csv", o.csv_path);
   const std::unique_ptr<AtomicFile> summary_file = open_output("--summary", o.summary_path);
 
+  if (!o.policy_path.empty()) {
+    if (!o.quiet) std::cerr << "cpgwalk-gait: policy " << o.policy_path << ", scenario " << o.scenario << "\n";
+    PolicySummary ps;
+    try {
+      ps = run_policy(o, model, o.quiet ? nullptr : &std::cerr);
+    } catch (const std::runtime_error& e) {
+      throw UsageError(std::string("--policy: ") + e.what());
+    }
+    const std::string json = policy_summary_json(ps, o, model);
+    if (summary_file) {
+      summary_file->stream() << json;
+      summary_file->commit();
+    } else {
+      std::cout << json << std::flush;
+    }
+    return 0;
+  }
   if (!o.quiet) {
     std::cerr << "cpgwalk-gait: scenario " << o.scenario << ", seed " << o.seed << ", " << o.seconds
               << " s, model " << model << "\n";

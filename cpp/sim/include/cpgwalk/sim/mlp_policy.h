@@ -1,0 +1,41 @@
+// A trained policy evaluated without Python: its observation normalizer and MLP (mean
+// action) from the plain-text export of `cpgwalk export-policy`, computed with Eigen.
+//
+// File format (whitespace-separated, one header line first):
+//   cpgwalk-mlp 1
+//   obs_size <O> act_size <A> activation <tanh|elu|relu> layers <L> clip <c> epsilon <e>
+//   mean <O numbers>   var <O numbers>
+//   then L times: layer <in> <out>  <out x in weights, row-major>  <out biases>
+// The last layer is linear; the others apply the activation.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace cpgwalk::sim {
+
+class MlpPolicy {
+ public:
+  /// Throws std::runtime_error naming the file and what is wrong (missing, wrong header,
+  /// truncated, sizes that do not chain, non-finite numbers).
+  explicit MlpPolicy(const std::string& path);
+
+  int observation_size() const { return static_cast<int>(mean_.size()); }
+  int action_size() const { return action_size_; }
+  /// The deterministic action (the Gaussian's mean) for one raw observation.
+  Eigen::VectorXd act(const Eigen::VectorXd& raw_observation) const;
+
+ private:
+  struct Layer {
+    Eigen::MatrixXd weight;  // out x in
+    Eigen::VectorXd bias;
+  };
+  std::string path_, activation_;
+  Eigen::VectorXd mean_, inv_std_;
+  double clip_ = 10.0;
+  int action_size_ = 0;
+  std::vector<Layer> layers_;
+};
+
+}  // namespace cpgwalk::sim

@@ -1,0 +1,32 @@
+"""Export a policy file to the plain-text MLP format the C++ side reads
+(cpp/sim/include/cpgwalk/sim/mlp_policy.h documents it)."""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+from torch import nn
+
+from .policy_file import LoadedPolicy
+
+
+def _numbers(values) -> str:
+    return " ".join(repr(float(v)) for v in np.asarray(values, dtype=np.float64).ravel())
+
+
+def export_mlp_text(policy_path: Path, out_path: Path) -> Path:
+    p = LoadedPolicy(Path(policy_path))
+    linears = [m for m in p.policy.mean_net if isinstance(m, nn.Linear)]
+    lines = ["cpgwalk-mlp 1",
+             f"obs_size {p.obs_size} act_size {p.act_size} activation {p.config.activation} "
+             f"layers {len(linears)} clip {p.normalizer.clip!r} epsilon {p.normalizer.epsilon!r}",
+             "mean " + _numbers(p.normalizer.mean), "var " + _numbers(p.normalizer.var)]
+    for lin in linears:
+        w = lin.weight.detach().numpy()
+        lines += [f"layer {w.shape[1]} {w.shape[0]}", _numbers(w), _numbers(lin.bias.detach().numpy())]
+    out_path = Path(out_path)
+    tmp = out_path.with_name(out_path.name + f".tmp{os.getpid()}")
+    tmp.write_text("\n".join(lines) + "\n")
+    os.replace(tmp, out_path)
+    return out_path
