@@ -29,6 +29,12 @@ def _bench(args: argparse.Namespace) -> int:
     return 0
 
 
+def _evaluate(args: argparse.Namespace) -> int:
+    from .evaluate import run_command
+
+    return run_command(args)
+
+
 def _figure(args: argparse.Namespace) -> int:
     from .figures import trajectories_figure
 
@@ -64,6 +70,29 @@ def build_parser() -> argparse.ArgumentParser:
 
     from .train_cli import add_commands
     add_commands(sub)
+
+    e = sub.add_parser("evaluate", help="the paper's Table I: episode duration and reward per second "
+                       "per policy, scenario and push force")
+    e.add_argument("--policy", nargs="+", default=["shipped"],
+                   help="'shipped' (default), 'baseline', or policy .pt files; several for one table")
+    e.add_argument("--scenarios", nargs="+", default=["a", "b", "c", "d"])
+    e.add_argument("--forces", nargs="+", type=float, default=[0.0, 300.0, 400.0],
+                   help="push forces (N), every 4 s for 25 ms in a random horizontal direction")
+    e.add_argument("--noise", type=float, default=0.1,
+                   help="multiplicative observation noise half-width (0.1 = U[0.9, 1.1])")
+    e.add_argument("--episodes", type=int, default=20, help="episodes per configuration (the paper: 1000)")
+    e.add_argument("--cap", type=float, default=1000.0, help="episode time cap (s)")
+    e.add_argument("--seed", type=int, default=0)
+    e.add_argument("--num-envs", type=int, default=8, help="parallel envs per configuration")
+    e.add_argument("--threads", type=int, help="C++ threads stepping them (default: min(2, cpus))")
+    e.add_argument("--chunk-episodes", type=int,
+                   help="episodes per chunk, the unit of resume (default 2 x num-envs)")
+    e.add_argument("--results", help="JSON-lines file of finished chunks and rows; rerun to resume")
+    e.add_argument("--markdown", help="write Table I (ours beside the paper's figures) here")
+    e.add_argument("--record", metavar="DIR", help="write an HTML replay of each configuration's first episode")
+    e.add_argument("--json", action="store_true", help="print the rows as JSON")
+    e.add_argument("--quiet", action="store_true", help="no progress bar")
+    e.set_defaults(func=_evaluate)
     return p
 
 
