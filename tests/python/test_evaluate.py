@@ -1,0 +1,166 @@
+"""`cpgwalk evaluate` (Table I): rows and their keys, capped counts against durations, the
+Markdown table with the paper's figures beside ours, resume from a results file without
+re-running finished episodes, and bad inputs."""
+import importlib.util
+import json
+import math
+import subprocess
+import sys
+
+import pytest
+
+from cpgwalk import cli, envs
+from cpgwalk import evaluate as ev
+
+CAP = 5.0
+TINY = ["evaluate", "--policy", "baseline", "--scenarios", "a", "--episodes", "3", "--cap", str(CAP),
+        "--num-envs", "2", "--quiet", "--json"]
+ROW_KEYS = {"policy", "scenario", "force_n", "noise", "episodes", "mean_duration_s", "ci95_duration_s",
+            "reward_per_s", "ci95_reward_per_s", "capped", "fall_reasons"}
+
+
+def run(capsys, *args):
+    rc = cli.main(list(args))
+    out, err = capsys.readouterr()
+    return rc, out, err
+
+
+def counting_env(monkeypatch, interrupt_at_reset=None):
+    """Count BatchedEnv constructions and seeded resets inside evaluate; optionally raise
+    KeyboardInterrupt at the n-th reset (an interruption at the start of a chunk)."""
+    stats = {"constructed": 0, "resets": 0}
+
+    class Counting(envs.BatchedEnv):
+        def __init__(self, *a, **k):
+            stats["constructed"] += 1
+            super().__init__(*a, **k)
+
+        def reset(self, seed=None):
+            stats["resets"] += 1
+            if interrupt_at_reset is not None and stats["resets"] == interrupt_at_reset:
+                raise KeyboardInterrupt
+            return super().reset(seed)
+
+    monkeypatch.setattr(ev, "BatchedEnv", Counting)
+    return stats
+
+
+def test_tiny_evaluation_rows_capped_and_markdown(tmp_path, capsys):
+    md, res = tmp_path / "table.md", tmp_path / "results.jsonl"
+    rc, out, err = run(capsys, *TINY, "--forces", "0", "300", "--markdown", str(md), "--results", str(res))
+    assert rc == 0, err
+    result = json.loads(out)
+    rows = result["rows"]
+    assert [(r["scenario"], r["force_n"]) for r in rows] == [("a", 0), ("a", 300)]
+    records = [json.loads(line) for line in res.read_text().splitlines()]
+    assert records[0]["type"] == "header"
+    for row in rows:
+        assert ROW_KEYS <= set(row), ROW_KEYS - set(row)
+        assert row["policy"] == "baseline" and row["noise"] == 0.1 and row["episodes"] == 3
+        # The episodes of this configuration, from the results file.
+        eps = [e for rec in records if rec["type"] == "chunk" and rec["force_n"] == row["force_n"]
+               for e in rec["episodes"]]
+        assert sorted(e["index"] for e in eps) == [0, 1, 2]
+        for e in eps:
+            assert 0 < e["duration_s"] <= CAP + 1e-6
+            assert e["capped"] == (abs(e["duration_s"] - CAP) < 1e-4)
+            assert (e["fall_reason"] is None) == e["capped"]
+        assert row["capped"] == sum(e["capped"] for e in eps)
+        assert row["capped"] + sum(row["fall_reasons"].values()) == row["episodes"]
+        assert set(row["fall_reasons"]) <= set(envs.FALL_REASONS)
+        assert row["mean_duration_s"] == pytest.approx(sum(e["duration_s"] for e in eps) / 3)
+        assert row["mean_duration_s"] >= row["capped"] * CAP / 3 - 1e-6
+        rps = [e["reward"] / e["duration_s"] for e in eps]
+        assert row["reward_per_s"] == pytest.approx(sum(rps) / 3)
+        mean = sum(rps) / 3
+        s = math.sqrt(sum((x - mean) ** 2 for x in rps) / 2)
+        assert row["ci95_reward_per_s"] == pytest.approx(1.96 * s / math.sqrt(3))
+    assert [r["row"] for r in records if r["type"] == "config"] == rows
+    table = md.read_text()
+    assert "| Baseline | 0 N |" in table and "| | 300 N |" in table.replace("|  |", "| |")
+    for paper in ("(158)", "(0.46)", "(25)", "(0.42)", "(-0.11)", "(-0.51)"):
+        assert paper in table, paper
+    for row in rows:
+        assert f"{row['mean_duration_s']:.1f} ± " in table
+        assert f"{row['reward_per_s']:.2f} ± " in table
+    assert "1.96" in table  # the CI is stated
+
+
+def test_interrupted_evaluation_resumes_without_rerunning(tmp_path, capsys, monkeypatch):
+    common = [*TINY, "--chunk-episodes", "2"]  # chunks: episodes [0, 1] and [2]
+    rc, out, err = run(capsys, *common, "--forces", "0", "300", "--threads", "1")
+    assert rc == 0, err
+    reference = json.loads(out)["rows"]
+
+    res = tmp_path / "partial.jsonl"
+    # A first call with fewer configurations.
+    rc, out, err = run(capsys, *common, "--forces", "0", "--results", str(res))
+    assert rc == 0, err
+    assert json.loads(out)["rows"] == reference[:1]
+    # The full call, interrupted at the start of the second chunk of 300 N (the 0 N
+    # configuration is read back, so that is the second seeded reset).
+    stats = counting_env(monkeypatch, interrupt_at_reset=2)
+    rc, out, err = run(capsys, *common, "--forces", "0", "300", "--results", str(res))
+    assert rc == 130 and "resume" in err
+    assert stats == {"constructed": 1, "resets": 2}
+    # Rerun: only the one unfinished chunk (one episode) is run, in one env, on 2 threads.
+    stats = counting_env(monkeypatch)
+    rc, out, err = run(capsys, *common, "--forces", "0", "300", "--results", str(res), "--threads", "2")
+    assert rc == 0, err
+    result = json.loads(out)
+    assert stats == {"constructed": 1, "resets": 1}
+    assert result["episodes_reused"] == 5 and result["episodes_run"] == 1
+    assert result["rows"] == reference
+    # Everything is in the file now: nothing is run at all.
+    stats = counting_env(monkeypatch)
+    rc, out, err = run(capsys, *common, "--forces", "0", "300", "--results", str(res))
+    assert rc == 0 and stats["constructed"] == 0
+    assert json.loads(out)["rows"] == reference
+
+    # Other result-affecting settings: refused, with the difference named.
+    rc, out, err = run(capsys, *common, "--forces", "0", "--results", str(res), "--cap", "6")
+    assert rc == 2 and "other settings" in err and "cap_s" in err
+    # An interrupted last write is dropped and redone.
+    with open(res, "a") as fh:
+        fh.write('{"type": "chunk", "poli')
+    rc, out, err = run(capsys, *common, "--forces", "0", "300", "--results", str(res))
+    assert rc == 0, err
+    assert json.loads(out)["rows"] == reference
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--policy", "baseline", "--scenarios", "q"], "unknown scenario 'q'"),
+    (["--policy", "baseline", "--episodes", "-3"], "--episodes must be an integer >= 1"),
+    (["--policy", "baseline", "--forces", "-300"], "--forces"),
+    (["--policy", "baseline", "--cap", "0"], "--cap"),
+    (["--policy", "/nonexistent/policy.pt", "--scenarios", "a"], "no policy file"),
+])
+def test_bad_inputs_exit_2_with_a_message(capsys, args, message):
+    rc, out, err = run(capsys, "evaluate", *args)
+    assert rc == 2 and message in err and out == ""
+
+
+def test_bad_input_exit_code_from_the_console():
+    r = subprocess.run([sys.executable, "-m", "cpgwalk", "evaluate", "--policy", "baseline", "--episodes", "-1"],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "--episodes" in r.stderr
+
+
+def test_not_a_results_file(tmp_path, capsys):
+    bad = tmp_path / "other.jsonl"
+    bad.write_text('{"hello": 1}\n')
+    rc, out, err = run(capsys, *TINY, "--forces", "0", "--results", str(bad))
+    assert rc == 2 and "not a cpgwalk evaluation results file" in err
+
+
+def test_record_writes_a_replay_or_says_why_not(tmp_path, capsys):
+    rec = tmp_path / "replays"
+    rc, out, err = run(capsys, *TINY, "--forces", "0", "--record", str(rec), "--episodes", "2", "--cap", "1")
+    if importlib.util.find_spec("cpgwalk.replay") is None:
+        assert rc == 2 and "--record needs cpgwalk.replay" in err
+        return
+    assert rc == 0, err
+    files = list(rec.glob("*.html"))
+    assert [f.name for f in files] == ["baseline_a_0N.html"]
+    assert files[0].stat().st_size > 0
+    assert json.loads(out)["replays"] == {"baseline/a/0": str(files[0])}
