@@ -1,6 +1,9 @@
 """`cpgwalk bench`: physics throughput per core, thread scaling, memory per world, the walk
-engine alone and the whole controller loop, and the same physics measurement with PyBullet
-on the project's own URDF. Figures, never assertions."""
+engine alone and the whole controller loop, the same physics measurement with PyBullet
+on the project's own URDF, the learning environment's steps/s (1 env; N envs on 1 and 2
+threads), and end-to-end training throughput (rollouts and PPO updates) of our trainer
+against stable-baselines3 PPO on the same environment. Figures, never assertions.
+`--soak` runs the long soak instead (soak.py)."""
 from __future__ import annotations
 
 import json
@@ -9,6 +12,7 @@ import platform
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 from . import DEFAULT_SOLVER_ITERATIONS, DEFAULT_TIME_STEP_S, NOMINAL_POSE_RAD, World, _core, coman_urdf
 
@@ -116,7 +120,131 @@ def pybullet_steps_per_s(seconds: float, time_step_s: float, iterations: int) ->
         p.disconnect(cid)
 
 
-def run_benchmarks(seconds: float = 20.0, with_pybullet: bool = True) -> dict:
+def env_throughput(seconds: float, num_envs: int = 8, scenario: str = "b") -> dict:
+    """BatchedEnv.step through the Python binding, baseline (zero) actions, `seconds` of
+    simulated time per env: 1 env on 1 thread, `num_envs` envs on 1 and on 2 threads."""
+    import numpy as np
+
+    from .envs import BatchedEnv
+
+    def measure(n: int, threads: int) -> dict:
+        env = BatchedEnv(scenario, n, threads, 0)
+        env.reset(0)
+        actions = np.zeros((n, env.action_size), np.float32)
+        steps = max(int(round(seconds / env.control_period_s)), 1)
+        env.step(actions)  # first-step costs out of the timing
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            env.step(actions)
+        wall = time.perf_counter() - t0
+        return {"envs": n, "threads": threads, "env_steps_per_s": n * steps / wall,
+                "sim_s_per_wall_s": n * steps * env.control_period_s / wall}
+
+    one = measure(1, 1)
+    n1 = measure(num_envs, 1)
+    n2 = measure(num_envs, 2)
+    return {"scenario": scenario, "actions": "zero residuals (the baseline)", "one_env": one,
+            f"{num_envs}_envs_1_thread": n1, f"{num_envs}_envs_2_threads": n2,
+            "scaling_efficiency_1_to_2": n2["env_steps_per_s"] / (2.0 * n1["env_steps_per_s"])}
+
+
+MIN_TRAIN_SECONDS = 1.0
+TRAIN_BENCH = {"scenario": "b", "num_envs": 8, "steps_per_env": 64, "epochs": 10, "minibatches": 8,
+               "hidden": [64, 64]}
+
+
+def _ours_samples_per_s(seconds: float, threads: int, algorithm: str) -> dict:
+    """Our Trainer: one update to warm up, then as many as fit in about `seconds`, timed
+    around Trainer.run (rollouts, PPO updates, normalizer, logging)."""
+    import tempfile
+
+    from .rl.config import TrainConfig
+    from .rl.trainer import Trainer
+    b = TRAIN_BENCH
+    batch = b["num_envs"] * b["steps_per_env"]
+    with tempfile.TemporaryDirectory() as tmp:
+        cfg = TrainConfig(scenario=b["scenario"], algorithm=algorithm, num_envs=b["num_envs"],
+                          num_threads=threads, steps_per_env=b["steps_per_env"], epochs=b["epochs"],
+                          minibatches=b["minibatches"], hidden=list(b["hidden"]), total_steps=batch,
+                          checkpoint_every=1_000_000, tensorboard=False)
+        trainer = Trainer(cfg, Path(tmp) / "run", quiet=True)
+        t0 = time.perf_counter()
+        trainer.n_updates = 1
+        trainer.run()
+        warm = time.perf_counter() - t0
+        updates = max(1, int(round(seconds / warm)))
+        trainer.n_updates = 1 + updates
+        t0 = time.perf_counter()
+        trainer.run()
+        wall = time.perf_counter() - t0
+    return {"algorithm": algorithm, "env_threads": threads, "torch_threads": 1, "updates": updates,
+            "samples": updates * batch, "wall_s": wall, "samples_per_s": updates * batch / wall}
+
+
+def _sb3_samples_per_s(seconds: float, torch_threads: int) -> dict | str:
+    """stable-baselines3 PPO, DummyVecEnv of the registered Gymnasium env, same batch,
+    epochs, minibatch size, network, initial log std and PPO constants."""
+    try:
+        import stable_baselines3 as sb3
+        from stable_baselines3.common.env_util import make_vec_env
+        from stable_baselines3.common.vec_env import DummyVecEnv
+    except ImportError:
+        return "stable-baselines3 not installed (pip install 'cpgwalk[test]')"
+    import torch
+
+    from .envs import ENV_IDS
+    b = TRAIN_BENCH
+    batch = b["num_envs"] * b["steps_per_env"]
+    saved = torch.get_num_threads()
+    torch.set_num_threads(torch_threads)
+    try:
+        venv = make_vec_env(ENV_IDS[b["scenario"]], n_envs=b["num_envs"], seed=0, vec_env_cls=DummyVecEnv)
+        model = sb3.PPO("MlpPolicy", venv, n_steps=b["steps_per_env"], batch_size=batch // b["minibatches"],
+                        n_epochs=b["epochs"], learning_rate=3e-4, gamma=0.99, gae_lambda=0.95, clip_range=0.2,
+                        ent_coef=0.0, vf_coef=0.5, max_grad_norm=0.5, device="cpu", seed=0, verbose=0,
+                        policy_kwargs={"net_arch": {"pi": list(b["hidden"]), "vf": list(b["hidden"])},
+                                       "activation_fn": torch.nn.Tanh, "log_std_init": -1.0})
+        t0 = time.perf_counter()
+        model.learn(batch)
+        warm = time.perf_counter() - t0
+        updates = max(1, int(round(seconds / warm)))
+        t0 = time.perf_counter()
+        model.learn(updates * batch, reset_num_timesteps=False)
+        wall = time.perf_counter() - t0
+        venv.close()
+    finally:
+        torch.set_num_threads(saved)
+    return {"algorithm": "ppo", "version": sb3.__version__, "vec_env": "DummyVecEnv", "env_threads": 1,
+            "torch_threads": torch_threads, "updates": updates, "samples": updates * batch, "wall_s": wall,
+            "samples_per_s": updates * batch / wall}
+
+
+def training_throughput(seconds: float, with_sb3: bool = True) -> dict:
+    """Samples/s end to end: ours (PPO and PPO+PSL; envs on 1 and 2 C++ threads, torch on
+    1) against SB3 PPO (DummyVecEnv steps the envs one after another; torch on 1 and 2
+    threads), with the ratios ours/SB3 at the same core count."""
+    out: dict = {"settings": dict(TRAIN_BENCH, batch=TRAIN_BENCH["num_envs"] * TRAIN_BENCH["steps_per_env"],
+                                  minibatch=TRAIN_BENCH["num_envs"] * TRAIN_BENCH["steps_per_env"]
+                                  // TRAIN_BENCH["minibatches"], seconds_per_measurement=seconds)}
+    out["ours_ppo_1_core"] = _ours_samples_per_s(seconds, 1, "ppo")
+    out["ours_ppo_2_cores"] = _ours_samples_per_s(seconds, 2, "ppo")
+    out["ours_ppo_psl_1_core"] = _ours_samples_per_s(seconds, 1, "ppo+psl")
+    if with_sb3:
+        one = _sb3_samples_per_s(seconds, 1)
+        out["sb3_ppo_1_core"] = one
+        if isinstance(one, dict):
+            two = _sb3_samples_per_s(seconds, 2)
+            out["sb3_ppo_2_cores"] = two
+            out["ratio_ours_to_sb3_1_core"] = out["ours_ppo_1_core"]["samples_per_s"] / one["samples_per_s"]
+            out["ratio_ours_to_sb3_2_cores"] = out["ours_ppo_2_cores"]["samples_per_s"] / two["samples_per_s"]
+            # DummyVecEnv cannot use a second core for the envs; compare with SB3's better setting too.
+            best = max(one["samples_per_s"], two["samples_per_s"])
+            out["ratio_ours_2_cores_to_sb3_best"] = out["ours_ppo_2_cores"]["samples_per_s"] / best
+    return out
+
+
+def run_benchmarks(seconds: float = 20.0, with_pybullet: bool = True, train_seconds: float | None = None,
+                   with_sb3: bool = True, env_bench_envs: int = 8) -> dict:
     ours = physics(seconds)
     results = {
         "machine": {"cpus": os.cpu_count(), "python": platform.python_version(),
@@ -126,7 +254,16 @@ def run_benchmarks(seconds: float = 20.0, with_pybullet: bool = True) -> dict:
         "physics": ours,
         **engine_and_controller(seconds),
         "memory_mb_per_world": {s: memory_per_world(s) for s in _core.SCENARIOS},
+        "learning_env": env_throughput(seconds, env_bench_envs),
     }
+    # A training measurement needs a warm-up update and at least one timed one (about a
+    # second each here): shorter requests (the quick --seconds 0.5 check) skip it.
+    train_seconds = seconds / 2 if train_seconds is None else train_seconds
+    if train_seconds >= MIN_TRAIN_SECONDS:
+        results["training"] = training_throughput(train_seconds, with_sb3)
+    else:
+        results["training"] = (f"skipped: {train_seconds:g} s per measurement is under {MIN_TRAIN_SECONDS:g} s "
+                               "(pass --train-seconds)")
     if with_pybullet:
         same = pybullet_steps_per_s(seconds, DEFAULT_TIME_STEP_S, DEFAULT_SOLVER_ITERATIONS)
         usual = pybullet_steps_per_s(seconds, 1.0 / 240.0, 50)
@@ -173,6 +310,27 @@ def format_table(r: dict) -> str:
                      f"ours/PyBullet RTF {pb['rtf_ratio_vs_pybullet_defaults']:.1f}x")
     else:
         lines.append(f"PyBullet: {r.get('pybullet', 'skipped')}")
+    le = r.get("learning_env")
+    if le:
+        for k, v in le.items():
+            if isinstance(v, dict):
+                lines.append(f"learning env ({le['scenario']}), {v['envs']} env(s) on {v['threads']} thread(s): "
+                             f"{v['env_steps_per_s']:8.0f} env steps/s, {v['sim_s_per_wall_s']:6.1f} sim-s per wall-s")
+        lines.append(f"learning env scaling 1 -> 2 threads: {100 * le['scaling_efficiency_1_to_2']:.0f}%")
+    tr = r.get("training")
+    if isinstance(tr, str):
+        lines.append(f"training: {tr}")
+    elif tr:
+        for k, v in tr.items():
+            if isinstance(v, dict) and "samples_per_s" in v:
+                lines.append(f"training {k:22s} {v['samples_per_s']:7.0f} samples/s ({v['updates']} updates of "
+                             f"{tr['settings']['batch']}, env threads {v['env_threads']}, torch threads "
+                             f"{v['torch_threads']})")
+            elif isinstance(v, str):
+                lines.append(f"training {k}: {v}")
+        for k in ("ratio_ours_to_sb3_1_core", "ratio_ours_to_sb3_2_cores", "ratio_ours_2_cores_to_sb3_best"):
+            if k in tr:
+                lines.append(f"{k}: {tr[k]:.2f}x")
     return "\n".join(lines)
 
 

@@ -17,9 +17,15 @@ def _demo(args: argparse.Namespace) -> int:
 
 
 def _bench(args: argparse.Namespace) -> int:
+    if args.soak:
+        from .soak import run_command
+
+        return run_command(args)
     from .bench import run_benchmarks
 
-    results = run_benchmarks(seconds=args.seconds, with_pybullet=not args.no_pybullet)
+    results = run_benchmarks(seconds=args.seconds, with_pybullet=not args.no_pybullet,
+                             train_seconds=args.train_seconds, with_sb3=not args.no_sb3,
+                             env_bench_envs=args.envs)
     if args.json:
         print(json.dumps(results, indent=2))
     else:
@@ -57,6 +63,18 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--json", action="store_true", help="print the figures as JSON")
     b.add_argument("--seconds", type=float, default=20.0, help="simulated seconds per measurement")
     b.add_argument("--no-pybullet", action="store_true", help="skip the PyBullet comparison")
+    b.add_argument("--envs", type=int, default=8, help="envs of the batched learning-env measurement")
+    b.add_argument("--train-seconds", type=float,
+                   help="wall seconds per training-throughput measurement (default: half of --seconds; 0 skips)")
+    b.add_argument("--no-sb3", action="store_true", help="skip the stable-baselines3 training comparison")
+    b.add_argument("--soak", action="store_true",
+                   help="instead: the soak run (all scenarios, pushes, noise, random residuals)")
+    b.add_argument("--soak-steps", type=int, default=1_000_000, help="env steps of the soak, over all envs")
+    b.add_argument("--soak-envs", type=int, default=8)
+    b.add_argument("--soak-threads", type=int, default=2)
+    b.add_argument("--soak-force", type=float, default=300.0, help="push force (N) every 4 s")
+    b.add_argument("--soak-noise", type=float, default=0.1, help="observation noise half-width")
+    b.add_argument("--soak-seed", type=int, default=0)
     b.set_defaults(func=_bench)
 
     f = sub.add_parser("figure", help="draw a figure of the paper from this code")
