@@ -325,6 +325,13 @@ def _record_dir_check(record_dir: Optional[Path]):
     return ReplayRecorder
 
 
+def _make_recorder(Recorder, env, scenario: str, seed: int, label: str):
+    try:
+        return Recorder(env, scenario, seed, label=label)
+    except TypeError:  # a recorder without the optional label
+        return Recorder(env, scenario, seed)
+
+
 def evaluate(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads: int = 1,
              results: Optional[Path] = None, record_dir: Optional[Path] = None,
              progress: bool = True, stream=None) -> dict:
@@ -373,7 +380,9 @@ def evaluate(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads
                                  observation_noise=settings.noise, push_interval_s=settings.push_interval_s,
                                  push_duration_s=settings.push_duration_s)
             seed = chunk_seed(settings.seed, scenario, force, ci_)
-            make_recorder = ((lambda: Recorder(env, scenario, seed))
+            make_recorder = ((lambda: _make_recorder(Recorder, env, scenario, seed,
+                                                     f"policy {spec.name}, pushes {force_label(force)} N, "
+                                                     f"noise ±{100 * settings.noise:g} %"))
                              if (Recorder is not None and ci_ == 0) else None)
 
             def on_episode(ep: dict) -> None:
