@@ -42,9 +42,19 @@ def _evaluate(args: argparse.Namespace) -> int:
 
 
 def _figure(args: argparse.Namespace) -> int:
-    from .figures import trajectories_figure
-
-    summary = trajectories_figure(args.out, steps=args.steps, warmup_steps=args.warmup_steps)
+    if args.name == "trajectories":
+        from .figures import trajectories_figure
+        summary = trajectories_figure(args.out, steps=args.steps, warmup_steps=args.warmup_steps)
+    elif args.name == "episode":
+        from .plots import episode_figure
+        if not args.csv:
+            raise ValueError("figure episode needs --csv FILE (from cpgwalk-gait --csv)")
+        summary = episode_figure(args.csv, args.out)
+    else:
+        from .plots import training_figure
+        if not args.runs:
+            raise ValueError("figure training needs --runs RUN_DIR [RUN_DIR ...]")
+        summary = training_figure(args.runs, args.out)
     print(json.dumps(summary, indent=2))
     return 0
 
@@ -78,8 +88,12 @@ def build_parser() -> argparse.ArgumentParser:
     b.set_defaults(func=_bench)
 
     f = sub.add_parser("figure", help="draw a figure of the paper from this code")
-    f.add_argument("name", choices=["trajectories"],
-                   help="trajectories: the walk engine's oscillators for a four-step walk (Fig. traj)")
+    f.add_argument("name", choices=["trajectories", "episode", "training"],
+                   help="trajectories: the walk engine's oscillators for a four-step walk (Fig. traj); "
+                        "episode: COM/ZMP/feet and joint tracking from a cpgwalk-gait CSV; "
+                        "training: reward and losses of training runs")
+    f.add_argument("--csv", help="episode: the CSV written by cpgwalk-gait --csv")
+    f.add_argument("--runs", nargs="+", help="training: run folders (with progress.csv)")
     f.add_argument("--out", required=True, help="PNG file to write")
     f.add_argument("--steps", type=int, default=4, help="steps to draw")
     f.add_argument("--warmup-steps", type=int, default=WARMUP_STEPS,
