@@ -18,6 +18,7 @@ add_library(cpgwalk_sim STATIC
   src/locomotion_env.cpp
   src/thread_pool.cpp
   src/batched_env.cpp
+  src/scene_snapshot.cpp
   src/mlp_policy.cpp
 )
 target_include_directories(cpgwalk_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -45,6 +45,7 @@ void add_floor(TerrainParts& parts, btMultiBodyDynamicsWorld& w, double z, doubl
 class ScenarioBase : public Scenario {
  public:
   void destroy(btMultiBodyDynamicsWorld& w) override { parts_.destroy(w); }
+  const TerrainParts* terrain_parts() const override { return &parts_; }
 
  protected:
   TerrainParts parts_;

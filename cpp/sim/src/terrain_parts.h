@@ -32,6 +32,8 @@ class TerrainParts {
   btRigidBody* add_heightfield(btMultiBodyDynamicsWorld& w, int nx, int ny, double spacing_m,
                                double x0, double y0, std::vector<double> heights, double friction);
   void destroy(btMultiBodyDynamicsWorld& w);
+  /// Every object added, in order (scene snapshots read them).
+  const std::vector<std::unique_ptr<btCollisionObject>>& objects() const { return objects_; }
 
  private:
   btRigidBody* add_body(btMultiBodyDynamicsWorld& w, std::unique_ptr<btCollisionShape> shape,

@@ -79,6 +79,8 @@ class LocomotionEnv {
   World& world() { return *world_; }
   WalkController& controller() { return *controller_; }
   const ObjectiveTask& task() const { return *task_; }
+  /// Pushes started since the env was built.
+  std::int64_t push_count() const { return push_count_; }
   /// Robot position (m) and heading (rad) on the ground plane, from the base.
   Eigen::Vector3d robot_xy_yaw() const;
 

@@ -14,6 +14,7 @@ class btCollisionObject;
 namespace cpgwalk::sim {
 
 struct PhysicsSettings;
+class TerrainParts;  // src/terrain_parts.h
 
 /// Axis-aligned rectangle on the ground plane (m, world frame).
 struct Rect {
@@ -44,6 +45,8 @@ class Scenario {
   /// Pose of the surface the robot starts on: identity for static ground, the platform's
   /// current pose for (c). Lets tests measure motion relative to the support.
   virtual Eigen::Isometry3d support_pose() const { return Eigen::Isometry3d::Identity(); }
+  /// The terrain objects (read-only; scene snapshots), or null.
+  virtual const TerrainParts* terrain_parts() const { return nullptr; }
 };
 
 /// Accepts "a".."d" or "flat", "uneven", "tilting", "islands". Throws

@@ -89,6 +89,9 @@ class World {
   void push(const Eigen::Vector3d& force_world_n, double duration_s,
             const Eigen::Vector3d& point_in_torso_m);
   bool push_active() const { return push_steps_left_ > 0; }
+  /// Force of the last push (N, world; zero before any) and where it acts now (world).
+  const Eigen::Vector3d& push_force_n() const { return push_force_n_; }
+  Eigen::Vector3d push_point_world_m() const { return robot_->frame_pose(torso_frame_) * push_point_in_torso_m_; }
 
   SensorReadings sensors(bool noisy = false);
   /// Where the IMU sits on the base link (COMAN: mounted on the Waist).
