@@ -12,6 +12,7 @@ pybind11_add_module(_core
   bind_walk_engine.cpp
   bind_controller.cpp
   bind_env.cpp
+  bind_scene.cpp
   bind_bench.cpp
 )
 target_link_libraries(_core PRIVATE cpgwalk_sim)

@@ -15,6 +15,7 @@ void bind_kinematics(pybind11::module_& m);     // bind_kinematics.cpp: leg IK/F
 void bind_walk_engine(pybind11::module_& m);    // bind_walk_engine.cpp: WalkEngine and its output
 void bind_controller(pybind11::module_& m);     // bind_controller.cpp: sim::WalkController
 void bind_env(pybind11::module_& m);            // bind_env.cpp: BatchedEnv, layouts, symmetries
+void bind_scene(pybind11::module_& m);          // bind_scene.cpp: scene snapshots on BatchedEnv (after bind_env)
 void bind_bench(pybind11::module_& m);          // bind_bench.cpp: physics, engine, controller benchmarks
 
 }  // namespace cpgwalk::bindings

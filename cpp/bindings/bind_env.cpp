@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "bind.h"
+#include "bind_env.h"
 #include "checks.h"
 #include "cpgwalk/sim/batched_env.h"
 #include "cpgwalk/sim/coman_spec.h"
@@ -19,31 +20,6 @@ namespace cpgwalk::bindings {
 using namespace cpgwalk::sim;
 
 namespace {
-
-/// BatchedEnv plus its output buffers. The arrays returned by reset/step are these
-/// buffers: they are overwritten by the next call (copy what you keep).
-struct PyBatchedEnv {
-  std::unique_ptr<BatchedEnv> env;
-  py::array_t<float> obs, rewards, final_obs, episode_s;
-  py::array_t<bool> terminated, truncated;
-  py::array_t<std::int32_t> fall_reasons, conquered;
-
-  PyBatchedEnv(const EnvConfig& cfg, int n, int threads, std::uint64_t seed) {
-    {
-      py::gil_scoped_release release;
-      env = std::make_unique<BatchedEnv>(cfg, n, threads, seed);
-    }
-    obs = py::array_t<float>({n, kObservationSize});
-    final_obs = py::array_t<float>({n, kObservationSize});
-    std::fill(final_obs.mutable_data(), final_obs.mutable_data() + final_obs.size(), 0.0f);
-    rewards = py::array_t<float>(n);
-    episode_s = py::array_t<float>(n);
-    terminated = py::array_t<bool>(n);
-    truncated = py::array_t<bool>(n);
-    fall_reasons = py::array_t<std::int32_t>(n);
-    conquered = py::array_t<std::int32_t>(n);
-  }
-};
 
 py::list blocks(const std::vector<LayoutBlock>& bs) {
   py::list out;

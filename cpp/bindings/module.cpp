@@ -34,5 +34,6 @@ PYBIND11_MODULE(_core, m) {
   bindings::bind_walk_engine(m);
   bindings::bind_controller(m);
   bindings::bind_env(m);
+  bindings::bind_scene(m);
   bindings::bind_bench(m);
 }
