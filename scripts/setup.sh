@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 APT_PACKAGES=(cmake ninja-build g++ pkg-config libbullet-dev libeigen3-dev libtinyxml2-dev
-              libgtest-dev pybind11-dev python3-venv)
+              libgtest-dev pybind11-dev python3-venv chromium)
 missing=()
 for p in "${APT_PACKAGES[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
