@@ -14,6 +14,8 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
+
 from . import DEFAULT_SOLVER_ITERATIONS, DEFAULT_TIME_STEP_S, NOMINAL_POSE_RAD, World, _core, coman_urdf
 
 
@@ -243,6 +245,37 @@ def training_throughput(seconds: float, with_sb3: bool = True) -> dict:
     return out
 
 
+def mujoco_reference(seconds: float) -> dict | str:
+    """MuJoCo's Humanoid (27 DoF) on this machine, for scale: raw mj_step/s and the
+    gymnasium Humanoid-v5 env with random actions. Optional (pip install mujoco)."""
+    try:
+        import gymnasium as gym
+        import mujoco
+        env = gym.make("Humanoid-v5")
+    except Exception as e:  # noqa: BLE001  (not installed, or no MuJoCo envs)
+        return f"not measured ({type(e).__name__}: {e}); pip install mujoco 'gymnasium[mujoco]'"
+    env.reset(seed=0)
+    model, data = env.unwrapped.model, env.unwrapped.data
+    budget = max(seconds / 4, 0.5)
+    n, t0 = 0, time.perf_counter()
+    while time.perf_counter() - t0 < budget:
+        mujoco.mj_step(model, data)
+        n += 1
+    raw = n / (time.perf_counter() - t0)
+    rng = np.random.default_rng(0)
+    n, t0 = 0, time.perf_counter()
+    while time.perf_counter() - t0 < budget:
+        *_, terminated, truncated, _ = env.step(rng.uniform(-0.4, 0.4, env.action_space.shape))
+        n += 1
+        if terminated or truncated:
+            env.reset()
+    steps = n / (time.perf_counter() - t0)
+    dt = float(model.opt.timestep)
+    return {"mujoco": mujoco.__version__, "raw_steps_per_s": raw, "raw_real_time_factor": raw * dt,
+            "humanoid_v5_env_steps_per_s": steps,
+            "humanoid_v5_sim_s_per_wall_s": steps * dt * env.unwrapped.frame_skip}
+
+
 def run_benchmarks(seconds: float = 20.0, with_pybullet: bool = True, train_seconds: float | None = None,
                    with_sb3: bool = True, env_bench_envs: int = 8) -> dict:
     ours = physics(seconds)
@@ -264,6 +297,7 @@ def run_benchmarks(seconds: float = 20.0, with_pybullet: bool = True, train_seco
     else:
         results["training"] = (f"skipped: {train_seconds:g} s per measurement is under {MIN_TRAIN_SECONDS:g} s "
                                "(pass --train-seconds)")
+    results["mujoco_reference"] = mujoco_reference(seconds)
     if with_pybullet:
         same = pybullet_steps_per_s(seconds, DEFAULT_TIME_STEP_S, DEFAULT_SOLVER_ITERATIONS)
         usual = pybullet_steps_per_s(seconds, 1.0 / 240.0, 50)
@@ -310,6 +344,12 @@ def format_table(r: dict) -> str:
                      f"ours/PyBullet RTF {pb['rtf_ratio_vs_pybullet_defaults']:.1f}x")
     else:
         lines.append(f"PyBullet: {r.get('pybullet', 'skipped')}")
+    mj = r.get("mujoco_reference")
+    if isinstance(mj, dict):
+        lines.append(f"MuJoCo {mj['mujoco']} Humanoid: {mj['raw_steps_per_s']:.0f} raw steps/s (RTF "
+                     f"{mj['raw_real_time_factor']:.1f}x); Humanoid-v5 {mj['humanoid_v5_env_steps_per_s']:.0f} env steps/s")
+    else:
+        lines.append(f"MuJoCo: {mj}")
     le = r.get("learning_env")
     if le:
         for k, v in le.items():
