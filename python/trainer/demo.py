@@ -1,4 +1,4 @@
-"""The main job until the walk engine lands: COMAN standing in a scenario."""
+"""`cpgwalk demo`: COMAN holding the walk engine's standing pose in a scenario (a physics check)."""
 from __future__ import annotations
 
 import time
