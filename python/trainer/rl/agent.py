@@ -57,8 +57,9 @@ class PpoAgent:
 
     @torch.no_grad()
     def act(self, raw_obs: np.ndarray, generator: torch.Generator | None = None,
-            deterministic: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Actions, their log-probabilities and the values, for a batch of raw observations."""
+            deterministic: bool = False) -> tuple[np.ndarray, np.ndarray]:
+        """Actions and their log-probabilities for a batch of raw observations. Values are
+        computed for the whole rollout at once afterwards (one batched pass, not one per step)."""
         obs = torch.as_tensor(raw_obs, dtype=torch.float32)
         mean, log_std = self.policy_on_raw(obs)
         if deterministic:
@@ -67,8 +68,7 @@ class PpoAgent:
             noise = torch.randn(mean.shape, generator=generator)
             action = mean + noise * log_std.exp()
         logp = gaussian_log_prob(action, mean, log_std)
-        value = self.value(self.normalize(obs))
-        return action.numpy(), logp.numpy(), value.numpy()
+        return action.numpy(), logp.numpy()
 
     @torch.no_grad()
     def values(self, raw_obs: np.ndarray) -> np.ndarray:

@@ -103,20 +103,19 @@ class Trainer:
         buf_obs = np.zeros((T, N, O), np.float32)
         buf_act = np.zeros((T, N, A), np.float32)
         buf_logp = np.zeros((T, N), np.float32)
-        buf_val = np.zeros((T, N), np.float32)
         buf_rew = np.zeros((T, N), np.float32)
-        buf_next_val = np.zeros((T, N), np.float32)
+        buf_next_obs = np.zeros((T, N, O), np.float32)  # the state each step led to (final obs if it ended)
+        buf_term = np.zeros((T, N), np.float32)
         buf_done = np.zeros((T, N), np.float32)
         period = env.control_period_s
         for t in range(T):
-            action, logp, value = self.agent.act(obs, self.generator)
+            action, logp = self.agent.act(obs, self.generator)
             step = env.step(action)
-            buf_obs[t], buf_act[t], buf_logp[t], buf_val[t] = obs, action, logp, value
+            buf_obs[t], buf_act[t], buf_logp[t] = obs, action, logp
             buf_rew[t] = step.rewards
             done = step.terminated | step.truncated
-            next_obs_for_value = np.where(done[:, None], step.final_observations, step.observations)
-            nv = self.agent.values(next_obs_for_value)
-            buf_next_val[t] = np.where(step.terminated, 0.0, nv)
+            buf_next_obs[t] = np.where(done[:, None], step.final_observations, step.observations)
+            buf_term[t] = step.terminated
             buf_done[t] = done
             ep_ret += step.rewards
             ep_len += 1
@@ -125,6 +124,10 @@ class Trainer:
                 ep_ret[i] = 0.0
                 ep_len[i] = 0
             obs = step.observations.copy()
+        # Values in two batched passes: V(s_t), and V(s_{t+1}) for bootstrapping (zero where
+        # the episode terminated; the final observation's value where it was truncated).
+        buf_val = self.agent.values(buf_obs.reshape(T * N, O)).reshape(T, N)
+        buf_next_val = self.agent.values(buf_next_obs.reshape(T * N, O)).reshape(T, N) * (1.0 - buf_term)
         adv, ret = gae(buf_rew, buf_val, buf_next_val, buf_done, cfg.gamma, cfg.gae_lambda)
         flat = lambda x: torch.as_tensor(x.reshape(T * N, *x.shape[2:]))
         batch = Batch(flat(buf_obs), flat(buf_act), flat(buf_logp), flat(adv), flat(ret))
