@@ -104,3 +104,10 @@ def test_stable_baselines3_ppo_trains_on_it():
     model.learn(total_timesteps=1024)
     action, _ = model.predict(env.reset(seed=0)[0], deterministic=True)
     assert action.shape == (envs.ACTION_SIZE,)
+
+
+def test_make_vec_gives_the_cpp_vector_env():
+    vec = gym.make_vec(envs.ENV_IDS["a"], num_envs=2, num_threads=2)
+    assert isinstance(vec, envs.ComanVectorEnv) and vec.num_envs == 2
+    obs, _ = vec.reset(seed=0)
+    assert obs.shape == (2, envs.OBSERVATION_SIZE)
