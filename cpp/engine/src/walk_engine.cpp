@@ -112,17 +112,17 @@ void WalkEngine::begin_step() {
   const Eigen::Vector2d zmp_at(0.0, swing_side * params_[Param::kZmpInset]);
 
   const int m = config_.fit_samples;
-  ComFitProblem prob;
-  prob.omega0_rad_s = p.omega0_rad_s;
-  prob.beta_rad_s = M_PI / p.duration_s;
-  prob.harmonics = config_.com_harmonics;
-  prob.sample_times_s.resize(m);
-  prob.zmp_reference_m.resize(m);
   const double t_off = p.single_support_end_s + sh.init_double_support * p.duration_s;
   const int side = p.support_foot == Foot::kLeft ? 1 : 0;
   double rms = 0.0, boundary = 0.0;
   int iterations = 0;
   for (int axis = 0; axis < 2; ++axis) {
+    ComFitProblem& prob = p.com_fit_problems[axis];
+    prob.omega0_rad_s = p.omega0_rad_s;
+    prob.beta_rad_s = M_PI / p.duration_s;
+    prob.harmonics = config_.com_harmonics;
+    prob.sample_times_s.resize(m);
+    prob.zmp_reference_m.resize(m);
     const double from = axis == 0 ? start_mid.x_m : start_mid.y_m;
     const double to = axis == 0 ? end_mid.x_m : end_mid.y_m;
     for (int i = 0; i < m; ++i) {

@@ -36,47 +36,6 @@ EngineInput synthetic_input(const EngineOutput& last, double t_s, double dt_s) {
   return in;
 }
 
-/// The engine's COM-fit problems of the step just planned (x, then y), rebuilt from its
-/// plan, its parameters and the COM state it started from. Mirrors WalkEngine::begin_step:
-/// the ZMP reference goes from the feet midpoint onto the support foot during Init Single
-/// Support, stays there until the end of Init Double Support, then moves to the next
-/// midpoint. replay_max_error_m reports it if the two ever drift apart.
-std::array<ComFitProblem, 2> fit_problems(const StepPlan& p, const WalkParameters& params, const EngineConfig& cfg,
-                                          const Eigen::Vector2d& com_m, const Eigen::Vector2d& com_vel_mps) {
-  const Pose2 to_support = p.support.inverse();
-  const Eigen::Vector2d c0 = to_support.transform(com_m), v0 = to_support.rotate(com_vel_mps);
-  const Pose2 start_mid = to_support.compose(midpoint(p.support, p.swing_start));
-  const Pose2 end_mid = to_support.compose(midpoint(p.support, p.swing_target));
-  const double swing_side = p.support_foot == Foot::kRight ? 1.0 : -1.0;
-  const Eigen::Vector2d zmp_at(0.0, swing_side * params[Param::kZmpInset]);
-  const double t_on = p.single_support_begin_s;
-  // Init Double Support and Double Support take equal shares of what follows single support.
-  const double t_off = p.single_support_end_s + 0.5 * (p.duration_s - p.single_support_end_s);
-  std::array<ComFitProblem, 2> out;
-  for (int axis = 0; axis < 2; ++axis) {
-    ComFitProblem& f = out[axis];
-    f.omega0_rad_s = p.omega0_rad_s;
-    f.beta_rad_s = M_PI / p.duration_s;
-    f.harmonics = cfg.com_harmonics;
-    const int m = cfg.fit_samples;
-    f.sample_times_s.resize(m);
-    f.zmp_reference_m.resize(m);
-    const double from = axis == 0 ? start_mid.x_m : start_mid.y_m, to = axis == 0 ? end_mid.x_m : end_mid.y_m;
-    for (int i = 0; i < m; ++i) {
-      const double t = (i + 0.5) * p.duration_s / m;
-      double z = zmp_at[axis];
-      if (t < t_on) z = from + (zmp_at[axis] - from) * t / t_on;
-      else if (t >= t_off && p.duration_s > t_off) z = zmp_at[axis] + (to - zmp_at[axis]) * (t - t_off) / (p.duration_s - t_off);
-      f.sample_times_s[i] = t;
-      f.zmp_reference_m[i] = z;
-    }
-    f.start_position_m = c0[axis];
-    f.start_velocity_mps = v0[axis];
-    f.end_position_m = to;
-  }
-  return out;
-}
-
 /// Mean wall time (us) of `repeats` fits, and the last result.
 ComFitResult timed_fit(const ComFitProblem& prob, const PfsOscillator* warm, int repeats, double& us) {
   ComFitResult r;
@@ -126,7 +85,7 @@ EngineBenchResult bench_engine(double sim_seconds, double dt_s, const WalkComman
     step_start_ns += ns;
     ++step_starts;
     const StepPlan& plan = engine.step_plan();
-    const auto problems = fit_problems(plan, engine.parameters(), engine.config(), before.com_m, before.com_velocity_mps);
+    const auto& problems = plan.com_fit_problems;
     const int side = plan.support_foot == Foot::kLeft ? 1 : 0;
     for (int axis = 0; axis < 2; ++axis) {
       double us = 0.0;

@@ -59,6 +59,7 @@ struct StepPlan {
   double omega0_rad_s = 0.0;
   PfsOscillator com_x, com_y;  // support-foot frame, t in [0, duration]
   PfsOscillator zmp_x, zmp_y;  // their LIPM ZMP
+  std::array<ComFitProblem, 2> com_fit_problems;  // x, y: what com_x and com_y were fitted to
   PfsOscillator swing_x, swing_y, swing_z, swing_yaw;  // support frame, tau = t - single_support_begin
   PfsOscillator arm;           // shoulder pitch of the swing side (rad), tau as above
   double waist_yaw_start_rad = 0.0, waist_yaw_end_rad = 0.0;  // relative to the support foot

@@ -25,8 +25,8 @@ struct EngineBenchResult {
   int com_harmonics = 0, fit_samples = 0;
   double fit_cold_us = 0.0, fit_warm_us = 0.0;
   double fit_cold_iterations = 0.0, fit_warm_iterations = 0.0;  // mean LM iterations
-  // Largest difference (m) between the re-solved warm fits and the engine's own COM
-  // series: ~0 shows the rebuilt problems are the ones the engine solves.
+  // Largest difference (m) between the re-solved warm fits of the engine's own problems
+  // and the engine's COM series: ~0 shows the bench warm-starts as the engine does.
   double replay_max_error_m = 0.0;
   double com_speed_mps = 0.0;  // mean forward COM speed over the second half, a sanity figure
 };
