@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cpgwalk/engine/joint_layout.h"
+#include "cpgwalk/sim/coman_spec.h"
 
 namespace cpgwalk::sim {
 namespace {
@@ -44,7 +45,7 @@ void LocomotionEnv::build_world(std::uint64_t seed) {
   wc.model_path = config_.model_path;
   wc.physics = config_.physics;
   wc.observation_noise = config_.observation_noise;
-  controller_.reset();
+  controller_.reset();  // it refers to the old world: destroy it before the world
   world_ = std::make_unique<World>(wc);
   WalkControllerConfig cc;
   cc.physics_steps_per_update = config_.physics_steps_per_update;
@@ -52,6 +53,8 @@ void LocomotionEnv::build_world(std::uint64_t seed) {
   cc.noisy_sensors = config_.observation_noise > 0.0;
   controller_ = std::make_unique<WalkController>(*world_, cc);
   task_ = std::make_unique<ObjectiveTask>(world_->scenario().objective_regions(), config_.task);
+  const ArticulatedModel& m = world_->robot().model();
+  sole_frames_ = {m.frame(coman_spec().right_sole_frame), m.frame(coman_spec().left_sole_frame)};
 }
 
 Eigen::Vector3d LocomotionEnv::robot_xy_yaw() const {
@@ -173,22 +176,20 @@ void LocomotionEnv::observe(float* out) {
     put(obs::kJointPos + j, s.joint_pos_rad[j]);
     put(obs::kJointVel + j, 0.1 * s.joint_vel_rad_s[j]);
   }
-  const Eigen::Quaterniond imu_in_waist(world_->imu_in_base().linear());
-  const Eigen::Quaterniond waist = s.imu_orientation * imu_in_waist.conjugate();
-  const Eigen::Vector3d gyro = imu_in_waist * s.imu_angular_velocity_rad_s;
-  const engine::TorsoAttitude att = engine::attitude_from_waist(waist, gyro);
+  // The engine's own reading of the waist attitude (the same noisy IMU sample).
+  const engine::TorsoAttitude& att = controller_->last_attitude();
   put(obs::kTorsoRollPitch + 0, att.roll_rad * n());
   put(obs::kTorsoRollPitch + 1, att.pitch_rad * n());
+  const Eigen::Quaterniond imu_in_waist(world_->imu_in_base().linear());
+  const Eigen::Vector3d gyro = imu_in_waist * s.imu_angular_velocity_rad_s;
   for (int i = 0; i < 3; ++i) put(obs::kGyro + i, 0.25 * gyro[i]);
   const double weight = world_->robot().model().total_mass_kg() * world_->config().physics.gravity_mps2;
-  const ArticulatedModel& m = world_->robot().model();
   const FootContact* feet[2] = {&s.right_foot, &s.left_foot};
-  const char* soles[2] = {"r_sole", "l_sole"};
   for (int f = 0; f < 2; ++f) {
     const int o = f == 0 ? obs::kRightFoot : obs::kLeftFoot;
     put(o, feet[f]->force_world_n.z() / weight);
     if (feet[f]->in_contact) {
-      const Eigen::Vector3d cop = world_->robot().frame_pose(m.frame(soles[f])).inverse() * feet[f]->cop_world_m;
+      const Eigen::Vector3d cop = world_->robot().frame_pose(sole_frames_[f]).inverse() * feet[f]->cop_world_m;
       put(o + 1, 10.0 * cop.x());
       put(o + 2, 10.0 * cop.y());
     }

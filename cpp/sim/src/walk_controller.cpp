@@ -27,7 +27,15 @@ void WalkController::reset(engine::Foot first_support) {
   const Eigen::Vector3d start = world_.scenario().start_xy_yaw();
   plan_in_world_ = {start.x(), start.y(), start.z()};
   targets_ = engine_.output().joint_targets_rad;
+  read_sensors();
+}
+
+void WalkController::read_sensors() {
   sensors_ = world_.sensors(config_.noisy_sensors);
+  // The IMU is mounted on the waist: waist orientation = IMU orientation * (IMU in waist)^-1.
+  const Eigen::Quaterniond waist = sensors_.imu_orientation * imu_in_waist_.conjugate();
+  const Eigen::Vector3d gyro_waist = imu_in_waist_ * sensors_.imu_angular_velocity_rad_s;
+  attitude_ = engine::attitude_from_waist(waist, gyro_waist);
 }
 
 void WalkController::set_joint_residuals(const engine::JointTargets& r) {
@@ -38,13 +46,10 @@ void WalkController::set_joint_residuals(const engine::JointTargets& r) {
 }
 
 int WalkController::step() {
-  sensors_ = world_.sensors(config_.noisy_sensors);
+  read_sensors();
   engine::EngineInput in;
   in.dt_s = update_period_s();
-  // The IMU is mounted on the waist: waist orientation = IMU orientation * (IMU in waist)^-1.
-  const Eigen::Quaterniond waist = sensors_.imu_orientation * imu_in_waist_.conjugate();
-  const Eigen::Vector3d gyro_waist = imu_in_waist_ * sensors_.imu_angular_velocity_rad_s;
-  in.attitude = engine::attitude_from_waist(waist, gyro_waist);
+  in.attitude = attitude_;
   in.right_foot_force_n = sensors_.right_foot.force_world_n.z();
   in.left_foot_force_n = sensors_.left_foot.force_world_n.z();
   const engine::EngineOutput& out = engine_.update(in);

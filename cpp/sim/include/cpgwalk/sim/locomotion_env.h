@@ -95,6 +95,7 @@ class LocomotionEnv {
   std::unique_ptr<World> world_;
   std::unique_ptr<WalkController> controller_;
   std::unique_ptr<ObjectiveTask> task_;
+  std::array<NamedFrame, 2> sole_frames_;  // right, left: looked up once per world
   std::array<float, kActionSize> previous_action_{};
   double episode_s_ = 0.0, next_push_s_ = 0.0;
   std::int64_t push_count_ = 0;

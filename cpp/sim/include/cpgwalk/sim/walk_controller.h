@@ -50,6 +50,8 @@ class WalkController {
   /// The targets last sent to the servos (engine + residuals), rad.
   const engine::JointTargets& last_targets() const { return targets_; }
   const SensorReadings& last_sensors() const { return sensors_; }
+  /// The waist attitude the engine was given, derived from last_sensors() (IMU).
+  const engine::TorsoAttitude& last_attitude() const { return attitude_; }
 
   /// The engine's plan frame in the world (ground plane): the start pose of the robot.
   const engine::Pose2& plan_in_world() const { return plan_in_world_; }
@@ -61,7 +63,10 @@ class WalkController {
   WalkControllerConfig config_;
   engine::WalkEngine engine_;
   engine::JointTargets residuals_{}, filtered_residuals_{}, targets_{};
+  void read_sensors();
+
   SensorReadings sensors_;
+  engine::TorsoAttitude attitude_;
   engine::Pose2 plan_in_world_;
   Eigen::Quaterniond imu_in_waist_ = Eigen::Quaterniond::Identity();
 };
