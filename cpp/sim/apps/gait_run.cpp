@@ -165,6 +165,10 @@ std::vector<std::string> gait_csv_columns() {
   return c;
 }
 
+int physics_steps_per_engine_update(double physics_dt_s) {
+  return std::max(1, static_cast<int>(std::lround(kEnginePeriod_s / physics_dt_s)));
+}
+
 GaitSummary run_gait(const GaitOptions& o, const std::vector<ScheduleEntry>& schedule,
                      const std::string& model_path, std::ostream* csv_out, std::ostream* progress) {
   const Clock::time_point t_setup = Clock::now();
@@ -179,7 +183,7 @@ GaitSummary run_gait(const GaitOptions& o, const std::vector<ScheduleEntry>& sch
   sim::World world(wc);
 
   sim::WalkControllerConfig cc;
-  cc.physics_steps_per_update = std::max(1, static_cast<int>(std::lround(kEnginePeriod_s / o.physics_dt_s)));
+  cc.physics_steps_per_update = physics_steps_per_engine_update(o.physics_dt_s);
   sim::WalkController ctl(world, cc);
   // Parameters first, then reset: the standing pose depends on them (com_height, ...).
   for (const auto& [name, value] : o.params) {
