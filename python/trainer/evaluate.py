@@ -232,21 +232,6 @@ class ResultsFile:
 
 # ---------------------------------------------------------------- running
 
-class EpisodeBar(ProgressBar):
-    """ProgressBar counting episodes instead of steps."""
-
-    def update(self, step: int, **fields: float) -> None:
-        frac = min(step / self.total, 1.0) if self.total else 1.0
-        filled = int(frac * self.width)
-        elapsed = max(time.perf_counter() - self.t0, 1e-9)
-        rate = (step - self.start_step) / elapsed * 60.0
-        extra = " ".join(f"{k} {v}" for k, v in fields.items())
-        line = (f"[{'#' * filled}{'.' * (self.width - filled)}] {100 * frac:5.1f}% "
-                f"{step:,}/{self.total:,} episodes  {rate:,.1f} episodes/min  {extra}")
-        self.stream.write(("\r" + line) if self.tty else line + "\n")
-        self.stream.flush()
-
-
 def run_chunk(env, policy: Callable[[np.ndarray], np.ndarray], seed: int, first: int, count: int,
               on_episode: Callable[[dict], None] = lambda e: None,
               make_recorder: Optional[Callable[[], object]] = None) -> tuple[list[dict], object]:
@@ -357,7 +342,7 @@ def evaluate(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads
                                               f"holds {len(got)} episodes, expected {b - a}")
                     total_reused += len(got)
     total = len(configs) * settings.episodes
-    bar = EpisodeBar(total, start=total_reused, stream=stream) if progress else None
+    bar = ProgressBar(total, start=total_reused, stream=stream, unit="episodes", per_minute=True) if progress else None
     done = total_reused
     ran = 0
     rows, replays, notes = [], {}, []

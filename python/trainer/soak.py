@@ -22,20 +22,6 @@ from .rl.progress import ProgressBar
 DIVERGED = "simulation diverged"
 
 
-class SoakBar(ProgressBar):
-    """ProgressBar with whole-number fields (episodes, falls) printed as such."""
-
-    def update(self, step: int, **fields: int) -> None:
-        frac = min(step / self.total, 1.0) if self.total else 1.0
-        filled = int(frac * self.width)
-        rate = (step - self.start_step) / max(time.perf_counter() - self.t0, 1e-9)
-        extra = " ".join(f"{k} {v:,}" for k, v in fields.items())
-        line = (f"[{'#' * filled}{'.' * (self.width - filled)}] {100 * frac:5.1f}% "
-                f"{step:,}/{self.total:,} env steps  {rate:,.0f} steps/s  {extra}")
-        self.stream.write(("\r" + line) if self.tty else line + "\n")
-        self.stream.flush()
-
-
 def proc_status_kb(field: str) -> int:
     """A memory field of /proc/self/status (VmRSS, VmHWM, ...), in kB."""
     with open("/proc/self/status") as fh:
@@ -70,7 +56,7 @@ def soak(steps: int = 1_000_000, num_envs: int = 8, threads: int = 2, force_n: f
     errors: list[str] = []
     rss_after_first: Optional[int] = None
     rss_per_cycle: list[float] = []  # MB after every round of all four scenarios
-    bar = SoakBar(steps, stream=stream) if progress else None
+    bar = ProgressBar(steps, stream=stream, unit="env steps") if progress else None
     next_bar = 0
     period = 0.02
     while done_steps < steps:
