@@ -20,7 +20,7 @@ def _run_one(spec: dict) -> dict:
     run_dir = Path(spec["run_dir"])
     cfg = TrainConfig(**spec["config"]).validate()
     resume = (run_dir / "checkpoint.pt").exists()
-    trainer = Trainer(cfg, run_dir, resume=resume, quiet=True) if resume else Trainer(cfg, run_dir, quiet=True)
+    trainer = Trainer(cfg, run_dir, resume=resume, quiet=True)
     trainer.run()
     return {"run_dir": str(run_dir), "steps": trainer.steps_done, "wall_s": trainer.wall_s}
 

@@ -3,7 +3,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
 
 SHIPPED_POLICY = Path(__file__).resolve().parent / "policies" / "coman_b_ppo_psl.pt"
@@ -133,11 +132,3 @@ def add_commands(sub) -> None:
     s.add_argument("--weight-msl", type=float, default=0.1)
     s.add_argument("--weight-psl", type=float, default=0.01)
     s.set_defaults(func=_sweep)
-
-
-def handled_errors() -> tuple[type[BaseException], ...]:
-    return (FileNotFoundError,)
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit("use the cpgwalk console command")
