@@ -63,12 +63,12 @@ void bind_world(py::module_& m) {
            [](World& w, const py::object& kp, const py::object& kd) {
              const int n = w.robot().num_joints();
              const Eigen::VectorXd p = vector_arg(kp, n, "kp"), d = vector_arg(kd, n, "kd");
-             check_range(p, 0.0, 1.0 / w.time_step_s(), "kp (1/s)");
-             check_range(d, 0.0, 1.0, "kd");
+             check_range(p, 0.0, 1e5, "kp (N m/rad)");
+             check_range(d, 0.0, 1e4, "kd (N m s/rad)");
              w.robot().set_gains(p, d);
            },
            py::arg("kp"), py::arg("kd"),
-           "Servo gains: kp in [0, 1/dt] (1/s), kd in [0, 1] (share of velocity error per step).")
+           "Stable-PD servo gains: stiffness kp in [0, 1e5] N m/rad, damping kd in [0, 1e4] N m s/rad.")
       .def("set_effort_limits",
            [](World& w, const py::object& effort) {
              const Eigen::VectorXd e = vector_arg(effort, w.robot().num_joints(), "effort_limits");
@@ -78,7 +78,7 @@ void bind_world(py::module_& m) {
            py::arg("effort_limits"))
       .def_property_readonly("joint_positions", [](const World& w) { return w.robot().joint_positions(); })
       .def_property_readonly("joint_velocities", [](const World& w) { return w.robot().joint_velocities(); })
-      .def_property_readonly("joint_torques", [](const World& w) { return w.robot().joint_torques(w.time_step_s()); })
+      .def_property_readonly("joint_torques", [](const World& w) { return w.robot().joint_torques(); })
       .def_property_readonly("joint_targets", [](const World& w) { return w.robot().target_positions(); })
       .def("push",
            [](World& w, const py::object& force, double duration_s, const py::object& point) {

@@ -2,6 +2,8 @@
 add_library(cpgwalk_sim STATIC
   src/urdf_model.cpp
   src/articulated_model.cpp
+  src/tree_dynamics.cpp
+  src/stable_pd.cpp
   src/multibody_robot.cpp
   src/coman_spec.cpp
   src/terrain_parts.cpp

@@ -3,6 +3,7 @@ add_executable(cpgwalk_tests
   test_model.cpp
   test_standing.cpp
   test_dynamics.cpp
+  test_servo.cpp
   test_determinism.cpp
   test_errors.cpp
   test_walk_command.cpp

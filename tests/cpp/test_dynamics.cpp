@@ -24,6 +24,8 @@ TEST(JointTorque, MatchesAnalyticGravityTorque) {
     Eigen::VectorXd target(1), zero = Eigen::VectorXd::Zero(1);
     target << angle;
     w.robot().set_effort_limits(Eigen::VectorXd::Constant(1, 100.0));
+    // Stiff enough that the 9.8 N m gravity sag stays below the 1e-3 rad asserted below.
+    w.robot().set_gains(Eigen::VectorXd::Constant(1, 2e4), Eigen::VectorXd::Constant(1, 200.0));
     w.robot().reset(w.robot().body_pose(0), target);
     w.robot().set_targets(target, zero);
     w.step(2000);
@@ -33,7 +35,7 @@ TEST(JointTorque, MatchesAnalyticGravityTorque) {
     ASSERT_NEAR(q, angle, 1e-3);
     ASSERT_LT(std::abs(w.robot().joint_velocities()[0]), 1e-6);
     const double expected = -2.0 * 9.81 * 0.5 * std::cos(q);
-    EXPECT_NEAR(w.robot().joint_torques(w.time_step_s())[0], expected, 1e-3 * std::abs(expected))
+    EXPECT_NEAR(w.robot().joint_torques()[0], expected, 1e-3 * std::abs(expected))
         << "angle " << angle;
   }
 }

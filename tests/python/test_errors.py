@@ -49,10 +49,10 @@ def test_wrong_shape_dtype_and_nonfinite_targets(world):
 
 def test_gains_and_forces_out_of_range(world):
     n = world.num_joints
-    with pytest.raises(ValueError, match=r"kp \(1/s\)\[0\]"):
+    with pytest.raises(ValueError, match=r"kp \(N m/rad\)\[0\]"):
         world.set_joint_gains(np.full(n, -1.0), np.ones(n))
     with pytest.raises(ValueError, match="kd"):
-        world.set_joint_gains(np.full(n, 40.0), np.full(n, 2.0))
+        world.set_joint_gains(np.full(n, 40.0), np.full(n, 2e4))
     with pytest.raises(ValueError, match="effort_limits"):
         world.set_effort_limits(np.full(n, 1e6))
     with pytest.raises(ValueError, match="push force"):

@@ -8,7 +8,6 @@
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
-#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
 #include <Eigen/Eigenvalues>
@@ -67,7 +66,8 @@ MultiBodyRobot::MultiBodyRobot(const ArticulatedModel& model, btMultiBodyDynamic
     : model_(model), world_(world) {
   const int n_bodies = static_cast<int>(model_.bodies.size());
   const int n_links = n_bodies - 1;
-  std::vector<Eigen::Vector3d> inertia_diag(n_bodies);
+  std::vector<Eigen::Vector3d>& inertia_diag = inertia_diag_;
+  inertia_diag.resize(n_bodies);
   for (int b = 0; b < n_bodies; ++b) {
     com_frame_in_body_.push_back(principal_frame(model_.bodies[b], &inertia_diag[b]));
   }
@@ -147,17 +147,32 @@ MultiBodyRobot::MultiBodyRobot(const ArticulatedModel& model, btMultiBodyDynamic
   const int n = num_joints();
   target_q_ = Eigen::VectorXd::Zero(n);
   target_qd_ = Eigen::VectorXd::Zero(n);
-  kp_ = Eigen::VectorXd::Constant(n, 40.0);
-  kd_ = Eigen::VectorXd::Ones(n);
+  kp_ = Eigen::VectorXd::Constant(n, 100.0);
+  kd_ = Eigen::VectorXd::Constant(n, 2.0);
   effort_ = effort_limits_urdf();
   lower_ = lower_limits();
   upper_ = upper_limits();
+  applied_torque_ = Eigen::VectorXd::Zero(n);
+  for (int j = 0; j < n; ++j) tree_joint_of_.push_back(joint_body_[j] - 1);
+
+  std::vector<int> parents;
+  for (const RigidBody& body : model_.bodies) parents.push_back(body.parent);
+  dynamics_.set_structure(parents, !options.fixed_base);
+  tree_bodies_.resize(n_bodies);
+  for (int b = 0; b < n_bodies; ++b) {
+    tree_bodies_[b].parent = model_.bodies[b].parent;
+    tree_bodies_[b].mass_kg = model_.bodies[b].mass_kg;
+  }
+  gravity_mps2_ = Eigen::Vector3d(0, 0, -settings.gravity_mps2);
+  const int nt = n_links;  // every body but the base hangs on a revolute joint
+  for (Eigen::VectorXd* v : {&command_.q_rad, &command_.qd_rad_s, &command_.target_q_rad,
+                             &command_.target_qd_rad_s, &command_.kp_nm_per_rad,
+                             &command_.kd_nms_per_rad, &command_.effort_nm}) {
+    *v = Eigen::VectorXd::Zero(nt);  // joints without a servo stay at zero gain and effort
+  }
+
   for (int j = 0; j < n; ++j) {
     const RigidBody& body = model_.bodies[joint_body_[j]];
-    auto* motor = new btMultiBodyJointMotor(mb_, joint_body_[j] - 1, 0, 0.0, 0.0);
-    motor->finalizeMultiDof();  // getAppliedImpulse() needs it
-    world_.addMultiBodyConstraint(motor);
-    motors_.push_back(motor);
     if (!body.continuous) {
       auto* limit = new btMultiBodyJointLimitConstraint(mb_, joint_body_[j] - 1, body.lower_rad,
                                                         body.upper_rad);
@@ -168,10 +183,6 @@ MultiBodyRobot::MultiBodyRobot(const ArticulatedModel& model, btMultiBodyDynamic
 }
 
 MultiBodyRobot::~MultiBodyRobot() {
-  for (auto* m : motors_) {
-    world_.removeMultiBodyConstraint(m);
-    delete m;
-  }
   for (auto* l : limits_) {
     world_.removeMultiBodyConstraint(l);
     delete l;
@@ -233,29 +244,53 @@ void MultiBodyRobot::set_targets(const Eigen::VectorXd& q_rad, const Eigen::Vect
   target_qd_ = checked(qd_rad_s, num_joints(), "joint velocity targets");
 }
 
-void MultiBodyRobot::set_gains(const Eigen::VectorXd& kp_per_s, const Eigen::VectorXd& kd) {
-  kp_ = checked(kp_per_s, num_joints(), "kp");
-  kd_ = checked(kd, num_joints(), "kd");
+void MultiBodyRobot::set_gains(const Eigen::VectorXd& kp_nm_per_rad, const Eigen::VectorXd& kd_nms_per_rad) {
+  kp_ = checked(kp_nm_per_rad, num_joints(), "kp");
+  kd_ = checked(kd_nms_per_rad, num_joints(), "kd");
 }
 
 void MultiBodyRobot::set_effort_limits(const Eigen::VectorXd& effort_nm) {
   effort_ = checked(effort_nm, num_joints(), "effort limits");
 }
 
-void MultiBodyRobot::apply_servos(double dt_s) {
+void MultiBodyRobot::apply_servos(double dt_s, const std::vector<ContactPoint>& contacts) {
+  evaluate_dynamics();
+  const Eigen::VectorXd& tau = servo_.torques(dynamics_, tree_bodies_[0].com_m, command_, contacts, dt_s);
   for (int j = 0; j < num_joints(); ++j) {
-    // Bullet's motor drives the joint velocity to kp_bt*(q*-q)/dt + qd + kd*(qd*-qd);
-    // kp_bt = kp*dt makes kp a rate in 1/s, independent of the time step.
-    motors_[j]->setPositionTarget(target_q_[j], kp_[j] * dt_s);
-    motors_[j]->setVelocityTarget(target_qd_[j], kd_[j]);
-    motors_[j]->setMaxAppliedImpulse(effort_[j] * dt_s);
+    applied_torque_[j] = tau[tree_joint_of_[j]];
+    mb_->addJointTorque(tree_joint_of_[j], applied_torque_[j]);
   }
 }
 
-Eigen::VectorXd MultiBodyRobot::joint_torques(double dt_s) const {
-  Eigen::VectorXd t(num_joints());
-  for (int j = 0; j < num_joints(); ++j) t[j] = motors_[j]->getAppliedImpulse(0) / dt_s;
-  return t;
+void MultiBodyRobot::evaluate_dynamics() {
+  const int n_bodies = static_cast<int>(tree_bodies_.size());
+  for (int b = 0; b < n_bodies; ++b) {
+    TreeBody& t = tree_bodies_[b];
+    const Eigen::Isometry3d com = com_frame_pose(b);  // principal axes at the COM
+    t.com_m = com.translation();
+    t.inertia_kgm2 = com.linear() * inertia_diag_[b].asDiagonal() * com.linear().transpose();
+    if (b > 0) {
+      const Eigen::Isometry3d frame = com * com_frame_in_body_[b].inverse();  // = joint frame
+      t.joint_axis = frame.linear() * model_.bodies[b].axis_in_body;
+      t.joint_point_m = frame.translation();
+    }
+  }
+  // Reference point: the base COM, where Bullet's base velocity is given.
+  Vector6d base_twist;
+  base_twist << to_eigen(mb_->getBaseOmega()), to_eigen(mb_->getBaseVel());
+  for (int i = 0; i < n_bodies - 1; ++i) {
+    command_.q_rad[i] = mb_->getJointPos(i);
+    command_.qd_rad_s[i] = mb_->getJointVel(i);
+  }
+  dynamics_.evaluate(tree_bodies_, tree_bodies_[0].com_m, base_twist, command_.qd_rad_s, gravity_mps2_);
+  for (int j = 0; j < num_joints(); ++j) {
+    const int t = tree_joint_of_[j];
+    command_.target_q_rad[t] = target_q_[j];
+    command_.target_qd_rad_s[t] = target_qd_[j];
+    command_.kp_nm_per_rad[t] = kp_[j];
+    command_.kd_nms_per_rad[t] = kd_[j];
+    command_.effort_nm[t] = effort_[j];
+  }
 }
 
 Eigen::VectorXd MultiBodyRobot::joint_positions() const {

@@ -91,7 +91,7 @@ World::World(const WorldConfig& config) : config_(config), rng_(config.seed) {
       auto* col = robot_->multibody()->getLink(b - 1).m_collider;
       col->setFriction(config_.physics.foot_friction);
     }
-    robot_->set_gains(to_vector(spec.default_kp_per_s), to_vector(spec.default_kd));
+    robot_->set_gains(to_vector(spec.default_kp_nm_per_rad), to_vector(spec.default_kd_nms_per_rad));
   } else {
     imu_frame_ = model.frames.front();
     torso_frame_ = model.frames.front();
@@ -173,7 +173,7 @@ int World::step(int n) {
       robot_->add_force(torso_body_, push_force_n_, point);
       --push_steps_left_;
     }
-    robot_->apply_servos(dt);
+    robot_->apply_servos(dt, pushing_contacts());
     dynamics_->stepSimulation(dt, 0, dt);
     time_s_ += dt;
     ++steps_;
@@ -186,6 +186,15 @@ int World::step(int n) {
     imu_prev_velocity_ = v;
   }
   return taken;
+}
+
+const std::vector<ContactPoint>& World::pushing_contacts() {
+  if (steps_ == 0) {  // no contact solved since the reset
+    pushing_contacts_.clear();
+    return pushing_contacts_;
+  }
+  scan_contacts();
+  return pushing_contacts_;
 }
 
 void World::push(const Eigen::Vector3d& force_world_n, double duration_s,
@@ -209,6 +218,7 @@ void World::scan_contacts() {
   contacts_scanned_at_ = steps_;
   right_contact_ = left_contact_ = FootContact{};
   water_contact_ = non_foot_contact_ = false;
+  pushing_contacts_.clear();
   const double dt = time_step_s();
   double right_fn = 0.0, left_fn = 0.0;
   Eigen::Vector3d right_cop = Eigen::Vector3d::Zero(), left_cop = Eigen::Vector3d::Zero();
@@ -229,6 +239,12 @@ void World::scan_contacts() {
       }
       continue;
     }
+    const double sign = robot_is_a ? 1.0 : -1.0;  // impulses act on body A along +normal
+    for (int i = 0; i < man->getNumContacts(); ++i) {
+      const btManifoldPoint& pt = man->getContactPoint(i);
+      if (pt.getAppliedImpulse() <= 0.0) continue;
+      pushing_contacts_.push_back({body, to_eigen(robot_is_a ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB())});
+    }
     const bool right = body == right_foot_body_, left = body == left_foot_body_;
     if (!right && !left) {
       non_foot_contact_ = true;
@@ -237,7 +253,6 @@ void World::scan_contacts() {
     FootContact& fc = right ? right_contact_ : left_contact_;
     double& fn_sum = right ? right_fn : left_fn;
     Eigen::Vector3d& cop = right ? right_cop : left_cop;
-    const double sign = robot_is_a ? 1.0 : -1.0;  // impulses act on body A along +normal
     for (int i = 0; i < man->getNumContacts(); ++i) {
       const btManifoldPoint& pt = man->getContactPoint(i);
       const double fn = pt.getAppliedImpulse() / dt;
@@ -259,11 +274,10 @@ void World::scan_contacts() {
 SensorReadings World::sensors(bool noisy) {
   if (!config_.coman) throw std::logic_error("sensors() needs the COMAN model (IMU and feet)");
   SensorReadings s;
-  const double dt = time_step_s();
   s.time_s = time_s_;
   s.joint_pos_rad = robot_->joint_positions();
   s.joint_vel_rad_s = robot_->joint_velocities();
-  s.joint_torque_nm = robot_->joint_torques(dt);
+  s.joint_torque_nm = robot_->joint_torques();
   const Eigen::Isometry3d imu = robot_->frame_pose(imu_frame_);
   const Eigen::Matrix3d world_to_imu = imu.linear().transpose();
   s.imu_orientation = Eigen::Quaterniond(imu.linear());

@@ -18,10 +18,9 @@ struct ComanSpec {
   std::string torso_frame = "torso";         // pushes are applied relative to it
   /// Standing pose (rad), knees bent so the engine has room to lower the COM.
   JointArray nominal_pose_rad{};
-  /// Position servo rate (1/s): the joint velocity target is kp (q* - q) + qd*.
-  JointArray default_kp_per_s{};
-  /// Fraction of the joint velocity error removed per step, in [0, 1].
-  JointArray default_kd{};
+  /// Servo stiffness (N m/rad) and damping (N m s/rad) of the stable PD servos.
+  JointArray default_kp_nm_per_rad{};
+  JointArray default_kd_nms_per_rad{};
 };
 
 /// The one COMAN specification used by worlds, tests and the engine.

@@ -1,11 +1,11 @@
 // An ArticulatedModel turned into a Bullet btMultiBody with a position servo and a limit
 // constraint per joint, and the state readings every sensor is built from.
 //
-// The servo is Bullet's joint motor, solved implicitly with the contacts: each step it
-// drives the joint velocity towards kp (q* - q) + qd* (kd = 1), with at most the effort
-// limit. An explicit PD torque was tried first: it is cheaper (no solver rows) but the
-// light feet bound its damping (kd dt / I_foot < 1) so far below what the whole body
-// needs that the robot kept rocking on its ankles.
+// The servo is a stable PD (stable_pd.h) computed here from the joint-space dynamics and
+// applied as joint torques, so Bullet's solver only sees contacts and limits. Two servos
+// came before it: an explicit PD, whose damping the light feet bound (kd dt / I_foot < 1)
+// far below what the whole body needs, and Bullet's joint motors, one solver row each,
+// which cost half of every physics step.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -15,11 +15,12 @@
 
 #include "cpgwalk/sim/articulated_model.h"
 #include "cpgwalk/sim/physics_settings.h"
+#include "cpgwalk/sim/stable_pd.h"
+#include "cpgwalk/sim/tree_dynamics.h"
 
 class btMultiBody;
 class btMultiBodyDynamicsWorld;
 class btMultiBodyJointLimitConstraint;
-class btMultiBodyJointMotor;
 class btMultiBodyLinkCollider;
 class btCollisionShape;
 class btCollisionObject;
@@ -65,22 +66,22 @@ class MultiBodyRobot {
 
   /// Servo command: targets are clamped to the joint limits.
   void set_targets(const Eigen::VectorXd& q_rad, const Eigen::VectorXd& qd_rad_s);
-  /// kp: position servo rate (1/s); kd: fraction in [0, 1] of the velocity error
-  /// removed per step. Both are independent of the time step.
-  void set_gains(const Eigen::VectorXd& kp_per_s, const Eigen::VectorXd& kd);
+  /// Servo stiffness kp (N m/rad) and damping kd (N m s/rad), per actuated joint.
+  void set_gains(const Eigen::VectorXd& kp_nm_per_rad, const Eigen::VectorXd& kd_nms_per_rad);
   void set_effort_limits(const Eigen::VectorXd& effort_nm);
   const Eigen::VectorXd& target_positions() const { return target_q_; }
   const Eigen::VectorXd& kp() const { return kp_; }
   const Eigen::VectorXd& kd() const { return kd_; }
   const Eigen::VectorXd& effort_limits() const { return effort_; }
 
-  /// Writes the servo commands into the motors for a step of `dt_s` seconds.
-  void apply_servos(double dt_s);
+  /// Computes the servo torques for a step of `dt_s` seconds and applies them; the
+  /// `contacts` (points that pushed on the ground last step) are predicted as fixed.
+  void apply_servos(double dt_s, const std::vector<ContactPoint>& contacts);
 
   Eigen::VectorXd joint_positions() const;
   Eigen::VectorXd joint_velocities() const;
-  /// Motor torques (N m) of the last step: applied impulse / dt.
-  Eigen::VectorXd joint_torques(double dt_s) const;
+  /// Servo torques (N m) applied in the last step.
+  const Eigen::VectorXd& joint_torques() const { return applied_torque_; }
 
   /// Pose of a body's frame (URDF link frame) in the world.
   Eigen::Isometry3d body_pose(int body) const;
@@ -114,11 +115,22 @@ class MultiBodyRobot {
   std::vector<btMultiBodyLinkCollider*> colliders_;   // per body
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<btMultiBodyJointLimitConstraint*> limits_;
-  std::vector<btMultiBodyJointMotor*> motors_;         // per actuated joint
   std::vector<int> joint_body_;                        // actuated joint -> body
   std::vector<std::string> joint_names_;
   Eigen::VectorXd target_q_, target_qd_, kp_, kd_, effort_;
   Eigen::VectorXd lower_, upper_;
+  Eigen::VectorXd applied_torque_;                     // N m, per actuated joint
+
+  // Servo: dynamics and command in tree order (body b >= 1 is tree joint b - 1).
+  std::vector<Eigen::Vector3d> inertia_diag_;          // principal inertia per body
+  std::vector<int> tree_joint_of_;                     // actuated joint -> tree joint
+  Eigen::Vector3d gravity_mps2_;
+  std::vector<TreeBody> tree_bodies_;
+  TreeDynamics dynamics_;
+  ServoCommand command_;
+  StablePd servo_;
+  /// Loads the current state into tree_bodies_ and command_ and evaluates dynamics_.
+  void evaluate_dynamics();
 };
 
 }  // namespace cpgwalk::sim
