@@ -24,6 +24,7 @@ py::dict physics_dict(const PhysicsBenchResult& r) {
   d["sim_s"] = r.sim_s;
   d["steps_per_s"] = r.steps_per_s();
   d["real_time_factor"] = r.real_time_factor();
+  d["min_base_height_m"] = r.min_base_height_m;
   return d;
 }
 

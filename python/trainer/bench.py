@@ -30,6 +30,7 @@ def physics(seconds: float) -> dict:
             "real_time_factor_1_thread": one["real_time_factor"],
             "steps_per_s_2_threads": two["steps_per_s"],
             "scaling_efficiency_1_to_2": two["steps_per_s"] / (2.0 * one["steps_per_s"]),
+            "min_base_height_m": min(one["min_base_height_m"], two["min_base_height_m"]),
         }
     out["per_scenario_standing_steps_per_s"] = {
         s: _core.bench_physics(s, coman_urdf(), seconds / 2, False, 1)["steps_per_s"]

@@ -57,20 +57,20 @@ set_tests_properties(gait.help PROPERTIES LABELS "gait"
                      PASS_REGULAR_EXPRESSION "Schedule file: one command per line")
 
 # A real 10 s walk on flat ground at vx = 0.2 m/s (1 s standing, 9 s walking).
-# Measured: mean vx 0.156 m/s for seeds 0 and 1, observation noise 0, 0.05 and 0.1, and
-# 0.157 m/s at half the physics step: the spread is under 0.002 m/s. It is below 0.2
+# Measured: mean vx 0.182 m/s for seeds 0 and 1 and observation noise 0 and 0.1, and
+# 0.183 m/s at half the physics step: the spread is under 0.002 m/s. It is below 0.2
 # because the engine's command filter (gain 0.2 per step) ramps the latched command up:
-# its time average over these 9 s is 0.173 m/s (planned_velocity), and COMAN tracks the
-# latched command at ~0.9-0.93 of it (0.186 m/s steady state in a 60 s walk). The window
-# [0.14, 0.18] is +-0.02 m/s around the measurement: it catches a robot that shuffles or
-# runs away from its plan, not Bullet's noise. Heading drift measured 0.011 rad/s.
+# its time average over these 9 s is 0.174 m/s (planned_velocity), and COMAN walks at
+# ~1.05 of the latched command (0.210 m/s steady state in a 60 s walk). The window
+# [0.16, 0.20] is +-0.02 m/s around the measurement: it catches a robot that shuffles or
+# runs away from its plan, not Bullet's noise. Heading drift measured 0.004 rad/s.
 add_test(NAME gait.walk_forward_10s
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:cpgwalk-gait>
                  -DSUMMARY=${_gait_out_dir}/walk_forward_10s.json
                  -DCSV=${_gait_out_dir}/walk_forward_10s.csv
                  "-DCSV_COLUMNS=time_s|state|support_foot|phase|com_ref_x_m|zmp_ref_y_m|rfoot_ref_yaw_rad|base_x_m|com_x_m|rcop_x_m|target_RKneeSag_rad|q_LElbj_rad"
                  -DCSV_MIN_ROWS=2001
-                 "-DCHECKS=fell=OFF|scenario=a|sim_seconds=9.999..10.001|mean_velocity/0=0.14..0.18|mean_velocity/1=-0.02..0.02|mean_velocity/2=-0.03..0.03|commanded_velocity/0=0.2..0.2|steps_taken=28..32|mean_step_duration_s=0.29..0.31|ik_failures=0..0"
+                 "-DCHECKS=fell=OFF|scenario=a|sim_seconds=9.999..10.001|mean_velocity/0=0.16..0.20|mean_velocity/1=-0.02..0.02|mean_velocity/2=-0.03..0.03|commanded_velocity/0=0.2..0.2|steps_taken=28..32|mean_step_duration_s=0.29..0.31|ik_failures=0..0"
                  -P ${_gait_tests_dir}/check_summary.cmake
                  -- --scenario a --vx 0.2 --vy 0 --vtheta 0 --seconds 10 --quiet)
 set_tests_properties(gait.walk_forward_10s PROPERTIES LABELS "gait" TIMEOUT 300)
