@@ -64,7 +64,9 @@ TEST(TimeStep, HalvingTheStepDoesNotChangeStanding) {
 TEST(Contacts, FeetCarryTheWholeWeightWhenStanding) {
   for (const std::string s : {"a", "b", "d"}) {
     World w(test::coman_config(s, 2));
-    w.step(static_cast<int>(2.0 / w.time_step_s()));
+    // 5 s to settle: on the 3 deg slope of (d) COMAN first sways +-1 cm at about 1 Hz on
+    // its compliant ankles, decaying over 4 s.
+    w.step(static_cast<int>(5.0 / w.time_step_s()));
     // Averaged over 0.5 s: single steps show contact-force chatter of the iterative solver.
     Eigen::Vector3d total = Eigen::Vector3d::Zero();
     const int n = 200;

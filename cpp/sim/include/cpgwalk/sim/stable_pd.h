@@ -42,8 +42,15 @@ class StablePd {
   const Eigen::VectorXd& predicted_accelerations() const { return qdd_; }
 
  private:
+  /// Fills jacobian_ and rhs_c_ with the contact constraints.
+  void assemble_constraints(const TreeDynamics& dynamics, const Eigen::Vector3d& o_m,
+                            const std::vector<ContactPoint>& contacts, double dt_s);
+
   Eigen::MatrixXd lhs_, jacobian_, body_jacobian_, a_inv_jt_, schur_;
-  Eigen::VectorXd rhs_, rhs_c_, qdd_, tau_, explicit_, implicit_gain_;
+  Eigen::VectorXd rhs_, rhs_c_, qdd_, tau_, explicit_, implicit_gain_, lambda_;
+  std::vector<int> bodies_;
+  std::vector<bool> held_whole_;
+  std::vector<Eigen::Vector3d> points_;
   Eigen::LLT<Eigen::MatrixXd> lhs_llt_;
   Eigen::LDLT<Eigen::MatrixXd> schur_ldlt_;
 };
