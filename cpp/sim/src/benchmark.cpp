@@ -23,11 +23,14 @@ long long run(World& w, double sim_seconds, bool moving_targets, double* min_bas
   const double ground = w.terrain_height(start.x(), start.y());
   for (long long k = 0; k < n; ++k) {
     if (moving_targets) {
-      // Waist and arms swing (the legs hold the pose): a load that keeps COMAN upright,
-      // so the figure is for a standing robot, not one lying on the ground.
+      // Waist (0.1 rad) and arms (0.3 rad) swing while the legs hold the pose: a load
+      // that keeps COMAN upright (0.2 rad at the waist topples it), so the figure is for
+      // a standing robot, not one lying on the ground.
       const double phase = 2.0 * M_PI * 1.0 * w.time_s();
       for (int j = 0; j < target.size(); ++j) {
-        if (!is_leg_joint(j)) target[j] = q0[j] + 0.2 * std::sin(phase + j);
+        if (is_leg_joint(j)) continue;
+        const double amplitude_rad = j < kRHipSag ? 0.1 : 0.3;  // waist, arms
+        target[j] = q0[j] + amplitude_rad * std::sin(phase + j);
       }
       w.robot().set_targets(target, zero);
     }

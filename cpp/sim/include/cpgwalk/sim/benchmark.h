@@ -18,7 +18,8 @@ struct PhysicsBenchResult {
 };
 
 /// Steps one world for `sim_seconds`. With `moving_targets`, every waist and arm joint
-/// tracks a 1 Hz sinusoid of 0.2 rad around the nominal pose, updated every physics step.
+/// tracks a 1 Hz sinusoid (0.1 rad waist, 0.3 rad arms) around the nominal pose, updated
+/// every physics step; the legs hold it.
 PhysicsBenchResult bench_world(const WorldConfig& config, double sim_seconds, bool moving_targets);
 
 /// One world per thread, all stepped for `sim_seconds`; returns the summed throughput.
