@@ -8,19 +8,10 @@
 namespace cpgwalk::sim {
 namespace {
 
-WorldConfig pendulum_config() {
-  WorldConfig c;
-  c.scenario = "a";
-  c.model_path = test::test_data("pendulum.urdf");
-  c.coman = false;
-  c.fixed_base = true;
-  c.base_position_m = Eigen::Vector3d(0, 0, 1.5);
-  return c;
-}
 
 TEST(JointTorque, MatchesAnalyticGravityTorque) {
   for (double angle : {0.0, 0.5, -0.8}) {
-    World w(pendulum_config());
+    World w(test::pendulum_config());
     Eigen::VectorXd target(1), zero = Eigen::VectorXd::Zero(1);
     target << angle;
     w.robot().set_effort_limits(Eigen::VectorXd::Constant(1, 100.0));

@@ -171,13 +171,7 @@ TEST(StablePd, PredictsTheContactPointsAtRest) {
 // kp 1e6 N m/rad on a 0.5 kg m^2 pendulum: omega dt = sqrt(kp / I) dt = 3.5 at 400 Hz,
 // where explicit PD (stable only for omega dt < 2) diverges. The stable PD settles.
 TEST(StablePd, StaysStableBeyondTheExplicitLimit) {
-  WorldConfig c;
-  c.scenario = "a";
-  c.model_path = test::test_data("pendulum.urdf");
-  c.coman = false;
-  c.fixed_base = true;
-  c.base_position_m = Eigen::Vector3d(0, 0, 1.5);
-  World w(c);
+  World w(test::pendulum_config());
   const double kp = 1e6, inertia = 2.0 * 0.5 * 0.5 + 0.001;
   ASSERT_GT(std::sqrt(kp / inertia) * w.time_step_s(), 2.0);
   w.robot().set_gains(Eigen::VectorXd::Constant(1, kp), Eigen::VectorXd::Constant(1, 100.0));

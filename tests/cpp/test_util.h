@@ -20,4 +20,15 @@ inline sim::WorldConfig coman_config(const std::string& scenario, std::uint64_t 
   return c;
 }
 
+/// A 2 kg arm 0.5 m from a pitch joint on a fixed base 1.5 m up (tests/cpp/data).
+inline sim::WorldConfig pendulum_config() {
+  sim::WorldConfig c;
+  c.scenario = "a";
+  c.model_path = test_data("pendulum.urdf");
+  c.coman = false;
+  c.fixed_base = true;
+  c.base_position_m = Eigen::Vector3d(0, 0, 1.5);
+  return c;
+}
+
 }  // namespace cpgwalk::test

@@ -7,12 +7,6 @@ namespace cpgwalk::sim {
 
 namespace {
 
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d s;
-  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return s;
-}
-
 /// True if no point lies more than 1 cm off the line through the first point and the one
 /// farthest from it (or all points coincide).
 bool collinear(const std::vector<Eigen::Vector3d>& p) {

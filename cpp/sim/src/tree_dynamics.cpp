@@ -6,12 +6,6 @@
 namespace cpgwalk::sim {
 namespace {
 
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d s;
-  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return s;
-}
-
 /// Motion cross product V x m.
 Vector6d cross_motion(const Vector6d& v, const Vector6d& m) {
   Vector6d out;

@@ -20,6 +20,13 @@ namespace cpgwalk::sim {
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
+/// The cross-product matrix: skew(a) * b = a x b.
+inline Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d s;
+  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return s;
+}
+
 /// One body's state in world axes at the instant of evaluation.
 struct TreeBody {
   int parent = -1;                                          // -1 for the base
