@@ -119,7 +119,8 @@ TEST(Symmetry, TheMirrorTestDetectsAWrongSign) {
     g.sign[act::kJointResiduals + leg] = 1.0;
   }
   const MirrorRun r = run_mirrored(f, g, 1.5, 0.1f);
-  EXPECT_GT(r.joint_pos, 0.04);
+  EXPECT_GT(r.joint_pos, 0.04) << "worst joint gap " << r.joint_pos;
+  RecordProperty("worst_joint_gap_rad", std::to_string(r.joint_pos));
 }
 
 TEST(LocomotionEnv, TheZeroActionIsTheBaseline) {
