@@ -21,7 +21,6 @@ std::vector<TreeBody> tree_state(const MultiBodyRobot& r) {
   for (size_t b = 0; b < m.bodies.size(); ++b) {
     const Eigen::Isometry3d pose = r.body_pose(static_cast<int>(b));
     const RigidBody& rb = m.bodies[b];
-    bodies[b].parent = rb.parent;
     bodies[b].mass_kg = rb.mass_kg;
     bodies[b].com_m = pose * rb.com_in_body_m;
     bodies[b].inertia_kgm2 = pose.linear() * rb.inertia_about_com_kgm2 * pose.linear().transpose();

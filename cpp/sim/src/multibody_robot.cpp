@@ -66,13 +66,13 @@ MultiBodyRobot::MultiBodyRobot(const ArticulatedModel& model, btMultiBodyDynamic
     : model_(model), world_(world) {
   const int n_bodies = static_cast<int>(model_.bodies.size());
   const int n_links = n_bodies - 1;
-  std::vector<Eigen::Vector3d>& inertia_diag = inertia_diag_;
-  inertia_diag.resize(n_bodies);
+  inertia_diag_.resize(n_bodies);
   for (int b = 0; b < n_bodies; ++b) {
-    com_frame_in_body_.push_back(principal_frame(model_.bodies[b], &inertia_diag[b]));
+    com_frame_in_body_.push_back(principal_frame(model_.bodies[b], &inertia_diag_[b]));
+    body_in_com_frame_.push_back(com_frame_in_body_.back().inverse());
   }
   const RigidBody& base = model_.bodies[0];
-  mb_ = new btMultiBody(n_links, base.mass_kg, to_bt(inertia_diag[0]), options.fixed_base,
+  mb_ = new btMultiBody(n_links, base.mass_kg, to_bt(inertia_diag_[0]), options.fixed_base,
                         /*canSleep=*/false);
   for (int b = 1; b < n_bodies; ++b) {
     const RigidBody& body = model_.bodies[b];
@@ -82,7 +82,7 @@ MultiBodyRobot::MultiBodyRobot(const ArticulatedModel& model, btMultiBodyDynamic
     const Eigen::Isometry3d joint_in_parent_com = parent_com.inverse() * body.joint_origin;
     const Eigen::Matrix3d parent_com_to_com = joint_in_parent_com.linear() * com.linear();
     const Eigen::Quaterniond rot_parent_to_this(parent_com_to_com.transpose());
-    mb_->setupRevolute(b - 1, body.mass_kg, to_bt(inertia_diag[b]), body.parent - 1,
+    mb_->setupRevolute(b - 1, body.mass_kg, to_bt(inertia_diag_[b]), body.parent - 1,
                        to_bt(rot_parent_to_this),
                        to_bt(Eigen::Vector3d(com.linear().transpose() * body.axis_in_body)),
                        to_bt(joint_in_parent_com.translation()),
@@ -112,7 +112,7 @@ MultiBodyRobot::MultiBodyRobot(const ArticulatedModel& model, btMultiBodyDynamic
     auto compound = std::make_unique<btCompoundShape>();
     for (const CollisionShape& s : model_.bodies[b].collisions) {
       shapes_.push_back(make_shape(s, settings.collision_margin_m));
-      compound->addChildShape(to_bt(Eigen::Isometry3d(com_frame_in_body_[b].inverse() * s.origin)),
+      compound->addChildShape(to_bt(Eigen::Isometry3d(body_in_com_frame_[b] * s.origin)),
                               shapes_.back().get());
     }
     compound->setMargin(settings.collision_margin_m);
@@ -145,31 +145,27 @@ MultiBodyRobot::MultiBodyRobot(const ArticulatedModel& model, btMultiBodyDynamic
     joint_names_.push_back(name);
   }
   const int n = num_joints();
-  target_q_ = Eigen::VectorXd::Zero(n);
-  target_qd_ = Eigen::VectorXd::Zero(n);
-  kp_ = Eigen::VectorXd::Constant(n, 100.0);
-  kd_ = Eigen::VectorXd::Constant(n, 2.0);
-  effort_ = effort_limits_urdf();
+  for (int j = 0; j < n; ++j) tree_joint_of_.push_back(joint_body_[j] - 1);
+  for (Eigen::VectorXd* v : {&command_.q_rad, &command_.qd_rad_s, &command_.target_q_rad,
+                             &command_.target_qd_rad_s, &command_.kp_nm_per_rad,
+                             &command_.kd_nms_per_rad, &command_.effort_nm}) {
+    // Every body but the base hangs on a revolute joint; joints without a servo stay at
+    // zero gain and effort.
+    *v = Eigen::VectorXd::Zero(n_links);
+  }
   lower_ = lower_limits();
   upper_ = upper_limits();
+  target_q_ = Eigen::VectorXd::Zero(n);
+  set_gains(Eigen::VectorXd::Constant(n, 100.0), Eigen::VectorXd::Constant(n, 2.0));
+  set_effort_limits(effort_limits_urdf());
   applied_torque_ = Eigen::VectorXd::Zero(n);
-  for (int j = 0; j < n; ++j) tree_joint_of_.push_back(joint_body_[j] - 1);
 
   std::vector<int> parents;
   for (const RigidBody& body : model_.bodies) parents.push_back(body.parent);
   dynamics_.set_structure(parents, !options.fixed_base);
   tree_bodies_.resize(n_bodies);
-  for (int b = 0; b < n_bodies; ++b) {
-    tree_bodies_[b].parent = model_.bodies[b].parent;
-    tree_bodies_[b].mass_kg = model_.bodies[b].mass_kg;
-  }
+  for (int b = 0; b < n_bodies; ++b) tree_bodies_[b].mass_kg = model_.bodies[b].mass_kg;
   gravity_mps2_ = Eigen::Vector3d(0, 0, -settings.gravity_mps2);
-  const int nt = n_links;  // every body but the base hangs on a revolute joint
-  for (Eigen::VectorXd* v : {&command_.q_rad, &command_.qd_rad_s, &command_.target_q_rad,
-                             &command_.target_qd_rad_s, &command_.kp_nm_per_rad,
-                             &command_.kd_nms_per_rad, &command_.effort_nm}) {
-    *v = Eigen::VectorXd::Zero(nt);  // joints without a servo stay at zero gain and effort
-  }
 
   for (int j = 0; j < n; ++j) {
     const RigidBody& body = model_.bodies[joint_body_[j]];
@@ -241,16 +237,21 @@ void MultiBodyRobot::set_targets(const Eigen::VectorXd& q_rad, const Eigen::Vect
   target_q_ = checked(q_rad, num_joints(), "joint targets")
                   .cwiseMax(lower_)
                   .cwiseMin(upper_);  // a target beyond a limit fights the limit
-  target_qd_ = checked(qd_rad_s, num_joints(), "joint velocity targets");
+  to_tree_order(target_q_, &command_.target_q_rad);
+  to_tree_order(checked(qd_rad_s, num_joints(), "joint velocity targets"), &command_.target_qd_rad_s);
 }
 
 void MultiBodyRobot::set_gains(const Eigen::VectorXd& kp_nm_per_rad, const Eigen::VectorXd& kd_nms_per_rad) {
-  kp_ = checked(kp_nm_per_rad, num_joints(), "kp");
-  kd_ = checked(kd_nms_per_rad, num_joints(), "kd");
+  to_tree_order(checked(kp_nm_per_rad, num_joints(), "kp"), &command_.kp_nm_per_rad);
+  to_tree_order(checked(kd_nms_per_rad, num_joints(), "kd"), &command_.kd_nms_per_rad);
 }
 
 void MultiBodyRobot::set_effort_limits(const Eigen::VectorXd& effort_nm) {
-  effort_ = checked(effort_nm, num_joints(), "effort limits");
+  to_tree_order(checked(effort_nm, num_joints(), "effort limits"), &command_.effort_nm);
+}
+
+void MultiBodyRobot::to_tree_order(const Eigen::VectorXd& per_joint, Eigen::VectorXd* per_tree_joint) const {
+  for (int j = 0; j < num_joints(); ++j) (*per_tree_joint)[tree_joint_of_[j]] = per_joint[j];
 }
 
 void MultiBodyRobot::apply_servos(double dt_s, const std::vector<ContactPoint>& contacts) {
@@ -270,7 +271,7 @@ void MultiBodyRobot::evaluate_dynamics() {
     t.com_m = com.translation();
     t.inertia_kgm2 = com.linear() * inertia_diag_[b].asDiagonal() * com.linear().transpose();
     if (b > 0) {
-      const Eigen::Isometry3d frame = com * com_frame_in_body_[b].inverse();  // = joint frame
+      const Eigen::Isometry3d frame = com * body_in_com_frame_[b];  // = joint frame
       t.joint_axis = frame.linear() * model_.bodies[b].axis_in_body;
       t.joint_point_m = frame.translation();
     }
@@ -283,14 +284,6 @@ void MultiBodyRobot::evaluate_dynamics() {
     command_.qd_rad_s[i] = mb_->getJointVel(i);
   }
   dynamics_.evaluate(tree_bodies_, tree_bodies_[0].com_m, base_twist, command_.qd_rad_s, gravity_mps2_);
-  for (int j = 0; j < num_joints(); ++j) {
-    const int t = tree_joint_of_[j];
-    command_.target_q_rad[t] = target_q_[j];
-    command_.target_qd_rad_s[t] = target_qd_[j];
-    command_.kp_nm_per_rad[t] = kp_[j];
-    command_.kd_nms_per_rad[t] = kd_[j];
-    command_.effort_nm[t] = effort_[j];
-  }
 }
 
 Eigen::VectorXd MultiBodyRobot::joint_positions() const {
@@ -310,7 +303,7 @@ Eigen::Isometry3d MultiBodyRobot::com_frame_pose(int body) const {
 }
 
 Eigen::Isometry3d MultiBodyRobot::body_pose(int body) const {
-  return com_frame_pose(body) * com_frame_in_body_[body].inverse();
+  return com_frame_pose(body) * body_in_com_frame_[body];
 }
 
 Eigen::Vector3d MultiBodyRobot::base_com_velocity() const { return to_eigen(mb_->getBaseVel()); }

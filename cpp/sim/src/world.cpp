@@ -239,7 +239,6 @@ void World::scan_contacts() {
       }
       continue;
     }
-    const double sign = robot_is_a ? 1.0 : -1.0;  // impulses act on body A along +normal
     for (int i = 0; i < man->getNumContacts(); ++i) {
       const btManifoldPoint& pt = man->getContactPoint(i);
       if (pt.getAppliedImpulse() <= 0.0) continue;
@@ -253,6 +252,7 @@ void World::scan_contacts() {
     FootContact& fc = right ? right_contact_ : left_contact_;
     double& fn_sum = right ? right_fn : left_fn;
     Eigen::Vector3d& cop = right ? right_cop : left_cop;
+    const double sign = robot_is_a ? 1.0 : -1.0;  // impulses act on body A along +normal
     for (int i = 0; i < man->getNumContacts(); ++i) {
       const btManifoldPoint& pt = man->getContactPoint(i);
       const double fn = pt.getAppliedImpulse() / dt;

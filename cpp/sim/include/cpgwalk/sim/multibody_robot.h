@@ -70,9 +70,6 @@ class MultiBodyRobot {
   void set_gains(const Eigen::VectorXd& kp_nm_per_rad, const Eigen::VectorXd& kd_nms_per_rad);
   void set_effort_limits(const Eigen::VectorXd& effort_nm);
   const Eigen::VectorXd& target_positions() const { return target_q_; }
-  const Eigen::VectorXd& kp() const { return kp_; }
-  const Eigen::VectorXd& kd() const { return kd_; }
-  const Eigen::VectorXd& effort_limits() const { return effort_; }
 
   /// Computes the servo torques for a step of `dt_s` seconds and applies them; the
   /// `contacts` (points that pushed on the ground last step) are predicted as fixed.
@@ -112,16 +109,18 @@ class MultiBodyRobot {
   btMultiBodyDynamicsWorld& world_;
   btMultiBody* mb_ = nullptr;
   std::vector<Eigen::Isometry3d> com_frame_in_body_;  // principal-axes COM frame per body
+  std::vector<Eigen::Isometry3d> body_in_com_frame_;  // its inverse
   std::vector<btMultiBodyLinkCollider*> colliders_;   // per body
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<btMultiBodyJointLimitConstraint*> limits_;
   std::vector<int> joint_body_;                        // actuated joint -> body
   std::vector<std::string> joint_names_;
-  Eigen::VectorXd target_q_, target_qd_, kp_, kd_, effort_;
+  Eigen::VectorXd target_q_;                           // clamped, per actuated joint
   Eigen::VectorXd lower_, upper_;
   Eigen::VectorXd applied_torque_;                     // N m, per actuated joint
 
-  // Servo: dynamics and command in tree order (body b >= 1 is tree joint b - 1).
+  // Servo: dynamics and command in tree order (body b >= 1 is tree joint b - 1); the
+  // setters write targets, gains and effort limits there, each step reads the state.
   std::vector<Eigen::Vector3d> inertia_diag_;          // principal inertia per body
   std::vector<int> tree_joint_of_;                     // actuated joint -> tree joint
   Eigen::Vector3d gravity_mps2_;
@@ -131,6 +130,7 @@ class MultiBodyRobot {
   StablePd servo_;
   /// Loads the current state into tree_bodies_ and command_ and evaluates dynamics_.
   void evaluate_dynamics();
+  void to_tree_order(const Eigen::VectorXd& per_joint, Eigen::VectorXd* per_tree_joint) const;
 };
 
 }  // namespace cpgwalk::sim

@@ -28,8 +28,8 @@ inline Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
 }
 
 /// One body's state in world axes at the instant of evaluation.
+/// (The tree's structure is given once, to TreeDynamics::set_structure.)
 struct TreeBody {
-  int parent = -1;                                          // -1 for the base
   double mass_kg = 0.0;
   Eigen::Vector3d com_m = Eigen::Vector3d::Zero();          // world
   Eigen::Matrix3d inertia_kgm2 = Eigen::Matrix3d::Zero();   // about the COM, world axes
