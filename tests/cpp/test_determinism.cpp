@@ -1,5 +1,7 @@
 // Same seed, same trajectory, bit for bit; threads change nothing.
 #include <gtest/gtest.h>
+#include <BulletDynamics/ConstraintSolver/btTypedConstraint.h>
+#include <BulletDynamics/Dynamics/btRigidBody.h>
 
 #include <cmath>
 #include <thread>
@@ -46,6 +48,43 @@ TEST(Determinism, SameSeedSameTrajectoryBitForBit) {
 
 TEST(Determinism, DifferentSeedsDiffer) {
   EXPECT_NE(run(noisy("b", 11)), run(noisy("b", 12)));
+}
+
+// Worlds are built on the batched env's worker threads. A scenario must not touch state
+// shared between worlds while it builds or tears down (Bullet's one-body constraints all
+// anchor to a single static body, and adding a constraint writes to it: the seesaws of
+// (d) once corrupted the heap when two threads built their worlds at the same moment).
+TEST(Determinism, WorldsBuiltAndDestroyedOnFourThreadsAtOnce) {
+  constexpr int kThreads = 4, kWorldsPerThread = 25;
+  std::vector<std::thread> threads;
+  std::vector<int> built(kThreads, 0);
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([t, &built] {
+      for (int k = 0; k < kWorldsPerThread; ++k) {
+        World w(test::coman_config("d", 100 * t + k));
+        w.step(1);
+        built[t] += std::isfinite(w.base_state().position_m.z()) ? 1 : 0;
+      }
+    });
+  }
+  for (auto& th : threads) th.join();
+  for (int t = 0; t < kThreads; ++t) EXPECT_EQ(built[t], kWorldsPerThread) << "thread " << t;
+  // The race needs two threads in the same few instructions, so the loop above rarely
+  // catches it; what makes it possible can be seen directly: a world with seesaws must
+  // leave Bullet's shared static body alone.
+  {
+    World d(test::coman_config("d", 1));
+    EXPECT_EQ(btTypedConstraint::getFixedBody().getNumConstraintRefs(), 0);
+  }
+  // And the worlds built that way still step as a world built alone does.
+  const std::vector<double> alone = run(noisy("d", 6));
+  std::vector<double> ta, tb;
+  std::thread t1([&] { ta = run(noisy("d", 6)); });
+  std::thread t2([&] { tb = run(noisy("d", 6)); });
+  t1.join();
+  t2.join();
+  EXPECT_EQ(alone, ta);
+  EXPECT_EQ(alone, tb);
 }
 
 TEST(Determinism, TwoThreadsEqualSequential) {

@@ -1,7 +1,6 @@
 // The four scenarios of the paper (Section "Simulated Scenarios").
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
 #include <BulletCollision/CollisionShapes/btStaticPlaneShape.h>
-#include <BulletDynamics/ConstraintSolver/btHingeConstraint.h>
 
 #include <cmath>
 #include <stdexcept>
@@ -167,10 +166,8 @@ class IslandsScenario : public ScenarioBase {
       const Eigen::Isometry3d pose = at(0, y, kShore_m - kPlankThickness_m / 2);
       btRigidBody* plank = parts_.add_dynamic(w, std::move(box), pose, 10.0, s.ground_friction);
       plank->setDamping(0.0, 0.5);
-      auto hinge = std::make_unique<btHingeConstraint>(*plank, btVector3(0, 0, 0),
-                                                       btVector3(0, 1, 0));
-      hinge->setLimit(-kSeesawMax_rad, kSeesawMax_rad);
-      parts_.add_constraint(w, std::move(hinge));
+      parts_.add_hinge_to_ground(w, *plank, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitY(),
+                                 -kSeesawMax_rad, kSeesawMax_rad);
     }
     // A volume from the sea floor to the surface (z = 0), so nothing passes through it.
     auto water = std::make_unique<btBoxShape>(btVector3(10.0, 10.0, 0.25));

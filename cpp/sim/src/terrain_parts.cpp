@@ -1,8 +1,10 @@
 #include "terrain_parts.h"
 
 #include <BulletCollision/CollisionShapes/btHeightfieldTerrainShape.h>
+#include <BulletDynamics/ConstraintSolver/btHingeConstraint.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "bullet_eigen.h"
 #include "cpgwalk/sim/multibody_robot.h"
@@ -63,9 +65,44 @@ btCollisionObject* TerrainParts::add_sensor_volume(btMultiBodyDynamicsWorld& w,
   return raw;
 }
 
-void TerrainParts::add_constraint(btMultiBodyDynamicsWorld& w, std::unique_ptr<btTypedConstraint> c) {
-  w.addConstraint(c.get(), /*disableCollisionsBetweenLinkedBodies=*/true);
-  constraints_.push_back(std::move(c));
+btRigidBody& TerrainParts::ground_anchor() {
+  if (!ground_anchor_) {
+    // Mass 0, no shape, identity pose: the solver treats it as the fixed world.
+    ground_anchor_ = std::make_unique<btRigidBody>(0.0, nullptr, nullptr);
+  }
+  return *ground_anchor_;
+}
+
+void TerrainParts::add_hinge_to_ground(btMultiBodyDynamicsWorld& w, btRigidBody& body,
+                                       const Eigen::Vector3d& pivot_in_body_m,
+                                       const Eigen::Vector3d& axis_in_body, double lower_rad,
+                                       double upper_rad) {
+  // The hinge frame in the body: z along the axis, x from the body's x axis (or z, if the
+  // axis is along x), as Bullet's one-body hinge picks it; the ground frame is where that
+  // frame is now, so the hinge starts at angle 0.
+  const Eigen::Vector3d z = axis_in_body.normalized();
+  Eigen::Vector3d x = Eigen::Vector3d::UnitX();
+  if (std::abs(z.dot(x)) > 1.0 - 1e-9) {
+    x = z.x() > 0 ? Eigen::Vector3d(0, 0, -1) : Eigen::Vector3d(0, 0, 1);
+  }
+  const Eigen::Vector3d y = z.cross(x).normalized();
+  x = y.cross(z);
+  Eigen::Isometry3d in_body = Eigen::Isometry3d::Identity();
+  in_body.linear() << x, y, z;
+  in_body.translation() = pivot_in_body_m;
+  const Eigen::Isometry3d in_ground = to_eigen(body.getCenterOfMassTransform()) * in_body;
+  // Basis entry by entry, not through a quaternion: the frames stay exact.
+  const auto bt_frame = [](const Eigen::Isometry3d& f) {
+    const Eigen::Matrix3d& r = f.linear();
+    return btTransform(btMatrix3x3(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2),
+                                   r(2, 0), r(2, 1), r(2, 2)),
+                       to_bt(Eigen::Vector3d(f.translation())));
+  };
+  auto hinge = std::make_unique<btHingeConstraint>(body, ground_anchor(), bt_frame(in_body),
+                                                   bt_frame(in_ground));
+  hinge->setLimit(lower_rad, upper_rad);
+  w.addConstraint(hinge.get(), /*disableCollisionsBetweenLinkedBodies=*/true);
+  constraints_.push_back(std::move(hinge));
 }
 
 btRigidBody* TerrainParts::add_heightfield(btMultiBodyDynamicsWorld& w, int nx, int ny,

@@ -27,7 +27,12 @@ class TerrainParts {
   btCollisionObject* add_sensor_volume(btMultiBodyDynamicsWorld& w,
                                        std::unique_ptr<btCollisionShape> shape,
                                        const Eigen::Isometry3d& pose);
-  void add_constraint(btMultiBodyDynamicsWorld& w, std::unique_ptr<btTypedConstraint> c);
+  /// A hinge between `body` and the ground (world frame): about `axis_in_body` through
+  /// `pivot_in_body_m`, limited to [lower_rad, upper_rad] from the pose `body` has now.
+  void add_hinge_to_ground(btMultiBodyDynamicsWorld& w, btRigidBody& body,
+                           const Eigen::Vector3d& pivot_in_body_m,
+                           const Eigen::Vector3d& axis_in_body, double lower_rad,
+                           double upper_rad);
   /// Heightfield over [x0, x0 + (nx-1) h] x [y0, y0 + (ny-1) h]; heights[j * nx + i] (m).
   btRigidBody* add_heightfield(btMultiBodyDynamicsWorld& w, int nx, int ny, double spacing_m,
                                double x0, double y0, std::vector<double> heights, double friction);
@@ -42,7 +47,14 @@ class TerrainParts {
 
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<std::unique_ptr<btCollisionObject>> objects_;
+  btRigidBody& ground_anchor();
+
   std::vector<std::unique_ptr<btTypedConstraint>> constraints_;
+  // The ground end of this world's hinges: a static body at the world origin, never added
+  // to the world. Bullet's one-body constraints anchor instead to a single static body
+  // shared by every world, which each new constraint writes to (its constraint list):
+  // worlds built on two threads at once then corrupt the heap.
+  std::unique_ptr<btRigidBody> ground_anchor_;
   std::vector<std::unique_ptr<std::vector<double>>> height_data_;  // heightfields keep a pointer
 };
 
