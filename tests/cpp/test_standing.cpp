@@ -92,6 +92,26 @@ TEST(Contacts, FeetCarryTheWholeWeightWhenStanding) {
   }
 }
 
+// After a reset the robot hangs 1 mm above its start: nothing touches it until it lands.
+// Bullet keeps the old pose's contact manifolds (and their impulses) until the next
+// collision pass; the sensors must not report them.
+TEST(Contacts, AResetForgetsTheContactsOfThePoseBefore) {
+  World w(test::coman_config("a", 2));
+  w.push(Eigen::Vector3d(400, 0, 0), 0.2, Eigen::Vector3d::Zero());
+  w.step(static_cast<int>(3.0 / w.time_step_s()));
+  ASSERT_TRUE(w.non_foot_contact()) << "precondition: the push must topple COMAN";
+  w.reset_robot();
+  const SensorReadings r = w.sensors();
+  EXPECT_FALSE(r.right_foot.in_contact || r.left_foot.in_contact);
+  EXPECT_EQ(r.right_foot.force_world_n.norm() + r.left_foot.force_world_n.norm(), 0.0);
+  EXPECT_FALSE(w.non_foot_contact());
+  EXPECT_FALSE(w.touching_water());
+  w.step(static_cast<int>(0.2 / w.time_step_s()));  // it lands on its feet
+  const SensorReadings landed = w.sensors();
+  EXPECT_TRUE(landed.right_foot.in_contact && landed.left_foot.in_contact);
+  EXPECT_FALSE(w.non_foot_contact());
+}
+
 TEST(Imu, ReadsGravityWhenStill) {
   World w(test::coman_config("a", 2));
   w.step(800);

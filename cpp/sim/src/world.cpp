@@ -189,10 +189,6 @@ int World::step(int n) {
 }
 
 const std::vector<ContactPoint>& World::pushing_contacts() {
-  if (steps_ == 0) {  // no contact solved since the reset
-    pushing_contacts_.clear();
-    return pushing_contacts_;
-  }
   scan_contacts();
   return pushing_contacts_;
 }
@@ -219,6 +215,9 @@ void World::scan_contacts() {
   right_contact_ = left_contact_ = FootContact{};
   water_contact_ = non_foot_contact_ = false;
   pushing_contacts_.clear();
+  // Since a reset (or construction) no collision pass has run: the manifolds Bullet holds
+  // are the old pose's, and the robot now hangs 1 mm above the ground.
+  if (steps_ == 0) return;
   const double dt = time_step_s();
   double right_fn = 0.0, left_fn = 0.0;
   Eigen::Vector3d right_cop = Eigen::Vector3d::Zero(), left_cop = Eigen::Vector3d::Zero();
