@@ -44,11 +44,10 @@ class TerrainParts {
   btRigidBody* add_body(btMultiBodyDynamicsWorld& w, std::unique_ptr<btCollisionShape> shape,
                         const Eigen::Isometry3d& pose, double mass_kg, double friction,
                         bool kinematic);
+  btRigidBody& ground_anchor();  // created on first use
 
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<std::unique_ptr<btCollisionObject>> objects_;
-  btRigidBody& ground_anchor();
-
   std::vector<std::unique_ptr<btTypedConstraint>> constraints_;
   // The ground end of this world's hinges: a static body at the world origin, never added
   // to the world. Bullet's one-body constraints anchor instead to a single static body
