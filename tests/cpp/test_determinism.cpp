@@ -76,15 +76,6 @@ TEST(Determinism, WorldsBuiltAndDestroyedOnFourThreadsAtOnce) {
     World d(test::coman_config("d", 1));
     EXPECT_EQ(btTypedConstraint::getFixedBody().getNumConstraintRefs(), 0);
   }
-  // And the worlds built that way still step as a world built alone does.
-  const std::vector<double> alone = run(noisy("d", 6));
-  std::vector<double> ta, tb;
-  std::thread t1([&] { ta = run(noisy("d", 6)); });
-  std::thread t2([&] { tb = run(noisy("d", 6)); });
-  t1.join();
-  t2.join();
-  EXPECT_EQ(alone, ta);
-  EXPECT_EQ(alone, tb);
 }
 
 TEST(Determinism, TwoThreadsEqualSequential) {

@@ -8,7 +8,6 @@
 namespace cpgwalk::sim {
 namespace {
 
-
 TEST(JointTorque, MatchesAnalyticGravityTorque) {
   for (double angle : {0.0, 0.5, -0.8}) {
     World w(test::pendulum_config());

@@ -173,7 +173,8 @@ int World::step(int n) {
       robot_->add_force(torso_body_, push_force_n_, point);
       --push_steps_left_;
     }
-    robot_->apply_servos(dt, pushing_contacts());
+    scan_contacts();  // the points that pushed last step: the servo holds them at rest
+    robot_->apply_servos(dt, pushing_contacts_);
     dynamics_->stepSimulation(dt, 0, dt);
     time_s_ += dt;
     ++steps_;
@@ -186,11 +187,6 @@ int World::step(int n) {
     imu_prev_velocity_ = v;
   }
   return taken;
-}
-
-const std::vector<ContactPoint>& World::pushing_contacts() {
-  scan_contacts();
-  return pushing_contacts_;
 }
 
 void World::push(const Eigen::Vector3d& force_world_n, double duration_s,

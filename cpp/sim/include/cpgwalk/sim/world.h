@@ -106,8 +106,6 @@ class World {
 
  private:
   void scan_contacts();
-  /// Robot points the ground pushed on in the last step: the servos' fixed points.
-  const std::vector<ContactPoint>& pushing_contacts();
   void place_robot_on_ground(double x, double y, double yaw, const Eigen::VectorXd& q);
   Eigen::Vector3d imu_velocity() const;
 
@@ -137,7 +135,7 @@ class World {
   std::int64_t contacts_scanned_at_ = -1;
   FootContact right_contact_, left_contact_;
   bool water_contact_ = false, non_foot_contact_ = false;
-  std::vector<ContactPoint> pushing_contacts_;
+  std::vector<ContactPoint> pushing_contacts_;  // robot points the ground pushed on last step
 };
 
 }  // namespace cpgwalk::sim
