@@ -72,11 +72,11 @@ void check_seconds(double s) {
 void bind_bench(py::module_& m) {
   m.def("bench_physics",
         [](const std::string& scenario, const std::string& model_path, double sim_seconds, bool moving_targets,
-           int threads, std::optional<double> dt, std::optional<int> iterations) {
+           int threads, const std::string& physics_preset, std::optional<double> dt, std::optional<int> iterations) {
           if (threads < 1 || threads > 256) throw py::value_error("threads must be in [1, 256]");
           check_seconds(sim_seconds);
           const WorldConfig c =
-              make_config(scenario, 1, model_path, dt, iterations, 0.0, true, false, std::nullopt, std::nullopt);
+              make_config(scenario, 1, model_path, physics_preset, dt, iterations, 0.0, true, false, std::nullopt, std::nullopt);
           PhysicsBenchResult r;
           {
             py::gil_scoped_release release;
@@ -86,7 +86,7 @@ void bind_bench(py::module_& m) {
           return physics_dict(r);
         },
         py::arg("scenario"), py::arg("model_path"), py::arg("sim_seconds") = 10.0, py::arg("moving_targets") = false,
-        py::arg("threads") = 1, py::arg("time_step_s") = py::none(), py::arg("solver_iterations") = py::none(),
+        py::arg("threads") = 1, py::arg("physics_preset") = "default", py::arg("time_step_s") = py::none(), py::arg("solver_iterations") = py::none(),
         "Physics throughput, measured in C++ with one world per thread.");
 
   m.def("bench_engine",
@@ -106,10 +106,10 @@ void bind_bench(py::module_& m) {
 
   m.def("bench_controller",
         [](const std::string& scenario, const std::string& model_path, double sim_seconds,
-           const engine::WalkCommand& command) {
+           const engine::WalkCommand& command, const std::string& physics_preset) {
           check_seconds(sim_seconds);
           const WorldConfig c =
-              make_config(scenario, 1, model_path, std::nullopt, std::nullopt, 0.0, true, false, std::nullopt, std::nullopt);
+              make_config(scenario, 1, model_path, physics_preset, std::nullopt, std::nullopt, 0.0, true, false, std::nullopt, std::nullopt);
           ControllerBenchResult r;
           {
             py::gil_scoped_release release;
@@ -118,7 +118,7 @@ void bind_bench(py::module_& m) {
           return controller_dict(r);
         },
         py::arg("scenario"), py::arg("model_path"), py::arg("sim_seconds") = 10.0,
-        py::arg("command") = bench_walk_command(),
+        py::arg("command") = bench_walk_command(), py::arg("physics_preset") = "default",
         "WalkController.step (engine update + its physics steps) per second while walking.");
 }
 

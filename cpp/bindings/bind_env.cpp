@@ -68,10 +68,11 @@ void bind_env(py::module_& m) {
       .def(py::init([](const std::string& scenario, int num_envs, int num_threads, std::uint64_t seed,
                        const std::string& model_path, double max_episode_s, double observation_noise,
                        double push_force_n, double push_interval_s, double push_duration_s,
-                       int engine_updates_per_step, double residual_cutoff_hz) {
+                       int engine_updates_per_step, double residual_cutoff_hz, const std::string& physics_preset) {
              EnvConfig c;
              c.scenario = scenario;
              c.model_path = model_path;
+             c.physics = sim::physics_preset(physics_preset);
              c.max_episode_s = finite_arg(max_episode_s, "max_episode_s");
              c.observation_noise = finite_arg(observation_noise, "observation_noise");
              c.push_force_n = finite_arg(push_force_n, "push_force_n");
@@ -85,7 +86,8 @@ void bind_env(py::module_& m) {
            py::arg("seed") = 0, py::kw_only(), py::arg("model_path"), py::arg("max_episode_s") = 0.0,
            py::arg("observation_noise") = 0.0, py::arg("push_force_n") = 0.0,
            py::arg("push_interval_s") = 4.0, py::arg("push_duration_s") = 0.025,
-           py::arg("engine_updates_per_step") = 4, py::arg("residual_cutoff_hz") = 4.0)
+           py::arg("engine_updates_per_step") = 4, py::arg("residual_cutoff_hz") = 4.0,
+           py::arg("physics_preset") = "default")
       .def_property_readonly("num_envs", [](const PyBatchedEnv& e) { return e.env->num_envs(); })
       .def_property_readonly("num_threads", [](const PyBatchedEnv& e) { return e.env->num_threads(); })
       .def_property_readonly("control_period_s", [](PyBatchedEnv& e) { return e.env->env(0).control_period_s(); })

@@ -17,15 +17,15 @@ using namespace cpgwalk::sim;
 void bind_world(py::module_& m) {
   py::class_<World>(m, "World", "One simulated world: COMAN (or a test model) in a scenario.")
       .def(py::init([](const std::string& scenario, std::uint64_t seed, const std::string& model_path,
-                       std::optional<double> time_step_s, std::optional<int> solver_iterations,
+                       const std::string& physics_preset, std::optional<double> time_step_s, std::optional<int> solver_iterations,
                        double observation_noise, bool coman, bool fixed_base,
                        std::optional<Eigen::Vector3d> base_position, std::optional<double> gravity) {
-             return std::make_unique<World>(make_config(scenario, seed, model_path, time_step_s,
+             return std::make_unique<World>(make_config(scenario, seed, model_path, physics_preset, time_step_s,
                                                         solver_iterations, observation_noise, coman,
                                                         fixed_base, base_position, gravity));
            }),
            py::arg("scenario") = "a", py::arg("seed") = 0, py::kw_only(), py::arg("model_path"),
-           py::arg("time_step_s") = py::none(), py::arg("solver_iterations") = py::none(),
+           py::arg("physics_preset") = "default", py::arg("time_step_s") = py::none(), py::arg("solver_iterations") = py::none(),
            py::arg("observation_noise") = 0.0, py::arg("coman") = true,
            py::arg("fixed_base") = false, py::arg("base_position") = py::none(),
            py::arg("gravity_mps2") = py::none())
@@ -33,6 +33,7 @@ void bind_world(py::module_& m) {
       .def_property_readonly("seed", [](const World& w) { return w.config().seed; })
       .def_property_readonly("time_s", &World::time_s)
       .def_property_readonly("time_step_s", &World::time_step_s)
+      .def_property_readonly("solver_iterations", [](const World& w) { return w.config().physics.solver_iterations; })
       .def_property_readonly("step_count", &World::step_count)
       .def_property_readonly("diverged", &World::diverged)
       .def_property_readonly("num_joints", [](const World& w) { return w.robot().num_joints(); })

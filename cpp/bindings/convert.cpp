@@ -33,6 +33,7 @@ py::dict sensors_dict(const sim::SensorReadings& s) {
 }
 
 sim::WorldConfig make_config(const std::string& scenario, std::uint64_t seed, const std::string& model,
+                             const std::string& physics_preset,
                              std::optional<double> dt, std::optional<int> iterations, double noise,
                              bool coman, bool fixed_base, std::optional<Eigen::Vector3d> base_position,
                              std::optional<double> gravity) {
@@ -40,6 +41,7 @@ sim::WorldConfig make_config(const std::string& scenario, std::uint64_t seed, co
   c.scenario = scenario;
   c.seed = seed;
   c.model_path = model;
+  c.physics = sim::physics_preset(physics_preset);  // explicit fields below override it
   if (dt) c.physics.time_step_s = *dt;
   if (iterations) c.physics.solver_iterations = *iterations;
   if (gravity) c.physics.gravity_mps2 = *gravity;

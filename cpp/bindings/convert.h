@@ -21,6 +21,7 @@ Eigen::Vector4d quat_xyzw(const Eigen::Quaterniond& q);
 
 /// A world configuration; unset optionals keep the C++ defaults.
 sim::WorldConfig make_config(const std::string& scenario, std::uint64_t seed, const std::string& model,
+                             const std::string& physics_preset,
                              std::optional<double> dt, std::optional<int> iterations, double noise,
                              bool coman, bool fixed_base, std::optional<Eigen::Vector3d> base_position,
                              std::optional<double> gravity);

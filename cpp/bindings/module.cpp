@@ -24,6 +24,7 @@ PYBIND11_MODULE(_core, m) {
   const PhysicsSettings defaults;
   m.attr("DEFAULT_TIME_STEP_S") = defaults.time_step_s;
   m.attr("DEFAULT_SOLVER_ITERATIONS") = defaults.solver_iterations;
+  m.attr("PHYSICS_PRESETS") = physics_preset_names();
   m.attr("NOMINAL_POSE_RAD") = Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(
       coman_spec().nominal_pose_rad.data(), kJointCount));
 

@@ -8,6 +8,7 @@ add_library(cpgwalk_sim STATIC
   src/coman_spec.cpp
   src/terrain_parts.cpp
   src/scenarios.cpp
+  src/physics_settings.cpp
   src/world.cpp
   src/benchmark.cpp
   src/walk_controller.cpp

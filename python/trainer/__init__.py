@@ -14,6 +14,7 @@ from ._core import (  # noqa: F401  (re-exported)
     DEFAULT_TIME_STEP_S,
     JOINT_NAMES,
     NOMINAL_POSE_RAD,
+    PHYSICS_PRESETS,
     SCENARIOS,
     ModelError,
 )
@@ -44,7 +45,7 @@ from ._core import (  # noqa: F401  (re-exported: the walk engine)
 )
 
 __all__ = ["World", "ModelError", "JOINT_NAMES", "SCENARIOS", "NOMINAL_POSE_RAD",
-           "DEFAULT_TIME_STEP_S", "DEFAULT_SOLVER_ITERATIONS", "assets_dir", "coman_urdf",
+           "DEFAULT_TIME_STEP_S", "DEFAULT_SOLVER_ITERATIONS", "PHYSICS_PRESETS", "assets_dir", "coman_urdf",
            "PARAMETERS", "PARAMETER_NAMES", "WalkParameters", "WalkCommand", "CommandLimits",
            "WalkState", "Foot", "Pose2", "PfsOscillator", "StepPlan", "EngineConfig", "EngineOutput",
            "WalkEngine", "WalkController", "IkResult", "leg_ik", "leg_fk", "LEG_JOINT_ORDER",

@@ -123,6 +123,71 @@ def pybullet_steps_per_s(seconds: float, time_step_s: float, iterations: int) ->
         p.disconnect(cid)
 
 
+def _recipe_samples_per_s(preset: str, updates: int, threads: int = 2) -> dict:
+    """Our Trainer on the shipped policy's recipe (the config saved in the shipped policy
+    file: 8 envs x 1,024 steps, 5 epochs x 4 minibatches, [128, 128]), one warm-up update,
+    then `updates` timed ones, with the envs on `threads` C++ threads and torch on 1."""
+    import dataclasses
+    import tempfile
+
+    from .rl.policy_file import LoadedPolicy
+    from .rl.trainer import Trainer
+    from .train_cli import SHIPPED_POLICY
+    cfg = dataclasses.replace(LoadedPolicy(SHIPPED_POLICY).config, num_threads=threads, physics_preset=preset,
+                              tensorboard=False, checkpoint_every=1_000_000)
+    with tempfile.TemporaryDirectory() as tmp:
+        trainer = Trainer(cfg, Path(tmp) / "run", quiet=True)
+        trainer.n_updates = 1
+        trainer.run()
+        trainer.n_updates = 1 + updates
+        t0 = time.perf_counter()
+        trainer.run()
+        wall = time.perf_counter() - t0
+    samples = updates * cfg.batch_size
+    return {"preset": preset, "batch": cfg.batch_size, "updates": updates, "env_threads": threads,
+            "torch_threads": 1, "wall_s": wall, "samples_per_s": samples / wall}
+
+
+def compare_presets(presets: list[str], seconds: float, train_updates: int = 3) -> dict:
+    """The physics presets side by side, each figure measured for every preset in turn
+    within this one call (so a change of machine load hits them alike): standing physics
+    steps/s on one core, the learning env's simulated s per wall s (1 env on 1 thread;
+    8 envs on 2 threads), and end-to-end training samples/s on 2 cores with the shipped
+    recipe. `ratio` is each figure of the last preset over the first."""
+    from . import PHYSICS_PRESETS
+    from .envs import BatchedEnv
+    for p in presets:
+        if p not in PHYSICS_PRESETS:
+            raise ValueError(f"unknown physics preset '{p}' (accepted: {', '.join(PHYSICS_PRESETS)})")
+
+    def learning_env(preset: str, n: int, threads: int) -> float:
+        env = BatchedEnv("b", n, threads, 0, physics_preset=preset)
+        env.reset(0)
+        actions = np.zeros((n, env.action_size), np.float32)
+        steps = max(int(round(seconds / env.control_period_s)), 1)
+        env.step(actions)
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            env.step(actions)
+        return n * steps * env.control_period_s / (time.perf_counter() - t0)
+
+    out: dict = {"presets": list(presets), "seconds_per_measurement": seconds}
+    figures = {
+        "physics_standing_steps_per_s_1_core":
+            lambda p: _core.bench_physics("a", coman_urdf(), seconds, False, 1, physics_preset=p)["steps_per_s"],
+        "learning_env_sim_s_per_wall_s_1_env": lambda p: learning_env(p, 1, 1),
+        "learning_env_sim_s_per_wall_s_8_envs_2_threads": lambda p: learning_env(p, 8, 2),
+    }
+    if train_updates > 0:
+        figures["training_samples_per_s_2_cores"] = lambda p: _recipe_samples_per_s(p, train_updates)["samples_per_s"]
+    for name, measure in figures.items():
+        out[name] = {p: measure(p) for p in presets}
+        out[name]["ratio"] = out[name][presets[-1]] / out[name][presets[0]]
+    out["learning_env_sim_s_per_wall_s_per_core_8_envs"] = {
+        p: out["learning_env_sim_s_per_wall_s_8_envs_2_threads"][p] / 2 for p in presets}
+    return out
+
+
 def env_throughput(seconds: float, num_envs: int = 8, scenario: str = "b") -> dict:
     """BatchedEnv.step through the Python binding, baseline (zero) actions, `seconds` of
     simulated time per env: 1 env on 1 thread, `num_envs` envs on 1 and on 2 threads."""
@@ -278,7 +343,10 @@ def mujoco_reference(seconds: float) -> dict | str:
 
 
 def run_benchmarks(seconds: float = 20.0, with_pybullet: bool = True, train_seconds: float | None = None,
-                   with_sb3: bool = True, env_bench_envs: int = 8) -> dict:
+                   with_sb3: bool = True, env_bench_envs: int = 8,
+                   presets: list[str] | None = None, train_updates: int = 3) -> dict:
+    presets = ["iterations20", "default"] if presets is None else presets
+    comparison = compare_presets(presets, seconds, train_updates) if len(presets) > 1 else None
     ours = physics(seconds)
     results = {
         "machine": {"cpus": os.cpu_count(), "python": platform.python_version(),
@@ -299,6 +367,8 @@ def run_benchmarks(seconds: float = 20.0, with_pybullet: bool = True, train_seco
         results["training"] = (f"skipped: {train_seconds:g} s per measurement is under {MIN_TRAIN_SECONDS:g} s "
                                "(pass --train-seconds)")
     results["mujoco_reference"] = mujoco_reference(seconds)
+    if comparison is not None:
+        results["physics_presets"] = comparison
     if with_pybullet:
         same = pybullet_steps_per_s(seconds, DEFAULT_TIME_STEP_S, DEFAULT_SOLVER_ITERATIONS)
         usual = pybullet_steps_per_s(seconds, 1.0 / 240.0, 50)
@@ -319,6 +389,13 @@ def format_table(r: dict) -> str:
     ph = r["physics"]
     lines = [f"time step {r['settings']['time_step_s']:.5f} s, "
              f"{r['settings']['solver_iterations']} solver iterations"]
+    cmp_ = r.get("physics_presets")
+    if cmp_:
+        lines.append("physics presets side by side (" + " -> ".join(cmp_["presets"]) + "):")
+        for k, v in cmp_.items():
+            if isinstance(v, dict) and "ratio" in v:
+                lines.append(f"  {k:48s} " + "  ".join(f"{p} {v[p]:9.1f}" for p in cmp_["presets"])
+                             + f"  ratio {v['ratio']:.2f}x")
     for k in ("standing", "moving_targets"):
         v = ph[k]
         lines.append(f"{k:15s} {v['steps_per_s_1_thread']:9.0f} steps/s/core  "

@@ -25,7 +25,7 @@ def _bench(args: argparse.Namespace) -> int:
 
     results = run_benchmarks(seconds=args.seconds, with_pybullet=not args.no_pybullet,
                              train_seconds=args.train_seconds, with_sb3=not args.no_sb3,
-                             env_bench_envs=args.envs)
+                             env_bench_envs=args.envs, presets=args.presets, train_updates=args.train_updates)
     if args.json:
         print(json.dumps(results, indent=2))
     else:
@@ -77,6 +77,10 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--train-seconds", type=float,
                    help="wall seconds per training-throughput measurement (default: half of --seconds; 0 skips)")
     b.add_argument("--no-sb3", action="store_true", help="skip the stable-baselines3 training comparison")
+    b.add_argument("--presets", nargs="+", default=["iterations20", "default"],
+                   help="physics presets measured side by side (one preset: no comparison)")
+    b.add_argument("--train-updates", type=int, default=3,
+                   help="timed updates of the shipped recipe per preset in the comparison (0: skip training)")
     b.add_argument("--soak", action="store_true",
                    help="instead: the soak run (all scenarios, pushes, noise, random residuals)")
     b.add_argument("--soak-steps", type=int, default=1_000_000, help="env steps of the soak, over all envs")
@@ -115,6 +119,8 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--episodes", type=int, default=20, help="episodes per configuration (the paper: 1000)")
     e.add_argument("--cap", type=float, default=1000.0, help="episode time cap (s)")
     e.add_argument("--seed", type=int, default=0)
+    e.add_argument("--physics", default="default",
+                   help="physics preset (cpgwalk.PHYSICS_PRESETS): default, or iterations20 (the previous settings)")
     e.add_argument("--num-envs", type=int, default=8, help="parallel envs per configuration")
     e.add_argument("--threads", type=int, help="C++ threads stepping them (default: min(2, cpus))")
     e.add_argument("--chunk-episodes", type=int,

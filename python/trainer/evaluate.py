@@ -38,7 +38,7 @@ from typing import Callable, Optional, Sequence
 
 import numpy as np
 
-from . import SCENARIOS
+from . import PHYSICS_PRESETS, SCENARIOS
 from .envs import FALL_REASONS, BatchedEnv
 from .rl.progress import ProgressBar
 
@@ -79,10 +79,13 @@ class EvalSettings:
     chunk_episodes: int = 16
     push_interval_s: float = 4.0
     push_duration_s: float = 0.025
+    physics_preset: str = "default"
 
     def validate(self) -> "EvalSettings":
         if not self.scenarios:
             raise ValueError("--scenarios: give at least one scenario")
+        if self.physics_preset not in PHYSICS_PRESETS:
+            raise ValueError(f"--physics must be one of {', '.join(PHYSICS_PRESETS)}, got '{self.physics_preset}'")
         for s in self.scenarios:
             if s not in SCENARIOS:
                 raise ValueError(f"unknown scenario '{s}' (choose from {', '.join(SCENARIOS)})")
@@ -291,7 +294,7 @@ def summarize(spec_name: str, scenario: str, force_n: float, settings: EvalSetti
             reasons[e["fall_reason"]] = reasons.get(e["fall_reason"], 0) + 1
     return {"policy": spec_name, "scenario": scenario, "force_n": force_label(force_n), "noise": settings.noise,
             "episodes": n, "cap_s": settings.cap_s, "seed": settings.seed,
-            "mean_duration_s": float(d.mean()), "ci95_duration_s": ci(d),
+            "physics_preset": settings.physics_preset, "mean_duration_s": float(d.mean()), "ci95_duration_s": ci(d),
             "min_duration_s": float(d.min()), "max_duration_s": float(d.max()),
             "reward_per_s": float(rps.mean()), "ci95_reward_per_s": ci(rps),
             "mean_reward": float(np.mean([e["reward"] for e in episodes])),
@@ -363,7 +366,8 @@ def evaluate(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads
                 env = BatchedEnv(scenario, n_envs, min(num_threads, n_envs), 0,
                                  max_episode_s=settings.cap_s, push_force_n=force,
                                  observation_noise=settings.noise, push_interval_s=settings.push_interval_s,
-                                 push_duration_s=settings.push_duration_s)
+                                 push_duration_s=settings.push_duration_s,
+                                 physics_preset=settings.physics_preset)
             seed = chunk_seed(settings.seed, scenario, force, ci_)
             make_recorder = ((lambda: _make_recorder(Recorder, env, scenario, seed,
                                                      f"policy {spec.name}, pushes {force_label(force)} N, "
@@ -455,7 +459,8 @@ def markdown_table(result: dict) -> str:
 def run_command(args) -> int:
     settings = EvalSettings(scenarios=list(args.scenarios), forces=list(args.forces), noise=args.noise,
                             episodes=args.episodes, cap_s=args.cap, seed=args.seed, num_envs=args.num_envs,
-                            chunk_episodes=args.chunk_episodes or 2 * args.num_envs).validate()
+                            chunk_episodes=args.chunk_episodes or 2 * args.num_envs,
+                            physics_preset=args.physics).validate()
     threads = args.threads if args.threads is not None else min(2, os.cpu_count() or 1)
     record = Path(args.record) if args.record else None
     _record_dir_check(record)  # fail before any policy is loaded or episode run

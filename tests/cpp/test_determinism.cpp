@@ -3,10 +3,16 @@
 #include <BulletDynamics/ConstraintSolver/btTypedConstraint.h>
 #include <BulletDynamics/Dynamics/btRigidBody.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <stdexcept>
 #include <thread>
+#include <vector>
 
 #include "cpgwalk/sim/coman_spec.h"
+#include "cpgwalk/sim/physics_settings.h"
+#include "cpgwalk/sim/thread_pool.h"
 #include "test_util.h"
 
 namespace cpgwalk::sim {
@@ -87,6 +93,36 @@ TEST(Determinism, TwoThreadsEqualSequential) {
   t2.join();
   EXPECT_EQ(a, ta);
   EXPECT_EQ(b, tb);
+}
+
+// Threads take task indices as they free up: every index runs exactly once per call,
+// whatever the tasks cost and however many calls follow each other.
+TEST(ThreadPool, RunsEveryTaskOnceWhenTheirCostsDiffer) {
+  ThreadPool pool(3);
+  for (int call = 0; call < 50; ++call) {
+    const int n = 1 + call % 17;
+    std::vector<std::atomic<int>> runs(n);
+    pool.parallel_for(n, [&](int i) {
+      if (i % 4 == 0) std::this_thread::sleep_for(std::chrono::microseconds(200));
+      runs[i].fetch_add(1);
+    });
+    for (int i = 0; i < n; ++i) ASSERT_EQ(runs[i].load(), 1) << "call " << call << ", task " << i;
+  }
+  EXPECT_THROW(pool.parallel_for(5, [](int i) { if (i == 3) throw std::runtime_error("task 3"); }),
+               std::runtime_error);
+}
+
+TEST(PhysicsPresets, NamedSettingsAndAClearErrorForOthers) {
+  EXPECT_EQ(physics_preset("default").solver_iterations, PhysicsSettings{}.solver_iterations);
+  EXPECT_EQ(physics_preset("iterations20").solver_iterations, 20);
+  EXPECT_EQ(physics_preset("iterations20").time_step_s, PhysicsSettings{}.time_step_s);
+  try {
+    physics_preset("fast");
+    FAIL() << "no error for an unknown preset";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'fast'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("default, iterations20"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

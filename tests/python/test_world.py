@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 import cpgwalk
+from cpgwalk import envs
 
 
 def test_model_is_queryable(world):
@@ -102,3 +103,28 @@ def test_step_releases_the_gil_and_threads_match_sequential():
     [t.join() for t in threads]
     for s in (1, 2):
         np.testing.assert_array_equal(seq[s], par[s])
+
+
+def test_physics_presets_select_the_solver_settings():
+    assert cpgwalk.PHYSICS_PRESETS == ["default", "iterations20"]
+    assert cpgwalk.World("a", 0).solver_iterations == cpgwalk.DEFAULT_SOLVER_ITERATIONS
+    assert cpgwalk.World("a", 0, physics_preset="iterations20").solver_iterations == 20
+    # An explicit field overrides the preset.
+    assert cpgwalk.World("a", 0, physics_preset="iterations20", solver_iterations=12).solver_iterations == 12
+    with pytest.raises(ValueError, match=r"unknown physics preset 'fast' \(accepted: default, iterations20\)"):
+        cpgwalk.World("a", 0, physics_preset="fast")
+    with pytest.raises(ValueError, match="unknown physics preset"):
+        envs.BatchedEnv("a", 1, 1, 0, physics_preset="fast")
+
+
+def test_the_presets_simulate_differently_and_each_reproducibly():
+    def walk(preset):
+        env = envs.BatchedEnv("b", 1, 1, 3, physics_preset=preset)
+        env.reset(3)
+        for _ in range(50):
+            env.step(np.zeros((1, envs.ACTION_SIZE), np.float32))
+        return env.robot_xy_yaw(0)
+    a, b = walk("default"), walk("iterations20")
+    np.testing.assert_array_equal(a, walk("default"))
+    assert not np.array_equal(a, b)
+    assert np.abs(a - b).max() < 0.05  # the same walk, 1 s of it

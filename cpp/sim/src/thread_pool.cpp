@@ -7,7 +7,7 @@ namespace cpgwalk::sim {
 
 ThreadPool::ThreadPool(int num_threads) {
   if (num_threads < 1) throw std::invalid_argument("thread pool: need >= 1 thread, got " + std::to_string(num_threads));
-  for (int i = 1; i < num_threads; ++i) workers_.emplace_back([this, i] { worker_loop(i); });
+  for (int i = 1; i < num_threads; ++i) workers_.emplace_back([this] { worker_loop(); });
 }
 
 ThreadPool::~ThreadPool() {
@@ -19,11 +19,8 @@ ThreadPool::~ThreadPool() {
   for (std::thread& t : workers_) t.join();
 }
 
-void ThreadPool::run_chunk(int thread_index) {
-  const int threads = num_threads();
-  const int begin = static_cast<int>(static_cast<long>(n_) * thread_index / threads);
-  const int end = static_cast<int>(static_cast<long>(n_) * (thread_index + 1) / threads);
-  for (int i = begin; i < end; ++i) {
+void ThreadPool::run_tasks() {
+  for (int i = next_.fetch_add(1, std::memory_order_relaxed); i < n_; i = next_.fetch_add(1, std::memory_order_relaxed)) {
     try {
       (*task_)(i);
     } catch (...) {
@@ -33,7 +30,7 @@ void ThreadPool::run_chunk(int thread_index) {
   }
 }
 
-void ThreadPool::worker_loop(int index) {
+void ThreadPool::worker_loop() {
   long seen = 0;
   for (;;) {
     {
@@ -42,7 +39,7 @@ void ThreadPool::worker_loop(int index) {
       if (stop_) return;
       seen = generation_;
     }
-    run_chunk(index);
+    run_tasks();
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (--pending_ == 0) done_cv_.notify_one();
@@ -55,12 +52,13 @@ void ThreadPool::parallel_for(int n, const std::function<void(int)>& task) {
     std::lock_guard<std::mutex> lock(mutex_);
     task_ = &task;
     n_ = n;
+    next_.store(0, std::memory_order_relaxed);
     pending_ = static_cast<int>(workers_.size());
     error_ = nullptr;
     ++generation_;
   }
   start_cv_.notify_all();
-  run_chunk(0);
+  run_tasks();
   std::exception_ptr error;
   {
     std::unique_lock<std::mutex> lock(mutex_);

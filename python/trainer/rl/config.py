@@ -29,6 +29,7 @@ class TrainConfig:
     max_episode_s: float = 0.0          # 0: no limit while learning (as in the paper)
     observation_noise: float = 0.0
     push_force_n: float = 0.0
+    physics_preset: str = "default"     # cpgwalk.PHYSICS_PRESETS (solver settings)
     # PPO
     learning_rate: float = 3e-4
     lr_schedule: str = "constant"
@@ -56,6 +57,9 @@ class TrainConfig:
         letters = {s[0] if len(s) == 1 else s for s in SCENARIOS}
         if self.scenario not in SCENARIOS and self.scenario not in letters:
             bad("scenario", f"must be one of {list(SCENARIOS)}")
+        from .. import PHYSICS_PRESETS
+        if self.physics_preset not in PHYSICS_PRESETS:
+            bad("physics_preset", f"must be one of {list(PHYSICS_PRESETS)}")
         if self.algorithm not in ALGORITHMS:
             bad("algorithm", f"must be one of {list(ALGORITHMS)}")
         if self.lr_schedule not in LR_SCHEDULES:

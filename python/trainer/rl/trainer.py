@@ -40,7 +40,8 @@ def make_env(config: TrainConfig):
     from ..envs import BatchedEnv
     return BatchedEnv(scenario=config.scenario, num_envs=config.num_envs, num_threads=config.num_threads,
                       seed=config.seed, max_episode_s=config.max_episode_s,
-                      observation_noise=config.observation_noise, push_force_n=config.push_force_n)
+                      observation_noise=config.observation_noise, push_force_n=config.push_force_n,
+                      physics_preset=config.physics_preset)
 
 
 class Trainer:

@@ -1,8 +1,11 @@
 // A fixed set of worker threads that run one parallel-for at a time. The caller's thread
-// works too, so N threads means N - 1 workers. Exceptions thrown by a task are rethrown
-// in the caller (the first one; the remaining tasks of that call still run).
+// works too, so N threads means N - 1 workers. Each thread takes the next task index
+// until none is left, so a slow task (an env in contact-rich motion) does not hold back
+// a whole fixed share. Exceptions thrown by a task are rethrown in the caller (the first
+// one; the remaining tasks of that call still run).
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <exception>
 #include <functional>
@@ -20,18 +23,19 @@ class ThreadPool {
   ThreadPool& operator=(const ThreadPool&) = delete;
 
   int num_threads() const { return static_cast<int>(workers_.size()) + 1; }
-  /// Runs task(i) for i in [0, n), split into contiguous chunks, one per thread.
+  /// Runs task(i) for i in [0, n) on the pool's threads; returns when all are done.
   void parallel_for(int n, const std::function<void(int)>& task);
 
  private:
-  void worker_loop(int index);
-  void run_chunk(int thread_index);
+  void worker_loop();
+  void run_tasks();
 
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable start_cv_, done_cv_;
   const std::function<void(int)>* task_ = nullptr;
   int n_ = 0, pending_ = 0;
+  std::atomic<int> next_{0};  // the next task index to take
   long generation_ = 0;
   bool stop_ = false;
   std::exception_ptr error_;
