@@ -1,6 +1,13 @@
-// Bad input gets an exception that names the problem.
+// Bad input gets an exception that names the problem (and, for bounds, the range).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <fstream>
+
+#include "cpgwalk/engine/walk_engine.h"
+#include "cpgwalk/sim/batched_env.h"
+#include "cpgwalk/sim/mlp_policy.h"
+#include "cpgwalk/sim/walk_controller.h"
 #include "test_util.h"
 
 namespace cpgwalk::sim {
@@ -70,6 +77,100 @@ TEST(Errors, BadPushIsRejected) {
   World w(test::coman_config("a"));
   EXPECT_THROW(w.push(Eigen::Vector3d(NAN, 0, 0), 0.1, Eigen::Vector3d::Zero()), std::invalid_argument);
   EXPECT_THROW(w.push(Eigen::Vector3d(10, 0, 0), -1.0, Eigen::Vector3d::Zero()), std::invalid_argument);
+}
+
+void expect_contains(const std::string& msg, const std::string& part) {
+  EXPECT_NE(msg.find(part), std::string::npos) << "'" << part << "' not in: " << msg;
+}
+
+TEST(Errors, GravityOutsideItsRange) {
+  for (double g : {std::nan(""), -1e9, 1e9}) {
+    WorldConfig c = test::coman_config("a");
+    c.physics.gravity_mps2 = g;
+    const std::string msg = message_of<std::invalid_argument>([&] { World w(c); });
+    expect_contains(msg, "gravity_mps2 must be in [0, 30] m/s^2");
+  }
+}
+
+// The bounds are checked before any thread starts or world is built: these return at once.
+TEST(Errors, BatchedEnvResourceBounds) {
+  EnvConfig c;
+  c.scenario = "a";
+  c.model_path = test::coman_urdf();
+  expect_contains(message_of<std::invalid_argument>([&] { BatchedEnv e(c, 1'000'000'000, 1, 0); }),
+                  "num_envs must be in [1, 1024], got 1000000000");
+  expect_contains(message_of<std::invalid_argument>([&] { BatchedEnv e(c, 0, 1, 0); }), "num_envs");
+  expect_contains(message_of<std::invalid_argument>([&] { BatchedEnv e(c, 1, 100'000, 0); }),
+                  "num_threads must be in [1, 64], got 100000");
+}
+
+TEST(Errors, EngineUpdateBounds) {
+  engine::WalkEngine e;
+  e.set_walking(true);
+  engine::EngineInput in;
+  in.dt_s = 1e300;  // used to loop over the state machine's timer for ever
+  expect_contains(message_of<std::invalid_argument>([&] { e.update(in); }), "is outside (0, 0.05] s");
+  in.dt_s = 0.005;
+  in.attitude.roll_rad = 1e6;  // used to give joint targets of 300,000 rad
+  expect_contains(message_of<std::invalid_argument>([&] { e.update(in); }), "must be in [-pi, pi]");
+  in.attitude.roll_rad = 0.1;
+  EXPECT_NO_THROW(e.update(in));
+}
+
+// The controller's update period is checked where the pairing is made.
+TEST(Errors, ControllerUpdatePeriodBeyondTheEngine) {
+  WorldConfig c = test::coman_config("a");
+  c.physics.time_step_s = 0.02;
+  World w(c);
+  WalkControllerConfig cc;
+  cc.physics_steps_per_update = 3;  // 0.06 s
+  expect_contains(message_of<std::invalid_argument>([&] { WalkController ctl(w, cc); }),
+                  "exceeds the engine's longest update");
+}
+
+class PolicyFile : public ::testing::Test {
+ protected:
+  std::string write(const std::string& text) {
+    const std::string path = ::testing::TempDir() + "policy_" +
+                             ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".txt";
+    std::ofstream(path) << text;
+    return path;
+  }
+  static std::string error_of(const std::string& path) {
+    return message_of<std::runtime_error>([&] { MlpPolicy p(path); });
+  }
+  // A valid 2-input, 1-output, one-layer policy up to its weights.
+  static constexpr const char* kHead =
+      "cpgwalk-mlp 1\nobs_size 2 act_size 1 activation tanh layers 1 clip 10 epsilon 1e-8\n"
+      "mean 0 0\nvar 1 1\nlayer 2 1\n";
+};
+
+TEST_F(PolicyFile, AValidFileLoads) {
+  const MlpPolicy p(write(std::string(kHead) + "0.5 -0.5\n0.1\n"));
+  EXPECT_EQ(p.observation_size(), 2);
+  EXPECT_NEAR(p.act(Eigen::Vector2d(1, 1))[0], 0.1, 1e-12);
+}
+
+TEST_F(PolicyFile, EmptyFile) { expect_contains(error_of(write("")), "empty file: not a cpgwalk MLP export"); }
+
+TEST_F(PolicyFile, TruncatedFileNamesTheLineAndTheSizes) {
+  const std::string msg = error_of(write(std::string(kHead) + "0.5\n"));
+  expect_contains(msg, "truncated after line 6");
+  expect_contains(msg, "layer 0 weights (1 x 2) needs 2 numbers, the file ends after 1");
+}
+
+TEST_F(PolicyFile, GarbageNamesTheLineAndTheEntry) {
+  const std::string msg = error_of(write("cpgwalk-mlp 1\nobs_size 2 act_size 1 activation tanh layers 1 clip 10 "
+                                         "epsilon 1e-8\nmean 0 zero\n"));
+  expect_contains(msg, "line 3: bad number for mean[1]: 'zero'");
+  expect_contains(error_of(write("PK\x03\x04 binary")), "not a cpgwalk MLP export");
+}
+
+TEST_F(PolicyFile, SizesThatDoNotChain) {
+  const std::string msg = error_of(write("cpgwalk-mlp 1\nobs_size 2 act_size 1 activation tanh layers 1 clip 10 "
+                                         "epsilon 1e-8\nmean 0 0\nvar 1 1\nlayer 3 1\n"));
+  expect_contains(msg, "line 5: layer 0 takes 3 inputs, the previous gives 2");
+  expect_contains(error_of(write(std::string(kHead) + "0.5 -0.5\n0.1\n7\n")), "line 8: unexpected '7'");
 }
 
 }  // namespace

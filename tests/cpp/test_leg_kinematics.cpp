@@ -61,6 +61,16 @@ TEST(LegKinematics, UnreachableTargetsAreReportedNotSolved) {
   EXPECT_FALSE(solve_leg_ik(nan_target, 1).ok);
 }
 
+// The stretched leg (all angles zero) is at the edge of reach: its FK distance comes out
+// a rounding error above thigh + shank, and IK must still solve it (the README's example).
+TEST(LegKinematics, FullyStretchedLegRoundTrips) {
+  for (int side : {-1, 1}) {
+    const IkResult ik = solve_leg_ik(leg_fk(LegAngles{}, side), side);
+    ASSERT_TRUE(ik.ok) << ik.failure;
+    for (int i = 0; i < kLegJointCount; ++i) EXPECT_NEAR(ik.angles[i], 0.0, 1e-6) << i;
+  }
+}
+
 // The engine's kinematics (written from link lengths) must agree with the simulated
 // robot built from the URDF: same sole pose in the waist frame for random joint angles.
 TEST(LegKinematics, MatchesTheSimulatedModel) {

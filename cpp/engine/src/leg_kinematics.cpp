@@ -62,7 +62,9 @@ IkResult solve_leg_ik(const Eigen::Isometry3d& sole_in_waist, int side, const Le
     out.failure = "non-finite sole target";
     return out;
   }
-  if (d > a + c) {
+  // The tolerance lets the fully stretched leg (FK of zero angles) back in: its distance
+  // comes out a rounding error above a + c. The knee's cosine is clamped below.
+  if (d > a + c + 1e-9) {
     out.failure = fmt("out of reach: hip-ankle distance %.4f m > %.4f m", d, a + c);
     return out;
   }

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -271,14 +272,22 @@ void WalkEngine::solve_joints(const TorsoAttitude& attitude) {
 }
 
 const EngineOutput& WalkEngine::update(const EngineInput& in) {
-  if (!(in.dt_s > 0.0) || !std::isfinite(in.dt_s)) {
-    throw std::invalid_argument("engine update: dt_s must be positive and finite, got " + std::to_string(in.dt_s));
+  if (!(in.dt_s > 0.0 && in.dt_s <= kMaxUpdatePeriod_s)) {
+    std::ostringstream msg;
+    msg << "engine update: dt_s = " << in.dt_s << " is outside (0, " << kMaxUpdatePeriod_s << "] s";
+    throw std::invalid_argument(msg.str());
   }
   const TorsoAttitude& a = in.attitude;
   if (!std::isfinite(a.roll_rad) || !std::isfinite(a.pitch_rad) || !std::isfinite(a.roll_rate_rad_s) ||
       !std::isfinite(a.pitch_rate_rad_s) || !std::isfinite(in.right_foot_force_n) ||
       !std::isfinite(in.left_foot_force_n)) {
     throw std::invalid_argument("engine update: non-finite attitude or foot force");
+  }
+  if (std::fabs(a.roll_rad) > kMaxAttitude_rad || std::fabs(a.pitch_rad) > kMaxAttitude_rad) {
+    std::ostringstream msg;
+    msg << "engine update: roll_rad = " << a.roll_rad << ", pitch_rad = " << a.pitch_rad
+        << ": both must be in [-pi, pi] rad";
+    throw std::invalid_argument(msg.str());
   }
   out_.step_started = false;
   out_.early_touchdown = false;

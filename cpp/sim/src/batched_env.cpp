@@ -6,10 +6,25 @@
 #include <string>
 
 namespace cpgwalk::sim {
+namespace {
+
+// Checked before the pool starts its threads (it is initialized before the body runs).
+int checked_threads(int num_envs, int num_threads) {
+  if (num_envs < 1 || num_envs > kMaxEnvs) {
+    throw std::invalid_argument("batched env: num_envs must be in [1, " + std::to_string(kMaxEnvs) + "], got " +
+                                std::to_string(num_envs));
+  }
+  if (num_threads < 1 || num_threads > kMaxThreads) {
+    throw std::invalid_argument("batched env: num_threads must be in [1, " + std::to_string(kMaxThreads) +
+                                "], got " + std::to_string(num_threads));
+  }
+  return num_threads;
+}
+
+}  // namespace
 
 BatchedEnv::BatchedEnv(const EnvConfig& config, int num_envs, int num_threads, std::uint64_t seed)
-    : pool_(num_threads) {
-  if (num_envs < 1) throw std::invalid_argument("batched env: need >= 1 env, got " + std::to_string(num_envs));
+    : pool_(checked_threads(num_envs, num_threads)) {
   envs_.resize(num_envs);
   // Building worlds is independent per env: do it in parallel too.
   pool_.parallel_for(num_envs, [&](int i) { envs_[i] = std::make_unique<LocomotionEnv>(config, seed + i); });

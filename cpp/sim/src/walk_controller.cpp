@@ -15,6 +15,12 @@ WalkController::WalkController(World& world, WalkControllerConfig config)
     throw std::invalid_argument("physics_steps_per_update must be >= 1, got " +
                                 std::to_string(config_.physics_steps_per_update));
   }
+  // Checked here, not at the first step, so that a bad pairing fails where it is made.
+  if (update_period_s() > engine::kMaxUpdatePeriod_s) {
+    throw std::invalid_argument("physics_steps_per_update x time step = " + std::to_string(update_period_s()) +
+                                " s exceeds the engine's longest update, " +
+                                std::to_string(engine::kMaxUpdatePeriod_s) + " s");
+  }
   imu_in_waist_ = Eigen::Quaterniond(world_.imu_in_base().linear());
   reset();
 }

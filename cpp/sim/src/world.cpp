@@ -28,6 +28,12 @@ void validate(const PhysicsSettings& p) {
     throw std::invalid_argument("physics.solver_iterations must be in [1, 1000], got " +
                                 std::to_string(p.solver_iterations));
   }
+  // 0 (weightless tests) up to about 3 g: beyond it the servos and contacts are far outside
+  // what they were tuned for, and NaN or a huge value diverges on the first step.
+  if (!(p.gravity_mps2 >= 0.0 && p.gravity_mps2 <= 30.0)) {
+    throw std::invalid_argument("physics.gravity_mps2 must be in [0, 30] m/s^2, got " +
+                                std::to_string(p.gravity_mps2));
+  }
 }
 
 MultiBodyRobot::Options robot_options(const WorldConfig& c) {

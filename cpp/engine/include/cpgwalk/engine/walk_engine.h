@@ -25,6 +25,14 @@ namespace cpgwalk::engine {
 
 using JointTargets = std::array<double, kJointCount>;
 
+/// Longest control step update() accepts (s). The engine runs at 200 Hz (5 ms); a step
+/// of 50 ms is already a quarter of the shortest walking step, and beyond it the state
+/// machine would skip whole phases (and a huge dt would loop over its timer for ever).
+constexpr double kMaxUpdatePeriod_s = 0.05;
+/// Largest torso roll or pitch update() accepts (rad): Euler angles lie within it, so
+/// anything larger is not an attitude.
+constexpr double kMaxAttitude_rad = 3.141592653589793;
+
 /// Fixed facts about the robot and the engine's numerics (not tuned while walking).
 struct EngineConfig {
   LegGeometry legs = coman_leg_geometry();
@@ -109,7 +117,8 @@ class WalkEngine {
   /// Idle, feet side by side at the origin of the plan frame, command filter at zero;
   /// the first step will stand on `first_support`.
   void reset(Foot first_support = Foot::kRight);
-  /// One control step. Throws std::invalid_argument on a bad dt or non-finite input.
+  /// One control step. Throws std::invalid_argument for dt outside (0, kMaxUpdatePeriod_s],
+  /// roll or pitch beyond +-kMaxAttitude_rad, or a non-finite input.
   const EngineOutput& update(const EngineInput& input);
   const EngineOutput& output() const { return out_; }
   const StepPlan& step_plan() const { return plan_; }

@@ -25,9 +25,18 @@ struct BatchOutputs {
   std::int32_t* conquered = nullptr;    // [N]: objectives conquered in the episode
 };
 
+/// Resource bounds of one batch. Each env holds a world of about 7.6 MB, so the env cap
+/// keeps a batch under about 8 GB; the thread cap is far above the cores of any machine
+/// this runs on (more threads than cores only add switching) and stops a typo from
+/// exhausting the process limit.
+constexpr int kMaxEnvs = 1024;
+constexpr int kMaxThreads = 64;
+
 class BatchedEnv {
  public:
-  /// Env i gets seed `seed + i`. Throws like LocomotionEnv, or for num_envs/threads < 1.
+  /// Env i gets seed `seed + i`. Throws like LocomotionEnv, or std::invalid_argument for
+  /// num_envs outside [1, kMaxEnvs] or num_threads outside [1, kMaxThreads], before any
+  /// thread is started or world built.
   BatchedEnv(const EnvConfig& config, int num_envs, int num_threads, std::uint64_t seed);
 
   int num_envs() const { return static_cast<int>(envs_.size()); }
