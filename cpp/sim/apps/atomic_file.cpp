@@ -4,12 +4,18 @@
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace cpgwalk::apps {
 
 AtomicFile::AtomicFile(std::string path)
     : path_(std::move(path)), tmp_path_(path_ + ".tmp." + std::to_string(::getpid())) {
+  // The rename at commit() would fail on a directory, after the whole run: refuse it now.
+  struct stat st {};
+  if (::stat(path_.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+    throw std::runtime_error("cannot write '" + path_ + "': it is a directory (give a file name)");
+  }
   out_.open(tmp_path_, std::ios::out | std::ios::trunc);
   if (!out_) {
     throw std::runtime_error("cannot write '" + path_ + "' (" + std::strerror(errno) + ")");

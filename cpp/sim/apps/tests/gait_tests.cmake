@@ -52,6 +52,14 @@ gait_expect_usage_error(schedule.out_of_range
 gait_expect_usage_error(schedule.empty "gait_schedule_empty.txt: no command in the schedule"
   --schedule ${_gait_data_dir}/gait_schedule_empty.txt)
 
+# Outputs are opened before the run: a directory given as a file fails at once.
+gait_expect_usage_error(output.summary_is_a_directory "--summary: cannot write '.*': it is a directory"
+  --summary ${_gait_out_dir} --seconds 2)
+# A policy file cut short names the line and the sizes (the C++ unit tests cover the rest).
+gait_expect_usage_error(policy.truncated
+  "--policy: .*policy_truncated.txt: truncated after line 3: mean needs 100 numbers, the file ends after 3"
+  --policy ${_gait_data_dir}/policy_truncated.txt --seconds 2)
+
 add_test(NAME gait.help COMMAND cpgwalk-gait --help)
 set_tests_properties(gait.help PROPERTIES LABELS "gait"
                      PASS_REGULAR_EXPRESSION "Schedule file: one command per line")
