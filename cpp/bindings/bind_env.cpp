@@ -6,6 +6,7 @@
 #include <pybind11/stl.h>
 
 #include <optional>
+#include <string>
 
 #include "bind.h"
 #include "bind_env.h"
@@ -62,24 +63,34 @@ void bind_env(py::module_& m) {
     reasons.append(std::string(to_string(r)));
   }
   m.attr("FALL_REASONS") = reasons;
+  m.attr("MAX_ENVS") = kMaxEnvs;
+  m.attr("MAX_THREADS") = kMaxThreads;
+  m.def("check_seed", [](const py::object& seed, const std::string& name) { return seed_arg(seed, name.c_str()); },
+        py::arg("seed"), py::arg("name") = "seed",
+        "The seed as an int if it is an integer in [0, 2**64 - 1]; TypeError or ValueError naming it otherwise.");
 
   py::class_<PyBatchedEnv>(m, "BatchedEnv",
                            "N learning environments stepped in C++ by a thread pool, with auto-reset.")
-      .def(py::init([](const std::string& scenario, int num_envs, int num_threads, std::uint64_t seed,
-                       const std::string& model_path, double max_episode_s, double observation_noise,
-                       double push_force_n, double push_interval_s, double push_duration_s,
-                       int engine_updates_per_step, double residual_cutoff_hz) {
+      .def(py::init([](const std::string& scenario, const py::object& num_envs, const py::object& num_threads,
+                       const py::object& seed, const std::string& model_path, const py::object& max_episode_s,
+                       const py::object& observation_noise, const py::object& push_force_n,
+                       const py::object& push_interval_s, const py::object& push_duration_s,
+                       const py::object& engine_updates_per_step, const py::object& residual_cutoff_hz) {
+             // Bounds before any thread starts or world is built (the C++ side checks them too).
+             const int n = static_cast<int>(integer_arg(num_envs, "num_envs", 1, kMaxEnvs));
+             const int threads = static_cast<int>(integer_arg(num_threads, "num_threads", 1, kMaxThreads));
              EnvConfig c;
              c.scenario = scenario;
              c.model_path = model_path;
-             c.max_episode_s = finite_arg(max_episode_s, "max_episode_s");
-             c.observation_noise = finite_arg(observation_noise, "observation_noise");
-             c.push_force_n = finite_arg(push_force_n, "push_force_n");
-             c.push_interval_s = finite_arg(push_interval_s, "push_interval_s");
-             c.push_duration_s = finite_arg(push_duration_s, "push_duration_s");
-             c.engine_updates_per_step = engine_updates_per_step;
-             c.residual_cutoff_hz = finite_arg(residual_cutoff_hz, "residual_cutoff_hz");
-             return std::make_unique<PyBatchedEnv>(c, num_envs, num_threads, seed);
+             c.max_episode_s = number_arg(max_episode_s, "max_episode_s");
+             c.observation_noise = number_arg(observation_noise, "observation_noise");
+             c.push_force_n = number_arg(push_force_n, "push_force_n");
+             c.push_interval_s = number_arg(push_interval_s, "push_interval_s");
+             c.push_duration_s = number_arg(push_duration_s, "push_duration_s");
+             c.engine_updates_per_step = static_cast<int>(integer_arg(engine_updates_per_step,
+                                                                      "engine_updates_per_step", 1, 100));
+             c.residual_cutoff_hz = number_arg(residual_cutoff_hz, "residual_cutoff_hz");
+             return std::make_unique<PyBatchedEnv>(c, n, threads, seed_arg(seed, "seed"));
            }),
            py::arg("scenario") = "b", py::arg("num_envs") = 1, py::arg("num_threads") = 1,
            py::arg("seed") = 0, py::kw_only(), py::arg("model_path"), py::arg("max_episode_s") = 0.0,
@@ -90,7 +101,9 @@ void bind_env(py::module_& m) {
       .def_property_readonly("num_threads", [](const PyBatchedEnv& e) { return e.env->num_threads(); })
       .def_property_readonly("control_period_s", [](PyBatchedEnv& e) { return e.env->env(0).control_period_s(); })
       .def("reset",
-           [](PyBatchedEnv& e, std::optional<std::uint64_t> seed) {
+           [](PyBatchedEnv& e, const py::object& seed_obj) {
+             const std::optional<std::uint64_t> seed =
+                 seed_obj.is_none() ? std::nullopt : std::optional<std::uint64_t>(seed_arg(seed_obj, "seed"));
              float* out = e.obs.mutable_data();
              {
                py::gil_scoped_release release;
@@ -107,8 +120,11 @@ void bind_env(py::module_& m) {
              auto a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(actions);
              if (!a) throw py::type_error("actions: expected a numeric array");
              if (a.ndim() != 2 || a.shape(0) != n || a.shape(1) != kActionSize) {
+               std::string got = "(";
+               for (py::ssize_t k = 0; k < a.ndim(); ++k) got += (k ? ", " : "") + std::to_string(a.shape(k));
+               got += a.ndim() == 1 ? ",)" : ")";
                throw py::value_error("actions: expected shape (" + std::to_string(n) + ", " +
-                                     std::to_string(kActionSize) + "), got ndim " + std::to_string(a.ndim()));
+                                     std::to_string(kActionSize) + ") (num_envs, ACTION_SIZE), got " + got);
              }
              BatchOutputs out{e.obs.mutable_data(), e.rewards.mutable_data(),
                               reinterpret_cast<std::uint8_t*>(e.terminated.mutable_data()),
@@ -127,14 +143,14 @@ void bind_env(py::module_& m) {
            "One control step of every env (GIL released). Returns the buffers (observations, "
            "rewards, terminated, truncated, final_observations, fall_reasons, episode_seconds, "
            "conquered); an env whose episode ended was reset in the same call.")
-      .def("robot_xy_yaw", [](PyBatchedEnv& e, int i) { return e.env->env(i).robot_xy_yaw(); }, py::arg("i"))
+      .def("robot_xy_yaw", [](PyBatchedEnv& e, int i) { return e.env_at(i).robot_xy_yaw(); }, py::arg("i"))
       .def("objective",
            [](PyBatchedEnv& e, int i) {
-             const Objective& o = e.env->env(i).task().objective();
+             const Objective& o = e.env_at(i).task().objective();
              return py::make_tuple(o.x_m, o.y_m, o.theta_rad);
            },
            py::arg("i"), "World-frame objective (x m, y m, theta rad) of env i.")
-      .def("episode_time_s", [](PyBatchedEnv& e, int i) { return e.env->env(i).world().time_s(); }, py::arg("i"));
+      .def("episode_time_s", [](PyBatchedEnv& e, int i) { return e.env_at(i).world().time_s(); }, py::arg("i"));
 
   py::class_<MlpPolicy>(m, "MlpPolicy",
                         "A policy exported as plain text (cpgwalk export-policy), evaluated in C++ with Eigen.")

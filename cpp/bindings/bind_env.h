@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <memory>
+#include <string>
 
 #include "bind.h"
 #include "cpgwalk/sim/batched_env.h"
@@ -37,6 +38,16 @@ struct PyBatchedEnv {
     truncated = py::array_t<bool>(n);
     fall_reasons = py::array_t<std::int32_t>(n);
     conquered = py::array_t<std::int32_t>(n);
+  }
+
+  /// Env i, or IndexError naming the index and the valid range.
+  sim::LocomotionEnv& env_at(int i) {
+    const int n = env->num_envs();
+    if (i < 0 || i >= n) {
+      throw py::index_error("env index " + std::to_string(i) + " is outside [0, " + std::to_string(n - 1) +
+                            "] (num_envs = " + std::to_string(n) + ")");
+    }
+    return env->env(i);
   }
 };
 

@@ -69,7 +69,7 @@ void bind_scene(py::module_& m) {
   auto cls = py::reinterpret_borrow<py::class_<PyBatchedEnv>>(m.attr("BatchedEnv"));
   cls.def(
          "scene_description",
-         [](PyBatchedEnv& e, int i) { return description_dict(describe_scene(e.env->env(i).world())); },
+         [](PyBatchedEnv& e, int i) { return description_dict(describe_scene(e.env_at(i).world())); },
          py::arg("i"),
          "Every collision shape of env i (robot bodies and terrain): {scenario, nodes: [{name, "
          "role, moving, body, pose 4x4}], shapes: [{id, type, node, pose_in_node 4x4, "
@@ -77,7 +77,7 @@ void bind_scene(py::module_& m) {
          "moving_nodes}. Read it again after a reset with a seed (the world is rebuilt).")
       .def(
           "scene_frame",
-          [](PyBatchedEnv& e, int i) { return frame_dict(capture_frame(e.env->env(i))); },
+          [](PyBatchedEnv& e, int i) { return frame_dict(capture_frame(e.env_at(i))); },
           py::arg("i"),
           "Poses of the moving nodes of env i, one row (x, y, z, qx, qy, qz, qw) per entry of "
           "moving_nodes, with time_s, push_active, push_force_n, push_point_m, push_count and "

@@ -10,6 +10,7 @@
 
 #include "bind.h"
 #include "checks.h"
+#include "cpgwalk/engine/velocity_command.h"
 #include "cpgwalk/engine/walk_engine.h"
 
 namespace cpgwalk::bindings {
@@ -17,6 +18,9 @@ namespace cpgwalk::bindings {
 using namespace cpgwalk::engine;
 
 namespace {
+
+// Torso rates beyond a MEMS gyro's usual full scale (2000 deg/s) are not a reading.
+constexpr double kMaxRate = 35.0;
 
 void bind_config(py::module_& m) {
   py::class_<EngineConfig>(m, "EngineConfig", "Fixed facts about the robot and the engine's numerics.")
@@ -98,8 +102,17 @@ void bind_engine(py::module_& m) {
                          "The CPG-ZMP walk engine: reads attitude and foot forces, writes joint targets. "
                          "Not thread-safe: use one engine per thread.")
       .def(py::init<EngineConfig>(), py::arg("config") = EngineConfig{})
-      .def("set_command", &WalkEngine::set_command, py::arg("command"),
-           "Target command; filtered and latched at each step start. ValueError if not finite.")
+      .def("set_command",
+           [](WalkEngine& e, const WalkCommand& c) {
+             // The C++ filter clamps (the learning env's steering relies on it); a caller
+             // asking for more than the limits is told, as cpgwalk-gait tells its user.
+             const std::string why = command_limit_violation(c, e.config().limits);
+             if (!why.empty()) throw py::value_error("command: " + why + " (the engine's CommandLimits)");
+             e.set_command(c);
+           },
+           py::arg("command"),
+           "Target command; filtered and latched at each step start. ValueError if a component is not finite "
+           "or outside config.limits.")
       .def_property_readonly("command_target", &WalkEngine::command_target)
       .def_property_readonly("command_filtered", &WalkEngine::command_filtered)
       .def("set_walking", &WalkEngine::set_walking, py::arg("walking"),
@@ -116,16 +129,19 @@ void bind_engine(py::module_& m) {
            [](WalkEngine& e, double dt, double roll, double pitch, double roll_rate, double pitch_rate,
               double right_force, double left_force) {
              EngineInput in;
-             in.dt_s = dt;  // the engine rejects dt <= 0 itself
-             in.attitude = {finite_arg(roll, "roll_rad"), finite_arg(pitch, "pitch_rad"),
-                            finite_arg(roll_rate, "roll_rate_rad_s"), finite_arg(pitch_rate, "pitch_rate_rad_s")};
+             in.dt_s = dt;  // the engine checks dt in (0, kMaxUpdatePeriod_s] itself
+             in.attitude = {range_arg(roll, -kMaxAttitude_rad, kMaxAttitude_rad, "roll_rad", "rad"),
+                            range_arg(pitch, -kMaxAttitude_rad, kMaxAttitude_rad, "pitch_rad", "rad"),
+                            range_arg(roll_rate, -kMaxRate, kMaxRate, "roll_rate_rad_s", "rad/s"),
+                            range_arg(pitch_rate, -kMaxRate, kMaxRate, "pitch_rate_rad_s", "rad/s")};
              in.right_foot_force_n = finite_arg(right_force, "right_force_n");
              in.left_foot_force_n = finite_arg(left_force, "left_force_n");
              return EngineOutput(e.update(in));
            },
            py::arg("dt_s"), py::arg("roll_rad") = 0.0, py::arg("pitch_rad") = 0.0, py::arg("roll_rate_rad_s") = 0.0,
            py::arg("pitch_rate_rad_s") = 0.0, py::arg("right_force_n") = 0.0, py::arg("left_force_n") = 0.0,
-           "One control step: torso roll/pitch (rad) and rates (rad/s), normal force on each sole (N). "
+           "One control step of dt_s in (0, 0.05] s: torso roll/pitch in [-pi, pi] rad and rates in [-35, 35] "
+           "rad/s, normal force on each sole (N). "
            "Returns a copy of the EngineOutput.")
       .def_property_readonly("output", [](const WalkEngine& e) { return EngineOutput(e.output()); })
       .def_property_readonly("step_plan",

@@ -1,6 +1,7 @@
 #include "checks.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -101,6 +102,64 @@ void check_range(const Eigen::VectorXd& v, double lo, double hi, const char* nam
 double finite_arg(double v, const char* name) {
   if (!std::isfinite(v)) throw py::value_error(std::string(name) + " is not finite (" + std::to_string(v) + ")");
   return v;
+}
+
+double range_arg(double v, double lo, double hi, const char* name, const char* unit) {
+  finite_arg(v, name);
+  if (!(v >= lo && v <= hi)) {
+    std::ostringstream s;
+    s << name << " = " << v << " is outside [" << lo << ", " << hi << "]" << (*unit ? " " : "") << unit;
+    throw py::value_error(s.str());
+  }
+  return v;
+}
+
+namespace {
+
+std::string type_and_value(const py::handle& obj) {
+  std::string r = py::repr(obj);
+  if (r.size() > 40) r = r.substr(0, 37) + "...";
+  return std::string(py::str(py::type::handle_of(obj).attr("__name__"))) + " " + r;
+}
+
+bool is_integer(const py::handle& obj) {
+  // numpy integers count; bools do not (True is not a count or a seed).
+  return !PyBool_Check(obj.ptr()) && !py::isinstance<py::float_>(obj) && PyIndex_Check(obj.ptr());
+}
+
+}  // namespace
+
+double number_arg(const py::handle& obj, const char* name) {
+  static const py::handle real = py::object(py::module_::import("numbers").attr("Real")).release();
+  if (PyBool_Check(obj.ptr()) || !py::isinstance(obj, real)) {
+    throw py::type_error(std::string(name) + ": expected a number, got " + type_and_value(obj));
+  }
+  return finite_arg(py::cast<double>(py::float_(py::reinterpret_borrow<py::object>(obj))), name);
+}
+
+long long integer_arg(const py::handle& obj, const char* name, long long lo, long long hi) {
+  if (!is_integer(obj)) {
+    throw py::type_error(std::string(name) + ": expected an integer in [" + std::to_string(lo) + ", " +
+                         std::to_string(hi) + "], got " + type_and_value(obj));
+  }
+  const py::int_ v = py::reinterpret_steal<py::int_>(PyNumber_Index(obj.ptr()));
+  if (v < py::int_(lo) || v > py::int_(hi)) {
+    throw py::value_error(std::string(name) + " = " + std::string(py::str(v)) + " is outside [" +
+                          std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  return v.cast<long long>();
+}
+
+std::uint64_t seed_arg(const py::handle& obj, const char* name) {
+  const char* range = "[0, 2**64 - 1]";
+  if (!is_integer(obj)) {
+    throw py::type_error(std::string(name) + ": expected an integer in " + range + ", got " + type_and_value(obj));
+  }
+  const py::int_ v = py::reinterpret_steal<py::int_>(PyNumber_Index(obj.ptr()));
+  if (v < py::int_(0) || v > py::int_(std::numeric_limits<std::uint64_t>::max())) {
+    throw py::value_error(std::string(name) + " = " + std::string(py::str(v)) + " is outside " + range);
+  }
+  return v.cast<std::uint64_t>();
 }
 
 }  // namespace cpgwalk::bindings

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstddef>
+#include <cstdint>
 
 namespace cpgwalk::bindings {
 
@@ -31,6 +32,20 @@ void check_range(const Eigen::VectorXd& v, double lo, double hi, const char* nam
 
 /// A finite scalar, or ValueError naming it.
 double finite_arg(double v, const char* name);
+
+/// v in [lo, hi] (finite), or ValueError naming it, the range and the unit.
+double range_arg(double v, double lo, double hi, const char* name, const char* unit);
+
+/// A Python real number (int or float; not bool, not str), finite: TypeError naming the
+/// argument and the type given, ValueError if not finite. Taking arguments as objects
+/// keeps pybind's "incompatible function arguments" dump away from the caller.
+double number_arg(const py::handle& obj, const char* name);
+
+/// A Python integer (not bool) in [lo, hi]: TypeError for another type, ValueError outside.
+long long integer_arg(const py::handle& obj, const char* name, long long lo, long long hi);
+
+/// A seed: a Python integer in [0, 2**64 - 1] (the engine's RNGs take 64 bits).
+std::uint64_t seed_arg(const py::handle& obj, const char* name);
 
 /// Any-shaped numeric array (or a scalar) as contiguous doubles; used for time arrays.
 py::array_t<double, py::array::c_style | py::array::forcecast> numeric_array_arg(const py::handle& obj,

@@ -52,6 +52,27 @@ __all__ = ["World", "ModelError", "JOINT_NAMES", "SCENARIOS", "NOMINAL_POSE_RAD"
            "upper_body_pose"]
 
 
+# Gymnasium ids, one per scenario of the paper. Registered on `import cpgwalk`, as
+# Gymnasium's third-party packages do, with string entry points: `gymnasium.make` imports
+# cpgwalk.envs only when an env is made.
+ENV_IDS = {"a": "cpgwalk/Coman-Flat-v0", "b": "cpgwalk/Coman-Uneven-v0",
+           "c": "cpgwalk/Coman-Tilting-v0", "d": "cpgwalk/Coman-Islands-v0"}
+
+
+def _register_gymnasium_ids() -> None:
+    try:
+        import gymnasium
+    except ImportError:  # gymnasium is optional for the C++ API
+        return
+    for letter, env_id in ENV_IDS.items():
+        if env_id not in gymnasium.registry:
+            gymnasium.register(id=env_id, entry_point="cpgwalk.envs:ComanEnv", kwargs={"scenario": letter},
+                               vector_entry_point="cpgwalk.envs:ComanVectorEnv")
+
+
+_register_gymnasium_ids()
+
+
 def assets_dir() -> Path:
     """Folder of the installed models (``assets/`` in the source tree)."""
     return Path(__file__).resolve().parent / "assets"
@@ -69,6 +90,14 @@ class World(_core.World):
     C++ core's (``time_step_s``, ``solver_iterations``, ``observation_noise``, ...).
     """
 
+    OPTIONS = ("time_step_s", "solver_iterations", "observation_noise", "coman", "fixed_base",
+               "base_position", "gravity_mps2")
+
     def __init__(self, scenario: str = "a", seed: int = 0, *, model_path: str | None = None,
                  **kwargs):
+        unknown = sorted(set(kwargs) - set(self.OPTIONS))
+        if unknown:
+            raise TypeError(f"World: unknown keyword(s) {', '.join(unknown)}; accepted: model_path, "
+                            f"{', '.join(self.OPTIONS)}")
+        seed = _core.check_seed(seed)
         super().__init__(scenario, seed, model_path=model_path or coman_urdf(), **kwargs)

@@ -12,7 +12,7 @@ from typing import Any, Optional
 
 import numpy as np
 
-from . import _core, coman_urdf
+from . import ENV_IDS, _core, coman_urdf  # noqa: F401  (ENV_IDS re-exported)
 
 OBSERVATION_SIZE: int = _core.OBSERVATION_SIZE
 ACTION_SIZE: int = _core.ACTION_SIZE
@@ -20,10 +20,19 @@ OBSERVATION_BLOCKS: list[dict] = _core.OBSERVATION_BLOCKS
 ACTION_BLOCKS: list[dict] = _core.ACTION_BLOCKS
 SYMMETRIES: list[dict] = _core.SYMMETRIES
 FALL_REASONS: list[str] = _core.FALL_REASONS
+# Resource bounds of one batch (cpp/sim/include/cpgwalk/sim/batched_env.h says why).
+MAX_ENVS: int = _core.MAX_ENVS
+MAX_THREADS: int = _core.MAX_THREADS
+# The keyword options of BatchedEnv (and of the Gymnasium envs, which pass them on).
+ENV_OPTIONS = ("model_path", "max_episode_s", "observation_noise", "push_force_n", "push_interval_s",
+               "push_duration_s", "engine_updates_per_step", "residual_cutoff_hz")
 
-# Gymnasium ids, one per scenario of the paper.
-ENV_IDS = {"a": "cpgwalk/Coman-Flat-v0", "b": "cpgwalk/Coman-Uneven-v0",
-           "c": "cpgwalk/Coman-Tilting-v0", "d": "cpgwalk/Coman-Islands-v0"}
+
+def check_options(where: str, options: dict) -> None:
+    """TypeError naming a misspelled keyword and the accepted ones."""
+    unknown = sorted(set(options) - set(ENV_OPTIONS))
+    if unknown:
+        raise TypeError(f"{where}: unknown keyword(s) {', '.join(unknown)}; accepted: {', '.join(ENV_OPTIONS)}")
 
 
 @dataclass
@@ -43,6 +52,7 @@ class BatchedEnv:
 
     def __init__(self, scenario: str = "b", num_envs: int = 1, num_threads: int = 1, seed: int = 0,
                  **kwargs: Any):
+        check_options("BatchedEnv", kwargs)
         kwargs.setdefault("model_path", coman_urdf())
         self._env = _core.BatchedEnv(scenario, num_envs, num_threads, seed, **kwargs)
         self.scenario = scenario
@@ -101,20 +111,35 @@ if _gym is not None:
         def __init__(self, scenario: str = "b", **kwargs: Any):
             self.observation_space, self.action_space = _spaces()
             self._kwargs = kwargs
-            self._env = BatchedEnv(scenario, 1, 1, 0, **kwargs)
+            self._env: Optional[BatchedEnv] = BatchedEnv(scenario, 1, 1, 0, **kwargs)
             self._seeded = False
 
+        def _open_env(self) -> BatchedEnv:
+            if self._env is None:
+                raise RuntimeError("ComanEnv: the environment is closed; make a new one")
+            return self._env
+
+        def close(self):
+            self._env = None  # frees the world; step() and reset() now raise
+            super().close()
+
         def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+            env = self._open_env()
+            if seed is not None:
+                _core.check_seed(seed)  # before Gymnasium's own seeding, whose message is less clear
             super().reset(seed=seed)
             if seed is None and not self._seeded:
                 seed = int(self.np_random.integers(0, 2 ** 62))
-            obs = self._env.reset(seed)
+            obs = env.reset(seed)
             self._seeded = True
             return obs[0], {}
 
         def step(self, action):
-            a = np.asarray(action, dtype=np.float32).reshape(1, ACTION_SIZE)
-            r = self._env.step(a)
+            env = self._open_env()
+            a = np.asarray(action, dtype=np.float32)
+            if a.shape != (ACTION_SIZE,):
+                raise ValueError(f"action: expected shape ({ACTION_SIZE},), got {a.shape}")
+            r = env.step(a.reshape(1, ACTION_SIZE))
             done = bool(r.terminated[0] or r.truncated[0])
             obs = r.final_observations[0] if done else r.observations[0]
             info = {"episode_seconds": float(r.episode_seconds[0]), "conquered": int(r.conquered[0]),
@@ -132,27 +157,29 @@ if _gym is not None:
             self.single_observation_space, self.single_action_space = _spaces()
             self.observation_space = _gym.vector.utils.batch_space(self.single_observation_space, num_envs)
             self.action_space = _gym.vector.utils.batch_space(self.single_action_space, num_envs)
-            self._env = BatchedEnv(scenario, num_envs, num_threads, 0, **kwargs)
+            self._env: Optional[BatchedEnv] = BatchedEnv(scenario, num_envs, num_threads, 0, **kwargs)
             self._seeded = False
 
+        def _open_env(self) -> BatchedEnv:
+            if self._env is None:
+                raise RuntimeError("ComanVectorEnv: the environment is closed; make a new one")
+            return self._env
+
+        def close_extras(self, **kwargs):
+            self._env = None  # frees the worlds; step() and reset() now raise
+
         def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+            env = self._open_env()
             if seed is None and not self._seeded:
                 seed = int(np.random.default_rng().integers(0, 2 ** 62))
             self._seeded = True
-            return self._env.reset(seed), {}
+            return env.reset(seed), {}
 
         def step(self, actions):
-            r = self._env.step(np.asarray(actions, dtype=np.float32))
+            r = self._open_env().step(np.asarray(actions, dtype=np.float32))
             done = r.terminated | r.truncated
             infos = {"final_obs": r.final_observations, "_final_obs": done,
                      "episode_seconds": r.episode_seconds, "conquered": r.conquered,
                      "fall_reason": r.fall_reasons}
             return r.observations, r.rewards.astype(np.float64), r.terminated, r.truncated, infos
 
-    def _register() -> None:
-        for letter, env_id in ENV_IDS.items():
-            if env_id not in _gym.registry:
-                _gym.register(id=env_id, entry_point=ComanEnv, kwargs={"scenario": letter},
-                              vector_entry_point=ComanVectorEnv)
-
-    _register()

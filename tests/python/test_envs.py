@@ -1,5 +1,8 @@
 """The learning environment from Python: Gymnasium conformance, seeding, symmetry maps,
 batched stepping, auto-reset, bad actions, and the ecosystem (stable-baselines3)."""
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
@@ -111,3 +114,33 @@ def test_make_vec_gives_the_cpp_vector_env():
     assert isinstance(vec, envs.ComanVectorEnv) and vec.num_envs == 2
     obs, _ = vec.reset(seed=0)
     assert obs.shape == (2, envs.OBSERVATION_SIZE)
+
+
+def test_import_cpgwalk_alone_registers_the_gymnasium_ids():
+    # A fresh interpreter: this test session has imported cpgwalk.envs already.
+    code = ("import cpgwalk, gymnasium, sys; env = gymnasium.make('cpgwalk/Coman-Flat-v0'); "
+            "obs, _ = env.reset(seed=0); print(obs.shape, 'cpgwalk.envs' in sys.modules)")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.split() == ["(100,)", "True"]
+
+
+def test_gym_envs_check_actions_seeds_and_closing():
+    env = gym.make(envs.ENV_IDS["a"])
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"action: expected shape \(32,\), got \(31,\)"):
+        env.step(np.zeros(31, np.float32))
+    with pytest.raises(ValueError, match=r"seed = 1208925819614629174706176 is outside \[0, 2\*\*64 - 1\]"):
+        env.reset(seed=2 ** 80)
+    with pytest.raises(ValueError, match=r"seed = -1 is outside"):
+        env.reset(seed=-1)
+    env.close()
+    with pytest.raises(RuntimeError, match="the environment is closed"):
+        env.step(np.zeros(32, np.float32))
+    vec = gym.make_vec(envs.ENV_IDS["a"], num_envs=2)
+    vec.reset(seed=0)
+    vec.close()
+    with pytest.raises(RuntimeError, match="the environment is closed"):
+        vec.step(np.zeros((2, 32), np.float32))
+    with pytest.raises(TypeError, match="unknown keyword.*push_forse_n"):
+        gym.make(envs.ENV_IDS["a"], push_forse_n=300)
