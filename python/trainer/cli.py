@@ -7,6 +7,19 @@ import sys
 
 from .walk_trace import WARMUP_STEPS
 
+SEED_MAX = 2 ** 64 - 1  # the simulator's RNGs take 64-bit seeds
+
+
+def seed_type(text: str) -> int:
+    """argparse type of a seed: an integer in [0, 2**64 - 1]."""
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer in [0, 2**64 - 1], got '{text}'") from None
+    if not 0 <= v <= SEED_MAX:
+        raise argparse.ArgumentTypeError(f"{v} is outside [0, 2**64 - 1]")
+    return v
+
 
 def _demo(args: argparse.Namespace) -> int:
     from .demo import stand_summary
@@ -66,7 +79,7 @@ def build_parser() -> argparse.ArgumentParser:
     d = sub.add_parser("demo", help="simulate COMAN in a scenario and print a summary")
     d.add_argument("--scenario", default="a", help="a (flat), b (uneven), c (tilting), d (islands)")
     d.add_argument("--seconds", type=float, default=10.0, help="simulated time (s)")
-    d.add_argument("--seed", type=int, default=0)
+    d.add_argument("--seed", type=seed_type, default=0)
     d.set_defaults(func=_demo)
 
     b = sub.add_parser("bench", help="physics, engine and controller throughput, memory; vs PyBullet")
@@ -84,7 +97,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--soak-threads", type=int, default=2)
     b.add_argument("--soak-force", type=float, default=300.0, help="push force (N) every 4 s")
     b.add_argument("--soak-noise", type=float, default=0.1, help="observation noise half-width")
-    b.add_argument("--soak-seed", type=int, default=0)
+    b.add_argument("--soak-seed", type=seed_type, default=0)
     b.set_defaults(func=_bench)
 
     f = sub.add_parser("figure", help="draw a figure of the paper from this code")
@@ -114,7 +127,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="multiplicative observation noise half-width (0.1 = U[0.9, 1.1])")
     e.add_argument("--episodes", type=int, default=20, help="episodes per configuration (the paper: 1000)")
     e.add_argument("--cap", type=float, default=1000.0, help="episode time cap (s)")
-    e.add_argument("--seed", type=int, default=0)
+    e.add_argument("--seed", type=seed_type, default=0)
     e.add_argument("--num-envs", type=int, default=8, help="parallel envs per configuration")
     e.add_argument("--threads", type=int, help="C++ threads stepping them (default: min(2, cpus))")
     e.add_argument("--chunk-episodes", type=int,
@@ -138,3 +151,9 @@ def main(argv: list[str] | None = None) -> int:
     except (ValueError, TypeError, FileNotFoundError) as e:
         print(f"cpgwalk: error: {e}", file=sys.stderr)
         return 2
+    except OSError as e:  # a disk or permission failure while running, not bad input
+        print(f"cpgwalk: error: {e}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:  # commands with something to resume say so themselves
+        print("\ncpgwalk: interrupted", file=sys.stderr)
+        return 130

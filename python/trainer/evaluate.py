@@ -39,7 +39,8 @@ from typing import Callable, Optional, Sequence
 import numpy as np
 
 from . import SCENARIOS
-from .envs import FALL_REASONS, BatchedEnv
+from .envs import FALL_REASONS, MAX_ENVS, MAX_THREADS, BatchedEnv
+from .outputs import check_output_dir, check_output_file
 from .rl.progress import ProgressBar
 
 RESULTS_FORMAT = "cpgwalk-evaluation-1"
@@ -97,8 +98,8 @@ class EvalSettings:
             raise ValueError(f"--episodes must be an integer >= 1, got {self.episodes}")
         if not (math.isfinite(self.cap_s) and self.cap_s > 0):
             raise ValueError(f"--cap must be a positive number of seconds, got {self.cap_s}")
-        if self.num_envs < 1:
-            raise ValueError(f"--num-envs must be >= 1, got {self.num_envs}")
+        if not 1 <= self.num_envs <= MAX_ENVS:
+            raise ValueError(f"--num-envs must be in [1, {MAX_ENVS}], got {self.num_envs}")
         if self.chunk_episodes < 1:
             raise ValueError(f"--chunk-episodes must be >= 1, got {self.chunk_episodes}")
         if self.seed < 0:
@@ -192,9 +193,16 @@ class ResultsFile:
             try:
                 if not line.endswith(b"\n"):
                     raise ValueError("unterminated")
-                out.append(json.loads(line))
+                record = json.loads(line)
+                if not isinstance(record, dict):
+                    raise ValueError("not an object")
+                out.append(record)
             except ValueError:
-                if pos + len(line) == len(raw):
+                if not out:
+                    # Not even a header: someone else's file, which must not be truncated.
+                    raise ResultsMismatch(f"{self.path}: not a cpgwalk evaluation results file (line 1 is not "
+                                          "its JSON header); use another --results file") from None
+                if pos + len(line) == len(raw) and not line.endswith(b"\n"):
                     # An interrupted last write: drop it, it is redone.
                     with open(self.path, "r+b") as fh:
                         fh.truncate(pos)
@@ -457,8 +465,15 @@ def run_command(args) -> int:
                             episodes=args.episodes, cap_s=args.cap, seed=args.seed, num_envs=args.num_envs,
                             chunk_episodes=args.chunk_episodes or 2 * args.num_envs).validate()
     threads = args.threads if args.threads is not None else min(2, os.cpu_count() or 1)
-    record = Path(args.record) if args.record else None
-    _record_dir_check(record)  # fail before any policy is loaded or episode run
+    if not 1 <= threads <= MAX_THREADS:
+        raise ValueError(f"--threads must be in [1, {MAX_THREADS}], got {threads}")
+    # Fail before any policy is loaded or episode run, not after the evaluation.
+    if args.markdown:
+        check_output_file(args.markdown, "--markdown")
+    if args.results:
+        check_output_file(args.results, "--results")
+    record = check_output_dir(args.record, "--record") if args.record else None
+    _record_dir_check(record)
     policies = load_policies(args.policy)
     try:
         result = evaluate(policies, settings, num_threads=threads,

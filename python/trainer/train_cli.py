@@ -3,35 +3,85 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
+
+from .cli import seed_type
+from .outputs import check_output_file
 
 SHIPPED_POLICY = Path(__file__).resolve().parent / "policies" / "coman_b_ppo_psl.pt"
 
 
+# Config field <- train flag (argparse dest, flag as typed).
+TRAIN_FLAGS = {"scenario": ("scenario", "--scenario"), "algorithm": ("algorithm", "--algorithm"),
+               "symmetry_weight": ("weight", "--weight"), "seed": ("seed", "--seed"),
+               "total_steps": ("total_steps", "--total-steps"), "num_envs": ("num_envs", "--num-envs"),
+               "num_threads": ("threads", "--threads"), "steps_per_env": ("steps_per_env", "--steps-per-env"),
+               "epochs": ("epochs", "--epochs"), "minibatches": ("minibatches", "--minibatches"),
+               "learning_rate": ("lr", "--lr"), "lr_schedule": ("lr_schedule", "--lr-schedule"),
+               "checkpoint_every": ("checkpoint_every", "--checkpoint-every"),
+               "entropy_coef": ("entropy", "--entropy"), "hidden": ("hidden", "--hidden")}
+
+
 def _config_from_args(args: argparse.Namespace):
-    from .rl.config import TrainConfig
+    from .rl.config import ConfigError, TrainConfig
     cfg = TrainConfig.load(Path(args.config)) if args.config else TrainConfig()
-    overrides = {"scenario": args.scenario, "algorithm": args.algorithm, "symmetry_weight": args.weight,
-                 "seed": args.seed, "total_steps": args.total_steps, "num_envs": args.num_envs,
-                 "num_threads": args.threads, "steps_per_env": args.steps_per_env, "epochs": args.epochs,
-                 "minibatches": args.minibatches, "learning_rate": args.lr, "lr_schedule": args.lr_schedule,
-                 "checkpoint_every": args.checkpoint_every, "entropy_coef": args.entropy,
-                 "hidden": args.hidden}
-    for k, v in overrides.items():
+    given = {}
+    for field_name, (dest, flag) in TRAIN_FLAGS.items():
+        v = getattr(args, dest)
         if v is not None:
-            setattr(cfg, k, v)
-    return cfg.validate()
+            setattr(cfg, field_name, v)
+            given[field_name] = flag
+    try:
+        return cfg.validate()
+    except ConfigError as e:
+        if e.field in given:  # say which flag set it
+            raise ConfigError(f"{given[e.field]}: {e}", field=e.field) from None
+        raise
+
+
+def _check_resume_flags(args: argparse.Namespace) -> None:
+    """--resume continues a run with its own config: flags that would change it are an
+    error, not silently dropped. --total-steps (a new budget) and --quiet apply."""
+    from .rl.config import ConfigError
+    ignored = [flag for field_name, (dest, flag) in TRAIN_FLAGS.items()
+               if field_name != "total_steps" and getattr(args, dest) is not None]
+    ignored += [flag for dest, flag in (("config", "--config"), ("run_dir", "--run-dir")) if getattr(args, dest)]
+    if ignored:
+        raise ConfigError(f"--resume continues {args.resume} with the config it was started with; "
+                          f"{', '.join(ignored)} cannot change it (only --total-steps and --quiet apply). "
+                          "Start a new run (--run-dir) to train with other settings")
 
 
 def _train(args: argparse.Namespace) -> int:
     from .rl.trainer import Trainer
-    if args.resume:
-        trainer = Trainer(None, Path(args.resume), resume=True, quiet=args.quiet)  # type: ignore[arg-type]
-    else:
-        cfg = _config_from_args(args)
-        run = Path(args.run_dir) if args.run_dir else Path("runs") / f"{cfg.scenario}-{cfg.algorithm}-s{cfg.seed}"
-        trainer = Trainer(cfg, run, quiet=args.quiet)
-    row = trainer.run()
+    trainer = None
+    try:
+        if args.resume:
+            _check_resume_flags(args)
+            trainer = Trainer(None, Path(args.resume), resume=True, quiet=args.quiet,  # type: ignore[arg-type]
+                              total_steps=args.total_steps)
+            print(f"cpgwalk train: resuming {trainer.run_dir} at update {trainer.updates_done} "
+                  f"({trainer.steps_done} of {trainer.config.total_steps} steps)", file=sys.stderr)
+        else:
+            cfg = _config_from_args(args)
+            run = Path(args.run_dir) if args.run_dir else Path("runs") / f"{cfg.scenario}-{cfg.algorithm}-s{cfg.seed}"
+            trainer = Trainer(cfg, run, quiet=args.quiet)
+        row = trainer.run()
+    except KeyboardInterrupt:
+        # Checkpoints are atomic and the envs are reset right after each one, so resuming
+        # from the last checkpoint is exact whatever the moment of the interruption.
+        msg = "\ncpgwalk train: interrupted"
+        if trainer is not None:
+            msg += f" at update {trainer.updates_done}"
+            if trainer.checkpoint_update is not None:
+                msg += (f"; the checkpoint of update {trainer.checkpoint_update} is in {trainer.run_dir}: "
+                        f"`cpgwalk train --resume {trainer.run_dir}` continues exactly from it")
+            else:
+                msg += (f"; no checkpoint yet: `cpgwalk train --resume {trainer.run_dir}` starts the run "
+                        "again from the beginning")
+        print(msg, file=sys.stderr)
+        return 130
     print(json.dumps({"run_dir": str(trainer.run_dir), "steps": trainer.steps_done,
                       "updates": trainer.updates_done, "wall_s": round(trainer.wall_s, 1),
                       "best_reward_per_episode": trainer.best_reward,
@@ -42,18 +92,24 @@ def _train(args: argparse.Namespace) -> int:
 
 def load_policy(name: str):
     """'baseline', 'shipped' (the default) or a policy file path."""
-    from .envs import BaselinePolicy
+    from .envs import ACTION_SIZE, OBSERVATION_SIZE, BaselinePolicy
     if name == "baseline":
         return BaselinePolicy(), "baseline"
     from .rl.policy_file import LoadedPolicy
     path = SHIPPED_POLICY if name == "shipped" else Path(name)
     if name == "shipped" and not path.is_file():
         raise FileNotFoundError(f"no shipped policy in this installation ({path}); pass --policy baseline or a file")
-    return LoadedPolicy(path), str(path)
+    policy = LoadedPolicy(path)
+    if (policy.obs_size, policy.act_size) != (OBSERVATION_SIZE, ACTION_SIZE):
+        raise ValueError(f"{path}: the policy takes {policy.obs_size} observations and gives {policy.act_size} "
+                         f"actions; this environment has {OBSERVATION_SIZE} and {ACTION_SIZE}")
+    return policy, str(path)
 
 
 def _play(args: argparse.Namespace) -> int:
     from .play import play_episode
+    if args.replay:
+        check_output_file(args.replay, "--replay")  # before the episode, not after it
     policy, label = load_policy(args.policy)
     summary = play_episode(policy, args.scenario, seconds=args.seconds, seed=args.seed,
                            push_force_n=args.push, observation_noise=args.noise, replay=args.replay)
@@ -75,7 +131,7 @@ def _sweep(args: argparse.Namespace) -> int:
 def _export(args: argparse.Namespace) -> int:
     from .rl.export import export_mlp_text
     src = SHIPPED_POLICY if args.policy == "shipped" else Path(args.policy)
-    out = export_mlp_text(src, Path(args.out))
+    out = export_mlp_text(src, check_output_file(args.out, "--out"))
     print(json.dumps({"policy": str(src), "exported": str(out)}))
     return 0
 
@@ -91,7 +147,7 @@ def add_commands(sub) -> None:
     t.add_argument("--scenario", help="a, b (the paper's), c or d")
     t.add_argument("--algorithm", choices=["ppo", "ppo+msl", "ppo+psl"])
     t.add_argument("--weight", type=float, help="symmetry loss weight w")
-    t.add_argument("--seed", type=int)
+    t.add_argument("--seed", type=seed_type)
     t.add_argument("--total-steps", type=int, help="environment steps over all envs")
     t.add_argument("--num-envs", type=int, help="environments (the paper's threads)")
     t.add_argument("--threads", type=int, help="C++ threads stepping them")
@@ -104,7 +160,8 @@ def add_commands(sub) -> None:
     t.add_argument("--hidden", type=int, nargs="+", help="hidden layer sizes, e.g. 64 64")
     t.add_argument("--checkpoint-every", type=int, help="updates between checkpoints")
     t.add_argument("--run-dir", help="where to write the run (default runs/<scenario>-<algo>-s<seed>)")
-    t.add_argument("--resume", metavar="RUN", help="continue the run in this folder where it stopped")
+    t.add_argument("--resume", metavar="RUN", help="continue the run in this folder where it stopped, with its "
+                   "own config; only --total-steps (a larger budget) and --quiet may be given with it")
     t.add_argument("--quiet", action="store_true", help="no progress bar")
     t.set_defaults(func=_train)
 
@@ -112,7 +169,7 @@ def add_commands(sub) -> None:
     p.add_argument("--policy", default="shipped", help="'shipped' (default), 'baseline', or a policy .pt file")
     p.add_argument("--scenario", default="b")
     p.add_argument("--seconds", type=float, default=30.0)
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=seed_type, default=0)
     p.add_argument("--push", type=float, default=0.0, help="push force (N) every 4 s for 25 ms")
     p.add_argument("--noise", type=float, default=0.0, help="observation noise half-width (0.1 = +-10%%)")
     p.add_argument("--replay", help="write a self-contained HTML replay of the episode here")
@@ -123,7 +180,7 @@ def add_commands(sub) -> None:
     s.add_argument("--algorithms", nargs="+", default=["ppo", "ppo+msl", "ppo+psl"])
     s.add_argument("--steps-per-env", type=int, nargs="+", default=[256, 128, 64],
                    help="batch sizes per env (the paper: 16k 8k 4k per thread)")
-    s.add_argument("--seeds", type=int, nargs="+", default=[0, 1])
+    s.add_argument("--seeds", type=seed_type, nargs="+", default=[0, 1])
     s.add_argument("--total-steps", type=int, default=100_000)
     s.add_argument("--scenario", default="b")
     s.add_argument("--num-envs", type=int, default=8)

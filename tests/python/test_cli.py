@@ -29,3 +29,52 @@ def test_bench_json_has_the_figures():
         assert b["physics"][k]["steps_per_s_1_thread"] > 0
         assert b["physics"][k]["scaling_efficiency_1_to_2"] > 0
     assert set(b["memory_mb_per_world"]) == {"a", "b", "c", "d"}
+
+
+# ---- bad input to the console command: exit 2, a message naming it, no traceback -------
+
+def _error(r, message):
+    assert r.returncode == 2, (r.returncode, r.stderr)
+    assert message in r.stderr, r.stderr
+    assert "Traceback" not in r.stderr and "incompatible function arguments" not in r.stderr, r.stderr
+
+
+def test_unwritable_outputs_fail_before_any_work(tmp_path):
+    a_file = tmp_path / "a_file"
+    a_file.write_text("x")
+    results = tmp_path / "results.jsonl"
+    quick = ["evaluate", "--policy", "baseline", "--scenarios", "a", "--forces", "0", "--episodes", "1",
+             "--cap", "1", "--quiet", "--results", str(results)]
+    _error(run(*quick, "--markdown", str(tmp_path)), f"--markdown {tmp_path}: is a directory; give a file name")
+    _error(run(*quick, "--markdown", str(a_file / "t.md")), f"{a_file} is a file, not a directory")
+    _error(run(*quick, "--record", str(a_file)), f"--record {a_file}: is a file, not a directory")
+    assert not results.exists(), "the evaluation started before the output paths were checked"
+    _error(run("play", "--policy", "baseline", "--seconds", "1", "--replay", str(tmp_path)),
+           f"--replay {tmp_path}: is a directory")
+    _error(run("export-policy", "shipped", "--out", str(tmp_path)), f"--out {tmp_path}: is a directory")
+
+
+def test_a_results_file_that_is_not_ours_is_left_alone(tmp_path):
+    other = tmp_path / "notes.txt"
+    other.write_text("my notes, one line, no newline")
+    _error(run("evaluate", "--policy", "baseline", "--scenarios", "a", "--forces", "0", "--episodes", "1",
+               "--cap", "1", "--quiet", "--results", str(other)),
+           "not a cpgwalk evaluation results file (line 1 is not its JSON header)")
+    assert other.read_text() == "my notes, one line, no newline"
+
+
+def test_seeds_and_counts_out_of_range():
+    _error(run("evaluate", "--seed", "-1"), "argument --seed: -1 is outside [0, 2**64 - 1]")
+    _error(run("play", "--seed", "1.5"), "argument --seed: expected an integer in [0, 2**64 - 1], got '1.5'")
+    _error(run("evaluate", "--num-envs", "5000"), "--num-envs must be in [1, 1024], got 5000")
+    _error(run("evaluate", "--threads", "100000"), "--threads must be in [1, 64], got 100000")
+
+
+def test_bad_policy_files(tmp_path):
+    garbage = tmp_path / "garbage.pt"
+    garbage.write_bytes(b"not a policy" * 50)
+    _error(run("play", "--policy", str(garbage), "--seconds", "1"), "garbage.pt: not a readable cpgwalk policy file")
+    _error(run("evaluate", "--policy", str(garbage)), "garbage.pt: not a readable cpgwalk policy file")
+    (tmp_path / "empty.pt").write_bytes(b"")
+    _error(run("export-policy", str(tmp_path / "empty.pt"), "--out", str(tmp_path / "p.txt")),
+           "empty.pt: empty file, not a cpgwalk policy file")

@@ -55,25 +55,95 @@ def test_bad_configs_fail_before_any_work(tmp_path):
     assert not (tmp_path / "r").exists()
 
 
+@pytest.mark.parametrize("field,value,why", [
+    ("learning_rate", float("inf"), r"must be a finite number"),
+    ("learning_rate", "fast", r"must be a finite number"),
+    ("learning_rate", 2.0, r"must be in \(0, 1\]"),
+    ("epochs", True, r"must be an integer in \[1, "),
+    ("epochs", 2.5, r"must be an integer in \[1, "),
+    ("num_envs", 5000, r"must be an integer in \[1, 1024\]"),
+    ("num_threads", 100000, r"must be an integer in \[1, 64\]"),
+    ("init_log_std", float("nan"), r"must be a finite number"),
+    ("init_log_std", 5.0, r"must be in \[-10, 1\]"),
+    ("symmetry_weight", float("-inf"), r"must be a finite number"),
+    ("hidden", [64, True], r"must be a non-empty list of layer sizes in \[1, 4096\]"),
+    ("tensorboard", "yes", r"must be true or false"),
+])
+def test_config_values_are_checked_for_type_range_and_finiteness(field, value, why):
+    with pytest.raises(ConfigError, match=rf"config field '{field}' = .*: {why}"):
+        TrainConfig.from_dict({field: value})
+
+
+def test_config_file_with_infinity_and_flags_name_the_field(tmp_path):
+    cfg = tmp_path / "cfg.json"
+    cfg.write_text('{"learning_rate": Infinity}')  # Python's json reads it
+    with pytest.raises(ConfigError, match="'learning_rate' = inf: must be a finite number"):
+        TrainConfig.load(cfg)
+    r = subprocess.run([sys.executable, "-m", "cpgwalk", "train", "--weight", "inf", "--run-dir",
+                        str(tmp_path / "r")], capture_output=True, text=True)
+    assert r.returncode == 2, r.stderr
+    assert "--weight: config field 'symmetry_weight' = inf: must be a finite number" in r.stderr
+    assert "Traceback" not in r.stderr and not (tmp_path / "r").exists()
+
+
+def _train(*args):
+    return subprocess.run([sys.executable, "-m", "cpgwalk", "train", *map(str, args)], capture_output=True, text=True)
+
+
+def test_resume_applies_total_steps_and_rejects_what_it_would_ignore(tmp_path):
+    run = tmp_path / "run"
+    (tmp_path / "cfg.json").write_text(json.dumps(dict(TINY, total_steps=2 * 2 * 64)))
+    assert _train("--config", tmp_path / "cfg.json", "--run-dir", run, "--quiet").returncode == 0
+    # Flags that would change the run are refused, not dropped.
+    r = _train("--resume", run, "--lr", "0.1", "--num-envs", "4", "--quiet")
+    assert r.returncode == 2
+    assert "--num-envs, --lr cannot change it (only --total-steps and --quiet apply)" in r.stderr, r.stderr
+    r = _train("--resume", run, "--total-steps", 100, "--quiet")
+    assert r.returncode == 2 and "has already taken 256 steps; give more" in r.stderr, r.stderr
+    # --total-steps raises the budget: the run continues and its config.json says so.
+    r = _train("--resume", run, "--total-steps", 4 * 2 * 64, "--quiet")
+    assert r.returncode == 0, r.stderr
+    assert "resuming" in r.stderr and json.loads(r.stdout)["steps"] == 4 * 2 * 64
+    assert json.loads((run / "config.json").read_text())["total_steps"] == 4 * 2 * 64
+    # Editing num_envs in the run's config is detected.
+    cfg = json.loads((run / "config.json").read_text())
+    (run / "config.json").write_text(json.dumps(dict(cfg, num_envs=4, total_steps=10 ** 6)))
+    r = _train("--resume", run, "--quiet")
+    assert r.returncode == 2
+    assert "config.json differs from the run's checkpoint in num_envs (config.json 4, checkpoint 2)" in r.stderr
+    (run / "checkpoint.pt").write_bytes(b"")
+    r = _train("--resume", run, "--quiet")
+    assert r.returncode == 2 and "checkpoint.pt: empty file, not a cpgwalk checkpoint" in r.stderr
+    assert "Traceback" not in r.stderr
+
+
 def _policy_state(run):
     return torch.load(run / "policy.pt", weights_only=False)["policy"]
 
 
-def test_a_killed_run_resumes_to_the_same_result(tmp_path):
+@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGINT])
+def test_a_killed_run_resumes_to_the_same_result(tmp_path, sig):
+    """SIGKILL: nothing runs after it; SIGINT (Ctrl-C): a tidy message, exit 130. Either
+    way the resumed run ends bit for bit where an uninterrupted one ends."""
     cfg = json.dumps(dict(TINY, algorithm="ppo+psl", symmetry_weight=0.05, total_steps=10 * 2 * 64))
     (tmp_path / "cfg.json").write_text(cfg)
     cmd = [sys.executable, "-m", "cpgwalk", "train", "--config", str(tmp_path / "cfg.json"), "--quiet"]
     subprocess.run(cmd + ["--run-dir", str(tmp_path / "whole")], check=True, capture_output=True)
 
     killed = tmp_path / "killed"
-    proc = subprocess.Popen(cmd + ["--run-dir", str(killed)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(cmd + ["--run-dir", str(killed)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                            text=True)
     deadline = time.time() + 120
     # Let it pass its first checkpoint and get into the next updates, then SIGKILL it.
     while time.time() < deadline and not (killed / "checkpoint.pt").exists():
         time.sleep(0.05)
     time.sleep(0.3)
-    proc.send_signal(signal.SIGKILL)
-    proc.wait()
+    proc.send_signal(sig)
+    _, err = proc.communicate()
+    if sig == signal.SIGINT:
+        assert proc.returncode == 130, err
+        assert "cpgwalk train: interrupted at update" in err and "--resume" in err, err
+        assert "Traceback" not in err and "KeyboardInterrupt" not in err, err
     assert (killed / "checkpoint.pt").exists()
     assert not (killed / "policy.pt").exists(), "the run finished before it was killed: make it longer"
     subprocess.run([sys.executable, "-m", "cpgwalk", "train", "--resume", str(killed), "--quiet"],

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -12,7 +13,11 @@ LR_SCHEDULES = ("constant", "linear", "kl")
 
 
 class ConfigError(ValueError):
-    """A bad training configuration; the message names the field."""
+    """A bad training configuration; the message names the field (also in `.field`)."""
+
+    def __init__(self, message: str, field: str | None = None):
+        super().__init__(message)
+        self.field = field
 
 
 @dataclass
@@ -50,39 +55,60 @@ class TrainConfig:
     tensorboard: bool = True
 
     def validate(self) -> "TrainConfig":
+        from .. import SCENARIOS, _core  # late: keeps the config importable without the extension
+
         def bad(name: str, why: str) -> None:
-            raise ConfigError(f"config field '{name}' = {getattr(self, name)!r}: {why}")
-        from .. import SCENARIOS  # late: keeps the config importable without the extension
+            raise ConfigError(f"config field '{name}' = {getattr(self, name)!r}: {why}", field=name)
+
+        def choice(name: str, options) -> None:
+            if not isinstance(getattr(self, name), str) or getattr(self, name) not in options:
+                bad(name, f"must be one of {list(options)}")
+
+        def integer(name: str, lo: int, hi: int) -> None:
+            v = getattr(self, name)
+            # JSON's true is a Python bool, which is an int: not a count.
+            if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+                bad(name, f"must be an integer in [{lo}, {hi}]")
+
+        def number(name: str, lo: float, hi: float = math.inf, open_lo: bool = False) -> None:
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                bad(name, "must be a finite number")
+            if v < lo or v > hi or (open_lo and v == lo):
+                bad(name, f"must be in {'(' if open_lo else '['}{lo:g}, {hi:g}]")
+
         letters = {s[0] if len(s) == 1 else s for s in SCENARIOS}
-        if self.scenario not in SCENARIOS and self.scenario not in letters:
+        if not isinstance(self.scenario, str) or (self.scenario not in SCENARIOS and self.scenario not in letters):
             bad("scenario", f"must be one of {list(SCENARIOS)}")
-        if self.algorithm not in ALGORITHMS:
-            bad("algorithm", f"must be one of {list(ALGORITHMS)}")
-        if self.lr_schedule not in LR_SCHEDULES:
-            bad("lr_schedule", f"must be one of {list(LR_SCHEDULES)}")
-        for name in ("total_steps", "num_envs", "num_threads", "steps_per_env", "epochs",
-                     "minibatches", "checkpoint_every"):
-            if not isinstance(getattr(self, name), int) or getattr(self, name) < 1:
-                bad(name, "must be an integer >= 1")
-        for name in ("learning_rate", "clip_eps", "max_grad_norm", "obs_clip", "target_kl"):
-            if not getattr(self, name) > 0:
-                bad(name, "must be > 0")
+        choice("algorithm", ALGORITHMS)
+        choice("lr_schedule", LR_SCHEDULES)
+        choice("activation", ("tanh", "elu", "relu"))
+        integer("seed", 0, 2 ** 64 - 1)
+        integer("num_envs", 1, _core.MAX_ENVS)
+        integer("num_threads", 1, _core.MAX_THREADS)
+        for name in ("total_steps", "steps_per_env", "epochs", "minibatches", "checkpoint_every"):
+            integer(name, 1, 10 ** 12)
+        for name in ("learning_rate", "clip_eps"):
+            number(name, 0, 1, open_lo=True)
+        for name in ("max_grad_norm", "obs_clip", "target_kl"):
+            number(name, 0, open_lo=True)
         for name in ("gamma", "gae_lambda"):
-            if not 0 < getattr(self, name) <= 1:
-                bad(name, "must be in (0, 1]")
-        for name in ("symmetry_weight", "entropy_coef", "value_coef", "max_episode_s",
-                     "push_force_n"):
-            if not getattr(self, name) >= 0:
-                bad(name, "must be >= 0")
-        if not 0 <= self.observation_noise < 1:
+            number(name, 0, 1, open_lo=True)
+        for name in ("symmetry_weight", "entropy_coef", "value_coef", "max_episode_s", "push_force_n"):
+            number(name, 0)
+        number("observation_noise", 0, 1)
+        if self.observation_noise == 1:
             bad("observation_noise", "must be in [0, 1)")
+        # The initial std exp(init_log_std): from 4.5e-5 to 2.7, where actions live in [-1, 1].
+        number("init_log_std", -10, 1)
+        if not isinstance(self.tensorboard, bool):
+            bad("tensorboard", "must be true or false")
         if (self.num_envs * self.steps_per_env) % self.minibatches:
             bad("minibatches", f"must divide the batch of num_envs x steps_per_env = "
                 f"{self.num_envs * self.steps_per_env} samples")
-        if not self.hidden or any(not isinstance(h, int) or h < 1 for h in self.hidden):
-            bad("hidden", "must be a non-empty list of positive layer sizes")
-        if self.activation not in ("tanh", "elu", "relu"):
-            bad("activation", "must be tanh, elu or relu")
+        if (not isinstance(self.hidden, list) or not self.hidden
+                or any(isinstance(h, bool) or not isinstance(h, int) or not 1 <= h <= 4096 for h in self.hidden)):
+            bad("hidden", "must be a non-empty list of layer sizes in [1, 4096]")
         return self
 
     @property

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from .checkpoint import save_atomic
+from .checkpoint import read_torch_file, save_atomic
 from .config import TrainConfig
 from .networks import GaussianPolicy
 from .normalizer import ObservationNormalizer
@@ -29,19 +29,31 @@ class LoadedPolicy:
 
     def __init__(self, path: Path):
         path = Path(path)
-        if not path.is_file():
+        if not path.exists():
             raise FileNotFoundError(f"{path}: no policy file")
-        d = torch.load(path, map_location="cpu", weights_only=False)
-        if not isinstance(d, dict) or d.get("format") != FORMAT:
-            raise ValueError(f"{path}: not a cpgwalk policy file (format {d.get('format') if isinstance(d, dict) else None!r})")
+        d = read_torch_file(path, "cpgwalk policy file", ("format",))
+        if d.get("format") != FORMAT:
+            raise ValueError(f"{path}: not a cpgwalk policy file (format {d.get('format')!r}, expected {FORMAT!r}; "
+                             "a training checkpoint.pt is not a policy: use best_policy.pt or policy.pt)")
+        missing = [k for k in ("config", "obs_size", "act_size", "policy", "normalizer") if k not in d]
+        if missing:
+            raise ValueError(f"{path}: cpgwalk policy file without {', '.join(missing)} (truncated or edited?)")
         self.path = path
-        self.config = TrainConfig.from_dict(d["config"])
+        try:
+            self.config = TrainConfig.from_dict(d["config"])
+        except ValueError as e:
+            raise ValueError(f"{path}: the policy's config is not valid: {e}") from None
         self.obs_size, self.act_size = int(d["obs_size"]), int(d["act_size"])
         self.policy = GaussianPolicy(self.obs_size, self.act_size, self.config.hidden, self.config.activation, 0.0)
-        self.policy.load_state_dict(d["policy"])
-        self.policy.eval()
         self.normalizer = ObservationNormalizer(self.obs_size)
-        self.normalizer.load_state_dict(d["normalizer"])
+        try:
+            self.policy.load_state_dict(d["policy"])
+            self.normalizer.load_state_dict(d["normalizer"])
+        except (RuntimeError, KeyError, TypeError, ValueError) as e:
+            raise ValueError(f"{path}: weights do not fit the policy it declares ({self.obs_size} observations, "
+                             f"{self.act_size} actions, hidden {self.config.hidden}): "
+                             f"{str(e).strip().splitlines()[-1] if str(e).strip() else e!r}") from None
+        self.policy.eval()
         self.note = d.get("note", "")
 
     @torch.no_grad()

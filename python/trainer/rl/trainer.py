@@ -43,14 +43,45 @@ def make_env(config: TrainConfig):
                       observation_noise=config.observation_noise, push_force_n=config.push_force_n)
 
 
+# Fields that may differ between a run's config.json and its checkpoint: raising the
+# step budget continues the same run; tensorboard only decides whether logs are written.
+# Any other change (num_envs, the seed, the learning rate, ...) would not resume exactly.
+RESUMABLE_CHANGES = ("total_steps", "tensorboard")
+
+
+def check_resumable(run_dir: Path, config: TrainConfig, checkpoint_config: dict) -> None:
+    """ConfigError naming every field of config.json that differs from the checkpoint's."""
+    ours = json.loads(config.to_json())
+    diff = [f"{k} (config.json {ours.get(k)!r}, checkpoint {v!r})" for k, v in sorted(checkpoint_config.items())
+            if k not in RESUMABLE_CHANGES and ours.get(k) != v]
+    if diff:
+        raise ConfigError(f"{run_dir}: config.json differs from the run's checkpoint in {', '.join(diff)}; "
+                          f"a run resumes with the settings it was started with (only "
+                          f"{', '.join(RESUMABLE_CHANGES)} may change): restore config.json, or start a new run")
+
+
 class Trainer:
     def __init__(self, config: TrainConfig, run_dir: Path, resume: bool = False,
-                 env_factory: Callable[[TrainConfig], object] = make_env, quiet: bool = False):
+                 env_factory: Callable[[TrainConfig], object] = make_env, quiet: bool = False,
+                 total_steps: int | None = None):
+        """`total_steps`, with resume: the run's new step budget, written to its config.json."""
         self.run_dir = Path(run_dir)
+        state = None
         if resume:
             if not (self.run_dir / "config.json").is_file():
                 raise ConfigError(f"{self.run_dir}: not a run folder (no config.json) to resume")
             config = TrainConfig.load(self.run_dir / "config.json")
+            if (self.run_dir / ckpt.CHECKPOINT).exists():
+                state = ckpt.load(self.run_dir / ckpt.CHECKPOINT)
+                check_resumable(self.run_dir, config, state["config"])
+            if total_steps is not None:
+                done = state["steps_done"] if state else 0
+                if total_steps <= done:
+                    raise ConfigError(f"--total-steps {total_steps}: the run in {self.run_dir} has already taken "
+                                      f"{done} steps; give more to continue it")
+                config.total_steps = total_steps
+                config.validate()
+                (self.run_dir / "config.json").write_text(config.to_json())
         else:
             config.validate()
             if (self.run_dir / ckpt.CHECKPOINT).exists():
@@ -71,8 +102,14 @@ class Trainer:
         self.wall_s = 0.0
         self.best_reward = -math.inf
         self.recent = collections.deque(maxlen=100)  # (episode reward, episode seconds)
-        if resume and (self.run_dir / ckpt.CHECKPOINT).exists():
-            self._load(ckpt.load(self.run_dir / ckpt.CHECKPOINT))
+        self.checkpoint_update: int | None = None  # the update of the last checkpoint on disk
+        if state is not None:
+            try:
+                self._load(state)
+            except (RuntimeError, KeyError, ValueError, TypeError) as e:
+                raise ConfigError(f"{self.run_dir / ckpt.CHECKPOINT}: does not fit the run's config.json "
+                                  f"({str(e).strip().splitlines()[-1] if str(e).strip() else e!r})") from None
+            self.checkpoint_update = self.updates_done
         self.n_updates = math.ceil(config.total_steps / config.batch_size)
         self.writer = None
         if config.tensorboard:
@@ -196,6 +233,7 @@ class Trainer:
                     export_policy(self.agent, cfg, self.run_dir / "best_policy.pt",
                                   note=f"update {self.updates_done}, reward/episode {self.best_reward:.3f}")
                 ckpt.save_atomic(self._state(), self.run_dir / ckpt.CHECKPOINT)
+                self.checkpoint_update = self.updates_done
                 obs = self.env.reset(env_seed(cfg.seed, self.updates_done))
                 ep_ret[:] = 0.0
                 ep_len[:] = 0
