@@ -55,6 +55,8 @@ def _evaluate(args: argparse.Namespace) -> int:
 
 
 def _figure(args: argparse.Namespace) -> int:
+    from .outputs import check_output_file
+    check_output_file(args.out, "--out")
     if args.name == "trajectories":
         from .figures import trajectories_figure
         summary = trajectories_figure(args.out, steps=args.steps, warmup_steps=args.warmup_steps)

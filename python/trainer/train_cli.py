@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from .cli import seed_type
-from .outputs import check_output_file
+from .outputs import check_output_dir, check_output_file
 
 SHIPPED_POLICY = Path(__file__).resolve().parent / "policies" / "coman_b_ppo_psl.pt"
 
@@ -66,7 +66,7 @@ def _train(args: argparse.Namespace) -> int:
         else:
             cfg = _config_from_args(args)
             run = Path(args.run_dir) if args.run_dir else Path("runs") / f"{cfg.scenario}-{cfg.algorithm}-s{cfg.seed}"
-            trainer = Trainer(cfg, run, quiet=args.quiet)
+            trainer = Trainer(cfg, check_output_dir(run, "--run-dir"), quiet=args.quiet)
         row = trainer.run()
     except KeyboardInterrupt:
         # Checkpoints are atomic and the envs are reset right after each one, so resuming
@@ -120,7 +120,7 @@ def _play(args: argparse.Namespace) -> int:
 
 def _sweep(args: argparse.Namespace) -> int:
     from .sweep import run_sweep
-    result = run_sweep(out_dir=Path(args.out_dir), algorithms=args.algorithms, steps_per_env=args.steps_per_env,
+    result = run_sweep(out_dir=check_output_dir(args.out_dir, "--out-dir"), algorithms=args.algorithms, steps_per_env=args.steps_per_env,
                        seeds=args.seeds, total_steps=args.total_steps, scenario=args.scenario,
                        num_envs=args.num_envs, parallel=args.parallel, ray_address=args.ray,
                        weight_msl=args.weight_msl, weight_psl=args.weight_psl)

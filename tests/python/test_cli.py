@@ -52,6 +52,8 @@ def test_unwritable_outputs_fail_before_any_work(tmp_path):
     _error(run("play", "--policy", "baseline", "--seconds", "1", "--replay", str(tmp_path)),
            f"--replay {tmp_path}: is a directory")
     _error(run("export-policy", "shipped", "--out", str(tmp_path)), f"--out {tmp_path}: is a directory")
+    _error(run("train", "--run-dir", str(a_file)), f"--run-dir {a_file}: is a file, not a directory")
+    _error(run("figure", "trajectories", "--out", str(tmp_path)), f"--out {tmp_path}: is a directory")
 
 
 def test_a_results_file_that_is_not_ours_is_left_alone(tmp_path):
