@@ -1,11 +1,23 @@
 #!/usr/bin/env bash
 # Idempotent set-up on a fresh Debian machine: system packages, a virtual environment in
 # .venv, torch (CPU wheel) and this package. Safe to run again; skips what is there.
+#   ./scripts/setup.sh          what the main job needs (scripts/demo.sh)
+#   ./scripts/setup.sh --test   that plus the test tools: GoogleTest, Chromium (the replay
+#                               test), pytest and stable-baselines3 (scripts/test.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+WITH_TESTS=0
+for arg in "$@"; do
+  case "$arg" in
+    --test) WITH_TESTS=1 ;;
+    *) echo "setup.sh: unknown argument '$arg' (only --test)" >&2; exit 2 ;;
+  esac
+done
+
 APT_PACKAGES=(cmake ninja-build g++ pkg-config libbullet-dev libeigen3-dev libtinyxml2-dev
-              libgtest-dev pybind11-dev python3-venv chromium)
+              pybind11-dev python3-venv)
+[ "$WITH_TESTS" = 1 ] && APT_PACKAGES+=(libgtest-dev chromium)
 missing=()
 for p in "${APT_PACKAGES[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
@@ -21,4 +33,8 @@ PYTHON=${PYTHON:-python3}
 . .venv/bin/activate
 python -m pip install -q --upgrade pip
 python -c "import torch" 2>/dev/null || python -m pip install -q torch==2.13.0
-python -m pip install -q ".[test]"
+if [ "$WITH_TESTS" = 1 ]; then
+  python -m pip install -q ".[test]"
+else
+  python -m pip install -q .
+fi

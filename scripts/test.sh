@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# The whole test suite: installs what it needs, then the C++ tests (ctest) and pytest.
+# The whole test suite: installs what it needs (the main job's set-up plus the test tools),
+# then the C++ tests (ctest) and pytest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-./scripts/setup.sh
+./scripts/setup.sh --test
 . .venv/bin/activate
 cmake -S . -B build/ctest -G Ninja -DCMAKE_BUILD_TYPE=Release -DCPGWALK_BUILD_PYTHON=OFF \
       ${CPGWALK_CMAKE_ARGS:-}

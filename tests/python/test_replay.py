@@ -244,7 +244,7 @@ def chromium():
         exe = shutil.which(name)
         if exe:
             return exe
-    pytest.skip("no Chromium installed (scripts/setup.sh installs Debian's chromium)")
+    pytest.skip("no Chromium installed (scripts/setup.sh --test installs Debian's chromium)")
 
 
 def open_in_chromium(page, tmp_path, hash_=""):
