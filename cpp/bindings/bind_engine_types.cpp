@@ -172,7 +172,8 @@ void bind_parameters(py::module_& m) {
              WalkParameters w;
              if (values) {
                for (auto item : *values) {
-                 w.set(WalkParameters::from_name(py::cast<std::string>(item.first)), py::cast<double>(item.second));
+                 const std::string name = py::cast<std::string>(item.first);
+                 w.set(WalkParameters::from_name(name), real_arg(item.second, name.c_str()));
                }
              }
              return w;
@@ -180,13 +181,20 @@ void bind_parameters(py::module_& m) {
            py::arg("values") = py::none(), "Defaults, overridden by a dict name -> value (checked like set).")
       .def("get", [](const WalkParameters& w, const std::string& name) { return w[WalkParameters::from_name(name)]; },
            py::arg("name"))
-      .def("set", [](WalkParameters& w, const std::string& name, double v) { w.set(WalkParameters::from_name(name), v); },
+      .def("set",
+           [](WalkParameters& w, const std::string& name, const py::object& v) {
+             w.set(WalkParameters::from_name(name), real_arg(v, name.c_str()));
+           },
            py::arg("name"), py::arg("value"), "Raises ValueError naming the parameter if out of bounds or not finite.")
       .def("set_clamped",
-           [](WalkParameters& w, const std::string& name, double v) { w.set_clamped(WalkParameters::from_name(name), v); },
+           [](WalkParameters& w, const std::string& name, const py::object& v) {
+             w.set_clamped(WalkParameters::from_name(name), real_arg(v, name.c_str()));  // NaN raises in C++
+           },
            py::arg("name"), py::arg("value"), "Clamps into the bounds instead (NaN still raises).")
       .def("__getitem__", [](const WalkParameters& w, const std::string& name) { return w[WalkParameters::from_name(name)]; })
-      .def("__setitem__", [](WalkParameters& w, const std::string& name, double v) { w.set(WalkParameters::from_name(name), v); })
+      .def("__setitem__", [](WalkParameters& w, const std::string& name, const py::object& v) {
+        w.set(WalkParameters::from_name(name), real_arg(v, name.c_str()));
+      })
       .def("__contains__", [](const WalkParameters&, const std::string& name) { return is_param_name(name); })
       .def("__len__", [](const WalkParameters&) { return kParamCount; })
       .def("__iter__", [](const WalkParameters&) {

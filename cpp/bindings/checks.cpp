@@ -129,13 +129,15 @@ bool is_integer(const py::handle& obj) {
 
 }  // namespace
 
-double number_arg(const py::handle& obj, const char* name) {
+double real_arg(const py::handle& obj, const char* name) {
   static const py::handle real = py::object(py::module_::import("numbers").attr("Real")).release();
   if (PyBool_Check(obj.ptr()) || !py::isinstance(obj, real)) {
     throw py::type_error(std::string(name) + ": expected a number, got " + type_and_value(obj));
   }
-  return finite_arg(py::cast<double>(py::float_(py::reinterpret_borrow<py::object>(obj))), name);
+  return py::cast<double>(py::float_(py::reinterpret_borrow<py::object>(obj)));
 }
+
+double number_arg(const py::handle& obj, const char* name) { return finite_arg(real_arg(obj, name), name); }
 
 long long integer_arg(const py::handle& obj, const char* name, long long lo, long long hi) {
   if (!is_integer(obj)) {

@@ -41,6 +41,9 @@ double range_arg(double v, double lo, double hi, const char* name, const char* u
 /// keeps pybind's "incompatible function arguments" dump away from the caller.
 double number_arg(const py::handle& obj, const char* name);
 
+/// As number_arg, but NaN and inf pass (for callees that name them better themselves).
+double real_arg(const py::handle& obj, const char* name);
+
 /// A Python integer (not bool) in [lo, hi]: TypeError for another type, ValueError outside.
 long long integer_arg(const py::handle& obj, const char* name, long long lo, long long hi);
 

@@ -218,3 +218,13 @@ def test_the_cpp_policy_reader_names_the_line_and_the_sizes(tmp_path):
     path.write_text("")
     with pytest.raises(ValueError, match="empty file"):
         cpgwalk._core.MlpPolicy(str(path))
+
+
+def test_a_string_parameter_value_names_the_parameter():
+    engine = cpgwalk.WalkEngine()
+    with pytest.raises(TypeError, match="com_height: expected a number, got str '0.5'"):
+        engine.parameters["com_height"] = "0.5"
+    with pytest.raises(TypeError, match="arm_swing: expected a number, got bool True"):
+        cpgwalk.WalkParameters({"arm_swing": True})
+    engine.parameters["com_height"] = 0.5
+    assert engine.parameters["com_height"] == 0.5
