@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 
 from .walk_trace import WARMUP_STEPS
@@ -153,6 +154,9 @@ def main(argv: list[str] | None = None) -> int:
     except (ValueError, TypeError, FileNotFoundError) as e:
         print(f"cpgwalk: error: {e}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # the reader went away (`cpgwalk ... | head`): nothing to say
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # no second error at exit
+        return 1
     except OSError as e:  # a disk or permission failure while running, not bad input
         print(f"cpgwalk: error: {e}", file=sys.stderr)
         return 1
