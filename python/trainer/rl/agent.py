@@ -57,16 +57,19 @@ class PpoAgent:
 
     @torch.no_grad()
     def act(self, raw_obs: np.ndarray, generator: torch.Generator | None = None,
-            deterministic: bool = False) -> tuple[np.ndarray, np.ndarray]:
+            deterministic: bool = False, noise: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Actions and their log-probabilities for a batch of raw observations. Values are
-        computed for the whole rollout at once afterwards (one batched pass, not one per step)."""
+        computed for the whole rollout at once afterwards (one batched pass, not one per step).
+        `noise`: the standard normal draws to use instead of drawing them from `generator`
+        (a Ray worker gets its share of the learner's draws, so that its actions are the
+        local trainer's)."""
         obs = torch.as_tensor(raw_obs, dtype=torch.float32)
         mean, log_std = self.policy_on_raw(obs)
         if deterministic:
             action = mean
         else:
-            noise = torch.randn(mean.shape, generator=generator)
-            action = mean + noise * log_std.exp()
+            eps = torch.randn(mean.shape, generator=generator) if noise is None else torch.as_tensor(noise)
+            action = mean + eps * log_std.exp()
         logp = gaussian_log_prob(action, mean, log_std)
         return action.numpy(), logp.numpy()
 

@@ -14,6 +14,7 @@ import json
 import math
 import random
 import time
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
@@ -41,6 +42,69 @@ def make_env(config: TrainConfig):
     return BatchedEnv(scenario=config.scenario, num_envs=config.num_envs, num_threads=config.num_threads,
                       seed=config.seed, max_episode_s=config.max_episode_s,
                       observation_noise=config.observation_noise, push_force_n=config.push_force_n)
+
+
+@dataclass
+class Rollout:
+    """`steps` steps of the envs of one BatchedEnv, as they produced them: numpy only, so
+    that a rollout collected by a Ray worker crosses the wire as plain arrays."""
+    obs: np.ndarray         # [T, N, O] raw observations the actions were taken in
+    actions: np.ndarray     # [T, N, A]
+    log_probs: np.ndarray   # [T, N]
+    rewards: np.ndarray     # [T, N]
+    next_obs: np.ndarray    # [T, N, O] the state each step led to (final obs if it ended)
+    terminated: np.ndarray  # [T, N] 0/1
+    done: np.ndarray        # [T, N] 0/1: terminated or truncated
+    last_obs: np.ndarray    # [N, O] after the last step: where the next rollout starts
+
+
+def collect_rollout(env, act: Callable[[np.ndarray, int], tuple[np.ndarray, np.ndarray]],
+                    obs: np.ndarray, steps: int) -> Rollout:
+    """Steps `env` `steps` times from `obs`; `act(obs, t)` gives actions and log-probs.
+    The one rollout loop of the local trainer and of the Ray workers."""
+    T, N, O, A = steps, obs.shape[0], env.observation_size, env.action_size
+    r = Rollout(np.zeros((T, N, O), np.float32), np.zeros((T, N, A), np.float32), np.zeros((T, N), np.float32),
+                np.zeros((T, N), np.float32), np.zeros((T, N, O), np.float32), np.zeros((T, N), np.float32),
+                np.zeros((T, N), np.float32), obs)
+    for t in range(T):
+        action, logp = act(obs, t)
+        step = env.step(action)
+        r.obs[t], r.actions[t], r.log_probs[t] = obs, action, logp
+        r.rewards[t] = step.rewards
+        done = step.terminated | step.truncated
+        r.next_obs[t] = np.where(done[:, None], step.final_observations, step.observations)
+        r.terminated[t] = step.terminated
+        r.done[t] = done
+        obs = step.observations.copy()
+    r.last_obs = obs
+    return r
+
+
+def count_episodes(rollout: Rollout, ep_ret: np.ndarray, ep_len: np.ndarray, period: float,
+                   recent: collections.deque) -> None:
+    """Running episode returns and lengths; each episode that ended goes to `recent`, in
+    step order and, within a step, in env order."""
+    for t in range(rollout.rewards.shape[0]):
+        ep_ret += rollout.rewards[t]
+        ep_len += 1
+        for i in np.flatnonzero(rollout.done[t]):
+            recent.append((float(ep_ret[i]), float(ep_len[i] * period)))
+            ep_ret[i] = 0.0
+            ep_len[i] = 0
+
+
+def rollout_batch(agent: PpoAgent, rollout: Rollout, cfg: TrainConfig) -> tuple[Batch, np.ndarray]:
+    """Values, GAE and the flat training batch of a rollout (and its raw observations, for
+    the normalizer)."""
+    T, N, O = rollout.obs.shape
+    # Values in two batched passes: V(s_t), and V(s_{t+1}) for bootstrapping (zero where
+    # the episode terminated; the final observation's value where it was truncated).
+    buf_val = agent.values(rollout.obs.reshape(T * N, O)).reshape(T, N)
+    buf_next_val = agent.values(rollout.next_obs.reshape(T * N, O)).reshape(T, N) * (1.0 - rollout.terminated)
+    adv, ret = gae(rollout.rewards, buf_val, buf_next_val, rollout.done, cfg.gamma, cfg.gae_lambda)
+    flat = lambda x: torch.as_tensor(x.reshape(T * N, *x.shape[2:]))  # noqa: E731
+    batch = Batch(flat(rollout.obs), flat(rollout.actions), flat(rollout.log_probs), flat(adv), flat(ret))
+    return batch, rollout.obs.reshape(T * N, O)
 
 
 class Trainer:
@@ -98,40 +162,11 @@ class Trainer:
         self.recent.extend(tuple(x) for x in state["recent"])
 
     def _collect(self, obs: np.ndarray, ep_ret: np.ndarray, ep_len: np.ndarray):
-        cfg, env = self.config, self.env
-        T, N, O, A = cfg.steps_per_env, cfg.num_envs, env.observation_size, env.action_size
-        buf_obs = np.zeros((T, N, O), np.float32)
-        buf_act = np.zeros((T, N, A), np.float32)
-        buf_logp = np.zeros((T, N), np.float32)
-        buf_rew = np.zeros((T, N), np.float32)
-        buf_next_obs = np.zeros((T, N, O), np.float32)  # the state each step led to (final obs if it ended)
-        buf_term = np.zeros((T, N), np.float32)
-        buf_done = np.zeros((T, N), np.float32)
-        period = env.control_period_s
-        for t in range(T):
-            action, logp = self.agent.act(obs, self.generator)
-            step = env.step(action)
-            buf_obs[t], buf_act[t], buf_logp[t] = obs, action, logp
-            buf_rew[t] = step.rewards
-            done = step.terminated | step.truncated
-            buf_next_obs[t] = np.where(done[:, None], step.final_observations, step.observations)
-            buf_term[t] = step.terminated
-            buf_done[t] = done
-            ep_ret += step.rewards
-            ep_len += 1
-            for i in np.flatnonzero(done):
-                self.recent.append((float(ep_ret[i]), float(ep_len[i] * period)))
-                ep_ret[i] = 0.0
-                ep_len[i] = 0
-            obs = step.observations.copy()
-        # Values in two batched passes: V(s_t), and V(s_{t+1}) for bootstrapping (zero where
-        # the episode terminated; the final observation's value where it was truncated).
-        buf_val = self.agent.values(buf_obs.reshape(T * N, O)).reshape(T, N)
-        buf_next_val = self.agent.values(buf_next_obs.reshape(T * N, O)).reshape(T, N) * (1.0 - buf_term)
-        adv, ret = gae(buf_rew, buf_val, buf_next_val, buf_done, cfg.gamma, cfg.gae_lambda)
-        flat = lambda x: torch.as_tensor(x.reshape(T * N, *x.shape[2:]))
-        batch = Batch(flat(buf_obs), flat(buf_act), flat(buf_logp), flat(adv), flat(ret))
-        return batch, obs, buf_obs.reshape(T * N, O)
+        rollout = collect_rollout(self.env, lambda o, t: self.agent.act(o, self.generator), obs,
+                                  self.config.steps_per_env)
+        count_episodes(rollout, ep_ret, ep_len, self.env.control_period_s, self.recent)
+        batch, raw_obs = rollout_batch(self.agent, rollout, self.config)
+        return batch, rollout.last_obs, raw_obs
 
     def _log(self, stats: dict, samples_per_s: float) -> dict:
         rewards = [r for r, _ in self.recent]
