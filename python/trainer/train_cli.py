@@ -16,7 +16,7 @@ def _config_from_args(args: argparse.Namespace):
                  "num_threads": args.threads, "steps_per_env": args.steps_per_env, "epochs": args.epochs,
                  "minibatches": args.minibatches, "learning_rate": args.lr, "lr_schedule": args.lr_schedule,
                  "checkpoint_every": args.checkpoint_every, "entropy_coef": args.entropy,
-                 "hidden": args.hidden}
+                 "hidden": args.hidden, "ray": args.ray, "workers": args.workers}
     for k, v in overrides.items():
         if v is not None:
             setattr(cfg, k, v)
@@ -24,19 +24,23 @@ def _config_from_args(args: argparse.Namespace):
 
 
 def _train(args: argparse.Namespace) -> int:
-    from .rl.trainer import Trainer
+    # The local Trainer, or with --ray (or 'ray' in the config) the distributed one.
+    from .rl.distributed import make_trainer
     if args.resume:
-        trainer = Trainer(None, Path(args.resume), resume=True, quiet=args.quiet)  # type: ignore[arg-type]
+        trainer = make_trainer(None, Path(args.resume), resume=True, quiet=args.quiet, ray=args.ray,
+                               workers=args.workers)
     else:
         cfg = _config_from_args(args)
         run = Path(args.run_dir) if args.run_dir else Path("runs") / f"{cfg.scenario}-{cfg.algorithm}-s{cfg.seed}"
-        trainer = Trainer(cfg, run, quiet=args.quiet)
+        trainer = make_trainer(cfg, run, quiet=args.quiet)
     row = trainer.run()
-    print(json.dumps({"run_dir": str(trainer.run_dir), "steps": trainer.steps_done,
-                      "updates": trainer.updates_done, "wall_s": round(trainer.wall_s, 1),
-                      "best_reward_per_episode": trainer.best_reward,
-                      "last": {k: row.get(k) for k in ("reward_per_episode", "episode_s", "samples_per_s")}},
-                     indent=2))
+    summary = {"run_dir": str(trainer.run_dir), "steps": trainer.steps_done,
+               "updates": trainer.updates_done, "wall_s": round(trainer.wall_s, 1),
+               "best_reward_per_episode": trainer.best_reward,
+               "last": {k: row.get(k) for k in ("reward_per_episode", "episode_s", "samples_per_s")}}
+    if hasattr(trainer, "transfer_summary"):
+        summary["distributed"] = trainer.transfer_summary()
+    print(json.dumps(summary, indent=2))
     return 0
 
 
@@ -106,6 +110,10 @@ def add_commands(sub) -> None:
     t.add_argument("--run-dir", help="where to write the run (default runs/<scenario>-<algo>-s<seed>)")
     t.add_argument("--resume", metavar="RUN", help="continue the run in this folder where it stopped")
     t.add_argument("--quiet", action="store_true", help="no progress bar")
+    t.add_argument("--ray", metavar="ADDRESS", help="collect rollouts on this Ray cluster: 'auto', 'local' "
+                   "(a one-machine cluster started here), HOST:PORT or ray://HOST:10001; 'none' trains "
+                   "locally (with --resume)")
+    t.add_argument("--workers", type=int, help="Ray rollout workers (>= 1, must divide num_envs; default 1)")
     t.set_defaults(func=_train)
 
     p = sub.add_parser("play", help="run a policy in a scenario, print a summary, write a replay")

@@ -48,6 +48,9 @@ class TrainConfig:
     # Run management
     checkpoint_every: int = 5           # updates; envs are reset at every checkpoint
     tensorboard: bool = True
+    # Distributed rollouts (rl/distributed.py); they do not change the results.
+    ray: str = ""                       # "": local; "auto", "local" or a Ray cluster address
+    workers: int = 1                    # Ray actors, each owning num_envs / workers envs
 
     def validate(self) -> "TrainConfig":
         def bad(name: str, why: str) -> None:
@@ -83,6 +86,15 @@ class TrainConfig:
             bad("hidden", "must be a non-empty list of positive layer sizes")
         if self.activation not in ("tanh", "elu", "relu"):
             bad("activation", "must be tanh, elu or relu")
+        if not isinstance(self.ray, str):
+            bad("ray", "must be a string (--ray): '' or 'none' to train locally, 'auto', 'local' or an address")
+        self.ray = "" if self.ray.strip().lower() == "none" else self.ray.strip()
+        if not isinstance(self.workers, int) or isinstance(self.workers, bool) or self.workers < 1:
+            bad("workers", "must be an integer >= 1 (--workers: Ray actors collecting rollouts)")
+        if self.workers > 1 and not self.ray:
+            bad("workers", "needs 'ray' (--ray ADDRESS|auto|local); without it training is local")
+        if self.num_envs % self.workers:
+            bad("workers", f"must divide num_envs = {self.num_envs} (each worker owns num_envs / workers envs)")
         return self
 
     @property
