@@ -124,6 +124,8 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--record", metavar="DIR", help="write an HTML replay of each configuration's first episode")
     e.add_argument("--json", action="store_true", help="print the rows as JSON")
     e.add_argument("--quiet", action="store_true", help="no progress bar")
+    e.add_argument("--ray", metavar="ADDRESS", help="run the chunks as tasks on this Ray cluster ('auto', "
+                   "'local', HOST:PORT or ray://HOST:10001); the results equal a local evaluation's")
     e.set_defaults(func=_evaluate)
     return p
 

@@ -1,0 +1,210 @@
+"""`cpgwalk evaluate --ray ADDRESS`: the evaluation's chunks as Ray tasks.
+
+A chunk (see evaluate.py) is a pure function of the settings, the configuration (policy,
+scenario, force) and the chunk index: a fresh BatchedEnv of the local evaluation's size,
+reset from the chunk's seed, runs the chunk's episode indices. So each chunk can run
+anywhere: here it is one Ray task, on a fresh env, with the policy file's bytes shipped
+through the object store (the workers need the package, not the file). The driver keeps
+everything else: the results file, the rows, the table, the replays' files.
+
+Equal to a local evaluation: the driver walks the configurations and chunks in the local
+order and appends each chunk's record (and each configuration's row once its chunks are
+in) in that order, so an uninterrupted evaluation writes the same results file byte for
+byte, the same rows and the same Table I, and a results file of one kind resumes with the
+other. Chunks that finished on the cluster but are not yet in that order when the
+evaluation is interrupted are written before it exits (out of order: the file is keyed by
+chunk, a resume reads them all the same), so little is lost: only chunks still running.
+
+A task whose worker dies is retried by Ray (max_retries): being a pure function, the retry
+gives the same episodes.
+"""
+from __future__ import annotations
+
+import functools
+import hashlib
+import sys
+import tempfile
+import time
+from dataclasses import asdict
+from pathlib import Path
+from typing import Optional, Sequence
+
+from .evaluate import (EvalSettings, PolicySpec, ResultsFile, ResultsMismatch, _make_recorder, _record_dir_check,
+                       chunk_ranges, chunk_seed, force_label, run_chunk, summarize)
+from .rl.progress import ProgressBar
+
+TASK_RETRIES = 3
+
+_policy_cache: dict[str, object] = {}  # per worker process: sha256 -> loaded policy
+
+
+def _policy_from_bytes(name: str, data: Optional[bytes], digest: str):
+    if data is None:
+        from .envs import BaselinePolicy
+        return BaselinePolicy()
+    if digest not in _policy_cache:
+        import torch
+        torch.set_num_threads(1)  # as the local evaluation (load_policies)
+        from .rl.policy_file import LoadedPolicy
+        if hashlib.sha256(data).hexdigest() != digest:
+            raise ValueError(f"policy {name}: the bytes received do not match sha256 {digest[:12]}...")
+        with tempfile.TemporaryDirectory() as d:
+            path = Path(d) / (Path(name).name if name.endswith(".pt") else "policy.pt")
+            path.write_bytes(data)
+            _policy_cache[digest] = LoadedPolicy(path)
+    return _policy_cache[digest]
+
+
+def chunk_task(policy_name: str, policy_bytes: Optional[bytes], digest: str, scenario: str, force: float,
+               settings: dict, n_envs: int, threads: int, seed: int, first: int, count: int,
+               record_label: Optional[str]) -> tuple[list[dict], Optional[bytes]]:
+    """One chunk, on a fresh env built as the local evaluation builds it; with a label, also
+    the HTML replay of its first episode (as bytes: the driver writes the file)."""
+    from .envs import BatchedEnv
+    s = EvalSettings(**settings)
+    policy = _policy_from_bytes(policy_name, policy_bytes, digest)
+    env = BatchedEnv(scenario, n_envs, min(threads, n_envs), 0, max_episode_s=s.cap_s, push_force_n=force,
+                     observation_noise=s.noise, push_interval_s=s.push_interval_s,
+                     push_duration_s=s.push_duration_s)
+    make_recorder = None
+    if record_label is not None:
+        from .replay import ReplayRecorder
+        make_recorder = lambda: _make_recorder(ReplayRecorder, env, scenario, seed, record_label)  # noqa: E731
+    episodes, recorder = run_chunk(env, policy, seed, first, count, make_recorder=make_recorder)
+    html = None
+    if recorder is not None:
+        with tempfile.TemporaryDirectory() as d:
+            html = Path(recorder.save(str(Path(d) / "replay.html"))).read_bytes()
+    return episodes, html
+
+
+def ray_evaluator(address: str):
+    """`evaluate`'s drop-in for --ray; imports Ray now, so a missing Ray fails before any work."""
+    from .rl.distributed import import_ray
+    import_ray("--ray")
+    return functools.partial(evaluate_on_ray, address=address)
+
+
+def evaluate_on_ray(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads: int = 1,
+                    results: Optional[Path] = None, record_dir: Optional[Path] = None,
+                    progress: bool = True, stream=None, address: str = "auto") -> dict:
+    from .rl.distributed import connect, import_ray
+    ray = import_ray("--ray")
+    settings.validate()
+    if num_threads < 1:
+        raise ValueError(f"--threads must be >= 1, got {num_threads}")
+    Recorder = _record_dir_check(record_dir)
+    store = ResultsFile(results, settings) if results else None
+    if store:
+        for spec in policies:
+            store.check_policy(spec)
+    stream = stream or sys.stderr
+    ranges = chunk_ranges(settings.episodes, settings.chunk_episodes)
+    configs = [(spec, s, f) for spec in policies for s in settings.scenarios for f in settings.forces]
+    n_envs = min(settings.num_envs, settings.chunk_episodes, settings.episodes)
+    threads = min(num_threads, n_envs)
+
+    # What is in the results file already, checked as the local evaluation checks it.
+    reused: dict[tuple[int, int], list[dict]] = {}
+    for c_i, (spec, scenario, force) in enumerate(configs):
+        for ci_, (a, b) in enumerate(ranges):
+            got = store.get_chunk(spec.name, scenario, force, ci_) if store else None
+            if got is not None:
+                if len(got) != b - a:
+                    raise ResultsMismatch(f"{store.path}: chunk {ci_} of {spec.name}/{scenario}/{force_label(force)} N "
+                                          f"holds {len(got)} episodes, expected {b - a}")
+                reused[(c_i, ci_)] = got
+    total_reused = sum(len(v) for v in reused.values())
+
+    owns_ray = connect(ray, address)
+    t0 = time.perf_counter()
+    task = ray.remote(num_cpus=threads, max_retries=TASK_RETRIES)(chunk_task)
+    payload = {}
+    for spec in policies:
+        if spec.is_baseline:
+            payload[spec.name] = None
+        else:
+            data = Path(spec.source).read_bytes()
+            if hashlib.sha256(data).hexdigest() != spec.digest:
+                raise ResultsMismatch(f"policy file {spec.source} changed while the evaluation started")
+            payload[spec.name] = ray.put(data)
+    settings_dict = asdict(settings)
+    futures: dict[tuple[int, int], object] = {}
+    for c_i, (spec, scenario, force) in enumerate(configs):
+        for ci_, (a, b) in enumerate(ranges):
+            if (c_i, ci_) in reused:
+                continue
+            label = (f"policy {spec.name}, pushes {force_label(force)} N, noise ±{100 * settings.noise:g} %"
+                     if (Recorder is not None and ci_ == 0) else None)
+            futures[(c_i, ci_)] = task.remote(spec.name, payload[spec.name], spec.digest, scenario, force,
+                                              settings_dict, n_envs, threads,
+                                              chunk_seed(settings.seed, scenario, force, ci_), a, b - a, label)
+
+    total = len(configs) * settings.episodes
+    bar = ProgressBar(total, start=total_reused, stream=stream, unit="episodes", per_minute=True) if progress else None
+    done, ran = total_reused, 0
+    rows, replays, notes = [], {}, []
+    written: set[tuple[int, int]] = set()
+
+    def write_chunk(key, episodes) -> None:
+        spec, scenario, force = configs[key[0]]
+        if store:
+            store.add_chunk(spec, scenario, force, key[1], chunk_seed(settings.seed, scenario, force, key[1]),
+                            episodes)
+        written.add(key)
+
+    try:
+        for c_i, (spec, scenario, force) in enumerate(configs):
+            episodes: list[dict] = []
+            for ci_ in range(len(ranges)):
+                key = (c_i, ci_)
+                if key in reused:
+                    episodes.extend(reused[key])
+                    if ci_ == 0 and record_dir is not None:
+                        notes.append(f"no replay for {spec.name}/{scenario}/{force_label(force)} N: its first "
+                                     "episode was read from the results file, not run")
+                    continue
+                chunk, html = ray.get(futures[key])
+                if html is not None:
+                    Path(record_dir).mkdir(parents=True, exist_ok=True)
+                    tag = Path(spec.name).stem if spec.name not in ("baseline", "shipped") else spec.name
+                    out = Path(record_dir) / f"{tag}_{scenario}_{force_label(force)}N.html"
+                    out.write_bytes(html)
+                    replays[f"{spec.name}/{scenario}/{force_label(force)}"] = str(out)
+                write_chunk(key, chunk)
+                episodes.extend(chunk)
+                done += len(chunk)
+                ran += len(chunk)
+                if bar:
+                    bar.update(done, **{"config": f"{spec.name}/{scenario}/{force_label(force)}N",
+                                        "chunk": ci_})
+            row = summarize(spec.name, scenario, force, settings, episodes)
+            if store:
+                store.add_config(row)
+            rows.append(row)
+    except BaseException:
+        # Interrupted (or a task failed): keep every chunk that has finished, then stop the rest.
+        for key, fut in futures.items():
+            if key in written:
+                continue
+            ready, _ = ray.wait([fut], timeout=0)
+            if ready:
+                try:
+                    write_chunk(key, ray.get(ready[0])[0])
+                except Exception:  # that chunk failed: it is run again on resume
+                    pass
+            else:
+                ray.cancel(fut, force=True)
+        raise
+    finally:
+        if bar:
+            bar.close()
+        if owns_ray:
+            ray.shutdown()
+    for n in notes:
+        print(f"cpgwalk evaluate: {n}", file=stream)
+    return {"settings": asdict(settings), "policies": {p.name: p.source for p in policies},
+            "ci95": "normal approximation: 1.96 * sample std / sqrt(episodes)",
+            "rows": rows, "episodes_run": ran, "episodes_reused": total_reused,
+            "wall_s": round(time.perf_counter() - t0, 3), "replays": replays,
+            "ray": {"address": address, "tasks": len(futures), "cpus_per_task": threads}}
