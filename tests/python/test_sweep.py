@@ -35,8 +35,8 @@ def test_parallel_processes_give_the_same_curves(tmp_path):
         assert learned(progress(ra["run_dir"])) == learned(progress(rb["run_dir"]))
 
 
-def test_ray_sweep(tmp_path):
-    ray = pytest.importorskip("ray")
+def test_ray_sweep(tmp_path, ray_module):
+    ray = ray_module
     try:
         result = run_sweep(tmp_path, algorithms=["ppo"], ray_address="local", **TINY)
     finally:
