@@ -256,6 +256,9 @@ class WorkerPool:
         except Exception:  # already gone: that is why it is replaced
             pass
         self.replacements += 1
+        # Said before waiting: a replacement may wait for a free CPU (or a new node).
+        self.on_event(f"update {updates_done + 1}: worker {k} (pid {old['pid']} on {old['host']}) was lost "
+                      f"({type(error).__name__}); starting a replacement")
         self.workers[k] = self._spawn(k)
         self.infos[k] = ray.get(self.workers[k].info.remote())
         a, b = self.envs_of(k)
@@ -265,9 +268,8 @@ class WorkerPool:
             how = f"reset from seed {seed} (+ env index)"
         else:
             how = f"reset from the pending seed {self.pending_reset[k] - a} (+ env index)"
-        self.on_event(f"update {updates_done + 1}: worker {k} (pid {old['pid']} on {old['host']}) was lost "
-                      f"({type(error).__name__}); replaced by pid {self.infos[k]['pid']} on {self.infos[k]['host']}; "
-                      f"its envs {a}..{b - 1} {how}, its share of the batch collected again")
+        self.on_event(f"update {updates_done + 1}: worker {k} replaced by pid {self.infos[k]['pid']} on "
+                      f"{self.infos[k]['host']}; its envs {a}..{b - 1} {how}, its share of the batch collected again")
 
     def collect(self, weights: dict, noise: np.ndarray, steps: int, updates_done: int) -> tuple[Rollout, list[int]]:
         """One rollout of all envs; returns it and the slots whose envs were reset because
