@@ -459,13 +459,13 @@ def run_command(args) -> int:
     threads = args.threads if args.threads is not None else min(2, os.cpu_count() or 1)
     record = Path(args.record) if args.record else None
     _record_dir_check(record)  # fail before any policy is loaded or episode run
-    run = evaluate
+    run_eval = evaluate
     if getattr(args, "ray", None):  # chunks as Ray tasks (evaluate_ray.py); Ray imported only then
         from .evaluate_ray import ray_evaluator
-        run = ray_evaluator(args.ray)
+        run_eval = ray_evaluator(args.ray)
     policies = load_policies(args.policy)
     try:
-        result = run(policies, settings, num_threads=threads,
+        result = run_eval(policies, settings, num_threads=threads,
                           results=Path(args.results) if args.results else None,
                           record_dir=record, progress=not args.quiet)
     except KeyboardInterrupt:
