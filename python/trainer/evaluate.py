@@ -479,9 +479,13 @@ def run_command(args) -> int:
         check_output_file(args.results, "--results")
     record = check_output_dir(args.record, "--record") if args.record else None
     _record_dir_check(record)
+    run_eval = evaluate
+    if getattr(args, "ray", None):  # chunks as Ray tasks (evaluate_ray.py); Ray imported only then
+        from .evaluate_ray import ray_evaluator
+        run_eval = ray_evaluator(args.ray)
     policies = load_policies(args.policy)
     try:
-        result = evaluate(policies, settings, num_threads=threads,
+        result = run_eval(policies, settings, num_threads=threads,
                           results=Path(args.results) if args.results else None,
                           record_dir=record, progress=not args.quiet)
     except KeyboardInterrupt:

@@ -20,7 +20,10 @@ TRAIN_FLAGS = {"scenario": ("scenario", "--scenario"), "algorithm": ("algorithm"
                "epochs": ("epochs", "--epochs"), "minibatches": ("minibatches", "--minibatches"),
                "learning_rate": ("lr", "--lr"), "lr_schedule": ("lr_schedule", "--lr-schedule"),
                "checkpoint_every": ("checkpoint_every", "--checkpoint-every"),
-               "entropy_coef": ("entropy", "--entropy"), "hidden": ("hidden", "--hidden")}
+               "entropy_coef": ("entropy", "--entropy"), "hidden": ("hidden", "--hidden"),
+               "ray": ("ray", "--ray"), "workers": ("workers", "--workers")}
+# Where the rollouts run, not what they are: these may change when a run is resumed.
+RESUME_FLAGS = ("total_steps", "ray", "workers")
 
 
 def _config_from_args(args: argparse.Namespace):
@@ -42,31 +45,33 @@ def _config_from_args(args: argparse.Namespace):
 
 def _check_resume_flags(args: argparse.Namespace) -> None:
     """--resume continues a run with its own config: flags that would change it are an
-    error, not silently dropped. --total-steps (a new budget) and --quiet apply."""
+    error, not silently dropped. --total-steps (a new budget), --ray, --workers and --quiet
+    apply."""
     from .rl.config import ConfigError
     ignored = [flag for field_name, (dest, flag) in TRAIN_FLAGS.items()
-               if field_name != "total_steps" and getattr(args, dest) is not None]
+               if field_name not in RESUME_FLAGS and getattr(args, dest) is not None]
     ignored += [flag for dest, flag in (("config", "--config"), ("run_dir", "--run-dir")) if getattr(args, dest)]
     if ignored:
         raise ConfigError(f"--resume continues {args.resume} with the config it was started with; "
-                          f"{', '.join(ignored)} cannot change it (only --total-steps and --quiet apply). "
+                          f"{', '.join(ignored)} cannot change it (only --total-steps, --ray, --workers and --quiet apply). "
                           "Start a new run (--run-dir) to train with other settings")
 
 
 def _train(args: argparse.Namespace) -> int:
-    from .rl.trainer import Trainer
+    # The local Trainer, or with --ray (or 'ray' in the config) the distributed one.
+    from .rl.distributed import make_trainer
     trainer = None
     try:
         if args.resume:
             _check_resume_flags(args)
-            trainer = Trainer(None, Path(args.resume), resume=True, quiet=args.quiet,  # type: ignore[arg-type]
-                              total_steps=args.total_steps)
+            trainer = make_trainer(None, Path(args.resume), resume=True, quiet=args.quiet, ray=args.ray,
+                                   workers=args.workers, total_steps=args.total_steps)
             print(f"cpgwalk train: resuming {trainer.run_dir} at update {trainer.updates_done} "
                   f"({trainer.steps_done} of {trainer.config.total_steps} steps)", file=sys.stderr)
         else:
             cfg = _config_from_args(args)
             run = Path(args.run_dir) if args.run_dir else Path("runs") / f"{cfg.scenario}-{cfg.algorithm}-s{cfg.seed}"
-            trainer = Trainer(cfg, check_output_dir(run, "--run-dir"), quiet=args.quiet)
+            trainer = make_trainer(cfg, check_output_dir(run, "--run-dir"), quiet=args.quiet)
         row = trainer.run()
     except KeyboardInterrupt:
         # Checkpoints are atomic and the envs are reset right after each one, so resuming
@@ -82,11 +87,13 @@ def _train(args: argparse.Namespace) -> int:
                         "again from the beginning")
         print(msg, file=sys.stderr)
         return 130
-    print(json.dumps({"run_dir": str(trainer.run_dir), "steps": trainer.steps_done,
-                      "updates": trainer.updates_done, "wall_s": round(trainer.wall_s, 1),
-                      "best_reward_per_episode": trainer.best_reward,
-                      "last": {k: row.get(k) for k in ("reward_per_episode", "episode_s", "samples_per_s")}},
-                     indent=2))
+    summary = {"run_dir": str(trainer.run_dir), "steps": trainer.steps_done,
+               "updates": trainer.updates_done, "wall_s": round(trainer.wall_s, 1),
+               "best_reward_per_episode": trainer.best_reward,
+               "last": {k: row.get(k) for k in ("reward_per_episode", "episode_s", "samples_per_s")}}
+    if hasattr(trainer, "transfer_summary"):
+        summary["distributed"] = trainer.transfer_summary()
+    print(json.dumps(summary, indent=2))
     return 0
 
 
@@ -163,6 +170,10 @@ def add_commands(sub) -> None:
     t.add_argument("--resume", metavar="RUN", help="continue the run in this folder where it stopped, with its "
                    "own config; only --total-steps (a larger budget) and --quiet may be given with it")
     t.add_argument("--quiet", action="store_true", help="no progress bar")
+    t.add_argument("--ray", metavar="ADDRESS", help="collect rollouts on this Ray cluster: 'auto', 'local' "
+                   "(a one-machine cluster started here), HOST:PORT or ray://HOST:10001; 'none' trains "
+                   "locally (with --resume)")
+    t.add_argument("--workers", type=int, help="Ray rollout workers (>= 1, must divide num_envs; default 1)")
     t.set_defaults(func=_train)
 
     p = sub.add_parser("play", help="run a policy in a scenario, print a summary, write a replay")

@@ -97,7 +97,7 @@ def test_resume_applies_total_steps_and_rejects_what_it_would_ignore(tmp_path):
     # Flags that would change the run are refused, not dropped.
     r = _train("--resume", run, "--lr", "0.1", "--num-envs", "4", "--quiet")
     assert r.returncode == 2
-    assert "--num-envs, --lr cannot change it (only --total-steps and --quiet apply)" in r.stderr, r.stderr
+    assert "--num-envs, --lr cannot change it (only --total-steps, --ray, --workers and --quiet apply)" in r.stderr, r.stderr
     r = _train("--resume", run, "--total-steps", 100, "--quiet")
     assert r.returncode == 2 and "has already taken 256 steps; give more" in r.stderr, r.stderr
     # --total-steps raises the budget: the run continues and its config.json says so.
