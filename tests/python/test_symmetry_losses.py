@@ -16,8 +16,8 @@ import pytest
 torch = pytest.importorskip("torch")
 
 from cpgwalk.rl.mirror import Mirror  # noqa: E402
-from cpgwalk.rl.symmetry_losses import (gaussian_log_prob, mirror_symmetry_loss,  # noqa: E402
-                                        proximal_symmetry_loss, psl_targets)
+from cpgwalk.rl.symmetry_losses import (PslTargets, gaussian_log_prob, mirror_symmetry_loss,  # noqa: E402
+                                        proximal_symmetry_loss, psl_targets, psl_z_fractions)
 
 SIGMA = 0.5
 EPS = 0.2
@@ -136,3 +136,29 @@ def test_mirror_rejects_bad_maps():
         Mirror.from_lists("bad", [0, 0], [1, 1], [0], [1])
     with pytest.raises(ValueError, match="signs"):
         Mirror.from_lists("bad", [1, 0], [1, 2], [0], [1])
+
+
+@pytest.mark.parametrize("delta,w_new,b_new,b0,case", [
+    (0.5, 0.8, 0.1, 0.1, "z<1"),
+    (0.18, 0.8, 0.12, 0.1, "1<=z<1+eps"),
+    (0.0, 0.8, 0.0, 0.25, "z>=1+eps"),
+    (0.0, 0.8, 0.3, 0.25, "z>=1+eps"),
+])
+def test_psl_logs_where_z_falls_and_whether_the_loss_acts(delta, w_new, b_new, b0, case):
+    targets, new, *_ = setup(delta, w_new, b_new, b0=b0)
+    f = psl_z_fractions(targets, EPS)
+    key = {"z<1": "psl_z_below_1", "1<=z<1+eps": "psl_z_1_to_cap", "z>=1+eps": "psl_z_above_cap"}[case]
+    assert f[key] == 1.0 and sum(f.values()) == pytest.approx(1.0)
+    out = {}
+    proximal_symmetry_loss(new, targets, EPS, weight=1.0, out=out)
+    _, x, z = by_hand(delta, w_new, b_new, b0=b0)
+    assert out["psl_active"] == (1.0 if (x < z and x < 1 + EPS) else 0.0)
+
+
+def test_psl_z_fractions_over_a_batch():
+    # Four samples with log z = -1, 0.1, 0.5, 0 and eps 0.2 (log 1.2 = 0.18): one below 1,
+    # two in [1, 1 + eps), one above.
+    zero = torch.zeros(4)
+    targets = PslTargets([zero[:, None]], [zero[:, None]], [torch.tensor([1.0, -0.1, -0.5, 0.0])], zero)
+    f = psl_z_fractions(targets, EPS)
+    assert f["psl_z_below_1"] == 0.25 and f["psl_z_1_to_cap"] == 0.5 and f["psl_z_above_cap"] == 0.25

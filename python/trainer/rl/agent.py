@@ -14,7 +14,7 @@ from .config import TrainConfig
 from .mirror import Mirror
 from .networks import GaussianPolicy, ValueNet
 from .normalizer import ObservationNormalizer
-from .symmetry_losses import (gaussian_log_prob, mirror_symmetry_loss, proximal_symmetry_loss,
+from .symmetry_losses import (gaussian_log_prob, mirror_symmetry_loss, proximal_symmetry_loss, psl_z_fractions,
                               psl_targets)
 
 
@@ -98,6 +98,8 @@ class PpoAgent:
         mb = n // cfg.minibatches
         stats = {"policy_loss": 0.0, "value_loss": 0.0, "symmetry_loss": 0.0, "entropy": 0.0,
                  "approx_kl": 0.0, "clip_fraction": 0.0}
+        if use_psl:
+            stats["psl_active"] = 0.0
         count = 0
         for _ in range(cfg.epochs):
             perm = torch.randperm(n, generator=generator)
@@ -113,8 +115,10 @@ class PpoAgent:
                 entropy = (log_std + 0.5 * math.log(2 * math.pi * math.e)).sum(-1).mean()
                 sym = torch.zeros(())
                 if use_psl:
+                    psl_out: dict = {}
                     sym = proximal_symmetry_loss(self.policy_on_raw, targets, cfg.clip_eps,
-                                                 cfg.symmetry_weight, index=idx)
+                                                 cfg.symmetry_weight, index=idx, out=psl_out)
+                    stats["psl_active"] += psl_out["psl_active"]
                 elif use_msl:
                     sym = mirror_symmetry_loss(self.policy_on_raw, batch.obs[idx], self.mirrors,
                                                cfg.symmetry_weight)
@@ -140,6 +144,8 @@ class PpoAgent:
                     elif kl < cfg.target_kl / 2.0:
                         self.set_learning_rate(min(self.learning_rate * 1.5, 1e-2))
         out = {k: v / max(count, 1) for k, v in stats.items()}
+        if use_psl:
+            out.update(psl_z_fractions(targets, cfg.clip_eps))
         out["learning_rate"] = self.learning_rate
         out["std"] = float(self.policy.log_std.exp().mean().item())
         return out

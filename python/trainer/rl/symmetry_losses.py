@@ -69,11 +69,28 @@ def psl_targets(old_policy: PolicyFn, obs: torch.Tensor, actions: torch.Tensor,
     return PslTargets(mirrored, sym_actions, sym_logp, old_log_prob.detach())
 
 
+@torch.no_grad()
+def psl_z_fractions(targets: PslTargets, clip_eps: float) -> dict[str, float]:
+    """Where the samples of an update fall, with z = pi_old(a|s) / pi_old(a'|f(s)) (over
+    samples and symmetries): z < 1 (min(x', z) is z at the start, so the loss only acts once
+    the policy moves a' below the sampled action's likelihood), 1 <= z < 1 + eps, and
+    z >= 1 + eps (the paper's common case: the cap 1 + eps bounds the pull)."""
+    log_z = torch.cat([targets.old_log_prob - s for s in targets.old_log_prob_symmetric])
+    cap = math.log1p(clip_eps)
+    below = (log_z < 0).float().mean().item()
+    above = (log_z >= cap).float().mean().item()
+    return {"psl_z_below_1": below, "psl_z_1_to_cap": 1.0 - below - above, "psl_z_above_cap": above}
+
+
 def proximal_symmetry_loss(policy: PolicyFn, targets: PslTargets, clip_eps: float,
-                           weight: float, index: torch.Tensor | None = None) -> torch.Tensor:
-    """-w * mean_t mean_i min(x_t,i, 1 + eps), on the minibatch `index` of the targets."""
+                           weight: float, index: torch.Tensor | None = None,
+                           out: dict | None = None) -> torch.Tensor:
+    """-w * mean_t mean_i min(x_t,i, 1 + eps), on the minibatch `index` of the targets.
+    With `out`, out["psl_active"] is the share of terms with a gradient (x' < z and
+    x' < 1 + eps: the min and the cap both pass x' through)."""
     cap = math.log1p(clip_eps)
     total = None
+    active = []
     for fs, a_sym, logp_old_sym in zip(targets.mirrored_obs, targets.symmetric_actions,
                                        targets.old_log_prob_symmetric):
         logp_old = targets.old_log_prob
@@ -84,4 +101,8 @@ def proximal_symmetry_loss(policy: PolicyFn, targets: PslTargets, clip_eps: floa
         log_x = torch.minimum(logp_new_sym, logp_old) - logp_old_sym
         term = torch.exp(torch.clamp(log_x, max=cap)).mean()  # min(x, 1 + eps), in log space
         total = term if total is None else total + term
+        if out is not None:
+            active.append(((logp_new_sym < logp_old) & (log_x < cap)).float().mean().item())
+    if out is not None:
+        out["psl_active"] = sum(active) / len(active)
     return -weight * total / len(targets.mirrored_obs)

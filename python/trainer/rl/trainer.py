@@ -30,7 +30,8 @@ from .progress import ProgressBar
 PROGRESS_CSV = "progress.csv"
 CSV_FIELDS = ["update", "steps", "wall_s", "samples_per_s", "episodes", "reward_per_episode",
               "episode_s", "policy_loss", "value_loss", "symmetry_loss", "entropy", "approx_kl",
-              "clip_fraction", "learning_rate", "std"]
+              "clip_fraction", "learning_rate", "std", "psl_z_below_1", "psl_z_1_to_cap", "psl_z_above_cap",
+              "psl_active"]
 
 
 def env_seed(run_seed: int, updates_done: int) -> int:
