@@ -5,6 +5,7 @@ add_library(cpgwalk_sim STATIC
   src/tree_dynamics.cpp
   src/stable_pd.cpp
   src/multibody_robot.cpp
+  src/servo_rows.cpp
   src/coman_spec.cpp
   src/terrain_parts.cpp
   src/scenarios.cpp

@@ -185,5 +185,39 @@ TEST(StablePd, StaysStableBeyondTheExplicitLimit) {
   EXPECT_LT(std::abs(w.robot().joint_velocities()[0]), 1e-3);
 }
 
+// A force the servo does not know of (its prediction has gravity and the last contacts
+// only). Without a solver row Bullet turns the joint under the servo's torque, fixed for
+// the step, as if the servo were limp: the rate changes by dt tau / I. With a row the
+// servo's implicit law tau = kp (q* - q - dt qd') + kd (qd* - qd') holds at the rate Bullet
+// reaches, and the push meets the servo's damping D = kd + dt kp: dt tau / (I + dt D).
+// Without the push the row applies nothing.
+TEST(ServoRows, HoldTheServoLawUnderAForceItDidNotPredict) {
+  const double kp = 1e4, kd = 100.0, inertia = 2.0 * 0.5 * 0.5 + 0.001;
+  double dt = 0.0, torque = 0.0;
+  auto rate_change = [&](bool rows, double force_n) {
+    World w(test::pendulum_config());
+    dt = w.time_step_s();
+    w.robot().set_gains(Eigen::VectorXd::Constant(1, kp), Eigen::VectorXd::Constant(1, kd));
+    w.robot().set_effort_limits(Eigen::VectorXd::Constant(1, 1e5));
+    if (rows) w.robot().set_solver_servo_joints({0});
+    w.robot().set_targets(Eigen::VectorXd::Constant(1, 0.1), Eigen::VectorXd::Zero(1));
+    w.step(10);
+    const double before = w.robot().joint_velocities()[0];
+    const Eigen::Isometry3d joint = w.robot().body_pose(1);
+    const Eigen::Vector3d arm_com = joint * Eigen::Vector3d(0.5, 0, 0), f(0, 0, force_n);
+    w.robot().add_force(1, f, arm_com);
+    torque = (joint.linear() * Eigen::Vector3d::UnitY()).dot((arm_com - joint.translation()).cross(f));
+    w.step(1);
+    return w.robot().joint_velocities()[0] - before;
+  };
+  const double idle_free = rate_change(false, 0.0), idle_rows = rate_change(true, 0.0);
+  EXPECT_NEAR(idle_rows, idle_free, 1e-9);
+  const double free = rate_change(false, 50.0) - idle_free;
+  const double held = rate_change(true, 50.0) - idle_rows;
+  const double damping = kd + dt * kp;
+  EXPECT_NEAR(free, dt * torque / inertia, 1e-3 * std::abs(free));
+  EXPECT_NEAR(held / free, inertia / (inertia + dt * damping), 1e-3);
+}
+
 }  // namespace
 }  // namespace cpgwalk::sim

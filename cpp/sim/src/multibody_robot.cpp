@@ -13,8 +13,10 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "bullet_eigen.h"
+#include "servo_rows.h"
 
 namespace cpgwalk::sim {
 namespace {
@@ -179,6 +181,7 @@ MultiBodyRobot::MultiBodyRobot(const ArticulatedModel& model, btMultiBodyDynamic
 }
 
 MultiBodyRobot::~MultiBodyRobot() {
+  set_solver_servo_joints({});
   for (auto* l : limits_) {
     world_.removeMultiBodyConstraint(l);
     delete l;
@@ -261,6 +264,35 @@ void MultiBodyRobot::apply_servos(double dt_s, const std::vector<ContactPoint>& 
     applied_torque_[j] = tau[tree_joint_of_[j]];
     mb_->addJointTorque(tree_joint_of_[j], applied_torque_[j]);
   }
+  if (!servo_rows_) return;
+  // Each row holds the joint to the rate the servo predicted, qd + dt qdd, as a damper of
+  // the servo's implicit gain D = kd + dt kp, within what the effort limit leaves.
+  const Eigen::VectorXd& qdd = servo_.predicted_accelerations();
+  const Eigen::Index nb = qdd.size() - tau.size();
+  for (size_t r = 0; r < servo_row_tree_joint_.size(); ++r) {
+    const int t = servo_row_tree_joint_[r];
+    const double damping = command_.kd_nms_per_rad[t] + dt_s * command_.kp_nm_per_rad[t];
+    const double effort = command_.effort_nm[t];
+    servo_rows_->set_row(static_cast<int>(r), command_.qd_rad_s[t] + dt_s * qdd[nb + t], damping,
+                         (-effort - tau[t]) * dt_s, (effort - tau[t]) * dt_s);
+  }
+}
+
+void MultiBodyRobot::set_solver_servo_joints(const std::vector<int>& joints) {
+  if (servo_rows_) {
+    world_.removeMultiBodyConstraint(servo_rows_);
+    delete servo_rows_;
+    servo_rows_ = nullptr;
+  }
+  servo_row_tree_joint_.clear();
+  for (int j : joints) {
+    if (j < 0 || j >= num_joints()) throw std::invalid_argument("solver servo joint out of range");
+    servo_row_tree_joint_.push_back(tree_joint_of_[j]);
+  }
+  if (servo_row_tree_joint_.empty()) return;
+  // Bullet link i carries tree joint i.
+  servo_rows_ = new ServoRows(mb_, servo_row_tree_joint_);
+  world_.addMultiBodyConstraint(servo_rows_);
 }
 
 void MultiBodyRobot::evaluate_dynamics() {

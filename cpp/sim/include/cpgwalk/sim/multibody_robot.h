@@ -27,6 +27,8 @@ class btCollisionObject;
 
 namespace cpgwalk::sim {
 
+class ServoRows;
+
 /// Collision filter groups shared by the robot and the scenarios.
 enum CollisionGroup : int {
   kGroupTerrain = 1 << 0,
@@ -74,6 +76,9 @@ class MultiBodyRobot {
   /// Computes the servo torques for a step of `dt_s` seconds and applies them; the
   /// `contacts` (points that pushed on the ground last step) are predicted as fixed.
   void apply_servos(double dt_s, const std::vector<ContactPoint>& contacts);
+  /// Actuated joints whose servo law Bullet's solver also enforces, for the contacts it
+  /// really finds (ServoRows, src/servo_rows.h); empty (the default): none.
+  void set_solver_servo_joints(const std::vector<int>& joints);
 
   Eigen::VectorXd joint_positions() const;
   Eigen::VectorXd joint_velocities() const;
@@ -113,6 +118,8 @@ class MultiBodyRobot {
   std::vector<btMultiBodyLinkCollider*> colliders_;   // per body
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<btMultiBodyJointLimitConstraint*> limits_;
+  ServoRows* servo_rows_ = nullptr;
+  std::vector<int> servo_row_tree_joint_;              // solver row -> tree joint
   std::vector<int> joint_body_;                        // actuated joint -> body
   std::vector<std::string> joint_names_;
   Eigen::VectorXd target_q_;                           // clamped, per actuated joint
