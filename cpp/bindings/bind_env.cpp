@@ -7,6 +7,8 @@
 
 #include <optional>
 #include <string>
+#include <type_traits>
+#include <vector>
 
 #include "bind.h"
 #include "bind_env.h"
@@ -34,6 +36,36 @@ py::list blocks(const std::vector<LayoutBlock>& bs) {
     d["doc"] = b.doc;
     out.append(d);
   }
+  return out;
+}
+
+}  // namespace
+
+namespace {
+
+/// One value per env from `obj`: a single value for all, or a list of exactly n.
+template <typename T>
+std::vector<T> per_env(const py::object& obj, const char* name, int n) {
+  auto one = [&](const py::handle& h, const std::string& what) -> T {
+    if constexpr (std::is_same_v<T, std::string>) {
+      if (!py::isinstance<py::str>(h)) {
+        throw py::type_error(what + ": expected a scenario name, got " + std::string(py::str(py::type::of(h).attr("__name__"))));
+      }
+      return h.cast<std::string>();
+    } else {
+      return number_arg(h, what.c_str());
+    }
+  };
+  if (py::isinstance<py::str>(obj) || !py::isinstance<py::sequence>(obj)) {
+    return std::vector<T>(static_cast<std::size_t>(n), one(obj, name));
+  }
+  const py::sequence seq = obj.cast<py::sequence>();
+  if (static_cast<int>(seq.size()) != n) {
+    throw py::value_error(std::string(name) + ": a list needs one entry per env (num_envs = " + std::to_string(n) +
+                          "), got " + std::to_string(seq.size()));
+  }
+  std::vector<T> out;
+  for (std::size_t i = 0; i < seq.size(); ++i) out.push_back(one(seq[i], std::string(name) + "[" + std::to_string(i) + "]"));
   return out;
 }
 
@@ -71,7 +103,7 @@ void bind_env(py::module_& m) {
 
   py::class_<PyBatchedEnv>(m, "BatchedEnv",
                            "N learning environments stepped in C++ by a thread pool, with auto-reset.")
-      .def(py::init([](const std::string& scenario, const py::object& num_envs, const py::object& num_threads,
+      .def(py::init([](const py::object& scenario, const py::object& num_envs, const py::object& num_threads,
                        const py::object& seed, const std::string& model_path, const py::object& max_episode_s,
                        const py::object& observation_noise, const py::object& push_force_n,
                        const py::object& push_interval_s, const py::object& push_duration_s,
@@ -81,18 +113,25 @@ void bind_env(py::module_& m) {
              const int n = static_cast<int>(integer_arg(num_envs, "num_envs", 1, kMaxEnvs));
              const int threads = static_cast<int>(integer_arg(num_threads, "num_threads", 1, kMaxThreads));
              EnvConfig c;
-             c.scenario = scenario;
              c.model_path = model_path;
              c.physics = sim::physics_preset(physics_preset);
              c.max_episode_s = number_arg(max_episode_s, "max_episode_s");
              c.observation_noise = number_arg(observation_noise, "observation_noise");
-             c.push_force_n = number_arg(push_force_n, "push_force_n");
+
              c.push_interval_s = number_arg(push_interval_s, "push_interval_s");
              c.push_duration_s = number_arg(push_duration_s, "push_duration_s");
              c.engine_updates_per_step = static_cast<int>(integer_arg(engine_updates_per_step,
                                                                       "engine_updates_per_step", 1, 100));
              c.residual_cutoff_hz = number_arg(residual_cutoff_hz, "residual_cutoff_hz");
-             return std::make_unique<PyBatchedEnv>(c, n, threads, seed_arg(seed, "seed"));
+             // A scenario or push force for every env, or one list entry per env.
+             const std::vector<std::string> scenarios = per_env<std::string>(scenario, "scenario", n);
+             const std::vector<double> forces = per_env<double>(push_force_n, "push_force_n", n);
+             std::vector<EnvConfig> configs(static_cast<std::size_t>(n), c);
+             for (int i = 0; i < n; ++i) {
+               configs[i].scenario = scenarios[i];
+               configs[i].push_force_n = forces[i];
+             }
+             return std::make_unique<PyBatchedEnv>(configs, threads, seed_arg(seed, "seed"));
            }),
            py::arg("scenario") = "b", py::arg("num_envs") = 1, py::arg("num_threads") = 1,
            py::arg("seed") = 0, py::kw_only(), py::arg("model_path"), py::arg("max_episode_s") = 0.0,

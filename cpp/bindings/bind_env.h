@@ -24,10 +24,11 @@ struct PyBatchedEnv {
   py::array_t<bool> terminated, truncated;
   py::array_t<std::int32_t> fall_reasons, conquered;
 
-  PyBatchedEnv(const sim::EnvConfig& cfg, int n, int threads, std::uint64_t seed) {
+  PyBatchedEnv(const std::vector<sim::EnvConfig>& configs, int threads, std::uint64_t seed) {
+    const int n = static_cast<int>(configs.size());
     {
       py::gil_scoped_release release;
-      env = std::make_unique<sim::BatchedEnv>(cfg, n, threads, seed);
+      env = std::make_unique<sim::BatchedEnv>(configs, threads, seed);
     }
     obs = py::array_t<float>({n, sim::kObservationSize});
     final_obs = py::array_t<float>({n, sim::kObservationSize});

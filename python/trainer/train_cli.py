@@ -70,7 +70,7 @@ def _train(args: argparse.Namespace) -> int:
                   f"({trainer.steps_done} of {trainer.config.total_steps} steps)", file=sys.stderr)
         else:
             cfg = _config_from_args(args)
-            run = Path(args.run_dir) if args.run_dir else Path("runs") / f"{cfg.scenario}-{cfg.algorithm}-s{cfg.seed}"
+            run = Path(args.run_dir) if args.run_dir else Path("runs") / f"{cfg.scenario_label}-{cfg.algorithm}-s{cfg.seed}"
             trainer = make_trainer(cfg, check_output_dir(run, "--run-dir"), quiet=args.quiet)
         row = trainer.run()
     except KeyboardInterrupt:

@@ -144,3 +144,31 @@ def test_gym_envs_check_actions_seeds_and_closing():
         vec.step(np.zeros((2, 32), np.float32))
     with pytest.raises(TypeError, match="unknown keyword.*push_forse_n"):
         gym.make(envs.ENV_IDS["a"], push_forse_n=300)
+
+
+def test_a_mixed_batch_runs_each_env_as_its_own_scenario_and_force():
+    """Env i of a batch given lists runs scenario[i] with push_force_n[i], exactly as env i
+    of a batch with that one scenario and force does (same seed + i)."""
+    rng = np.random.default_rng(5)
+    actions = rng.uniform(-0.2, 0.2, (60, 3, envs.ACTION_SIZE)).astype(np.float32)
+
+    def run(scenario, force):
+        env = envs.BatchedEnv(scenario, 3, 2, 11, push_force_n=force, push_interval_s=0.5)
+        obs = [env.reset(11)]
+        for a in actions:
+            obs.append(env.step(a).observations)
+        return np.stack(obs)
+
+    mixed = run(["a", "b", "a"], [0.0, 0.0, 300.0])
+    np.testing.assert_array_equal(mixed[:, 0], run("a", 0.0)[:, 0])
+    np.testing.assert_array_equal(mixed[:, 1], run("b", 0.0)[:, 1])
+    np.testing.assert_array_equal(mixed[:, 2], run("a", 300.0)[:, 2])
+    assert not np.array_equal(mixed[:, 2], mixed[:, 0])
+    with pytest.raises(ValueError, match=r"scenario: a list needs one entry per env \(num_envs = 3\), got 2"):
+        envs.BatchedEnv(["a", "b"], 3, 1, 0)
+    with pytest.raises(ValueError, match=r"unknown scenario"):
+        envs.BatchedEnv(["a", "q", "a"], 3, 1, 0)
+    with pytest.raises(TypeError, match=r"scenario\[1\]: expected a scenario name"):
+        envs.BatchedEnv(["a", 2, "a"], 3, 1, 0)
+    with pytest.raises(ValueError, match=r"push_force_n\[1\]"):
+        envs.BatchedEnv("a", 3, 1, 0, push_force_n=[0.0, float("nan"), 0.0])

@@ -68,6 +68,9 @@ def test_bad_configs_fail_before_any_work(tmp_path):
     ("symmetry_weight", float("-inf"), r"must be a finite number"),
     ("hidden", [64, True], r"must be a non-empty list of layer sizes in \[1, 4096\]"),
     ("tensorboard", "yes", r"must be true or false"),
+    ("scenario", ["b", "a"], r"a list needs one entry per env \(num_envs = 8\), got 2"),
+    ("scenario", ["b"] * 7 + ["q"], r"must be one of .*, or a list of them, one per env"),
+    ("push_force_n", [0.0] * 7 + [-300.0], r"must be a finite number >= 0 \(N\), or a list of them"),
 ])
 def test_config_values_are_checked_for_type_range_and_finiteness(field, value, why):
     with pytest.raises(ConfigError, match=rf"config field '{field}' = .*: {why}"):
@@ -157,3 +160,16 @@ def test_a_killed_run_resumes_to_the_same_result(tmp_path, sig):
     # Same learning figures (wall-clock columns differ).
     strip = lambda rows: [r.split(",")[:2] + r.split(",")[4:] for r in rows]  # noqa: E731
     assert strip(rows_a) == strip(rows_b)
+
+
+def test_a_mixed_batch_trains_and_a_ray_share_gets_its_envs(tmp_path):
+    """scenario and push_force_n may list one entry per env; the run is named after the
+    scenarios, and envs(first, count) is the config of a worker's share."""
+    cfg = TrainConfig.from_dict(dict(TINY, num_envs=4, scenario=["b", "b", "a", "a"],
+                                     push_force_n=[0.0, 300.0, 0.0, 300.0]))
+    assert cfg.scenario_label == "a+b"
+    share = cfg.envs(2, 2)
+    assert share.num_envs == 2 and share.scenario == ["a", "a"] and share.push_force_n == [0.0, 300.0]
+    share.validate()
+    row = Trainer(cfg, tmp_path / "mixed", quiet=True).run()
+    assert row["steps"] == cfg.total_steps and np.isfinite(row["reward_per_episode"])

@@ -8,12 +8,17 @@
 namespace cpgwalk::sim {
 namespace {
 
-// Checked before the pool starts its threads (it is initialized before the body runs).
-int checked_threads(int num_envs, int num_threads) {
+std::size_t checked_envs(long long num_envs) {
   if (num_envs < 1 || num_envs > kMaxEnvs) {
     throw std::invalid_argument("batched env: num_envs must be in [1, " + std::to_string(kMaxEnvs) + "], got " +
                                 std::to_string(num_envs));
   }
+  return static_cast<std::size_t>(num_envs);
+}
+
+// Checked before the pool starts its threads (it is initialized before the body runs).
+int checked_threads(std::size_t num_envs, int num_threads) {
+  checked_envs(static_cast<long long>(num_envs));
   if (num_threads < 1 || num_threads > kMaxThreads) {
     throw std::invalid_argument("batched env: num_threads must be in [1, " + std::to_string(kMaxThreads) +
                                 "], got " + std::to_string(num_threads));
@@ -24,10 +29,14 @@ int checked_threads(int num_envs, int num_threads) {
 }  // namespace
 
 BatchedEnv::BatchedEnv(const EnvConfig& config, int num_envs, int num_threads, std::uint64_t seed)
-    : pool_(checked_threads(num_envs, num_threads)) {
-  envs_.resize(num_envs);
+    : BatchedEnv(std::vector<EnvConfig>(checked_envs(num_envs), config), num_threads, seed) {}
+
+BatchedEnv::BatchedEnv(const std::vector<EnvConfig>& configs, int num_threads, std::uint64_t seed)
+    : pool_(checked_threads(configs.size(), num_threads)) {
+  const int n = static_cast<int>(configs.size());
+  envs_.resize(n);
   // Building worlds is independent per env: do it in parallel too.
-  pool_.parallel_for(num_envs, [&](int i) { envs_[i] = std::make_unique<LocomotionEnv>(config, seed + i); });
+  pool_.parallel_for(n, [&](int i) { envs_[i] = std::make_unique<LocomotionEnv>(configs[i], seed + i); });
 }
 
 void BatchedEnv::reset(std::optional<std::uint64_t> seed, float* observations) {

@@ -23,7 +23,7 @@ class ConfigError(ValueError):
 @dataclass
 class TrainConfig:
     # Task and environments
-    scenario: str = "b"
+    scenario: str | list = "b"          # or one scenario per env (a mixed batch)
     algorithm: str = "ppo+psl"
     symmetry_weight: float = 0.01      # w of MSL or PSL
     seed: int = 0
@@ -33,7 +33,7 @@ class TrainConfig:
     steps_per_env: int = 256            # batch size per env (the paper: 16k/8k/4k per thread)
     max_episode_s: float = 0.0          # 0: no limit while learning (as in the paper)
     observation_noise: float = 0.0
-    push_force_n: float = 0.0
+    push_force_n: float | list = 0.0    # or one force per env
     physics_preset: str = "default"     # cpgwalk.PHYSICS_PRESETS (solver settings)
     # PPO
     learning_rate: float = 3e-4
@@ -82,14 +82,32 @@ class TrainConfig:
                 bad(name, f"must be in {'(' if open_lo else '['}{lo:g}, {hi:g}]")
 
         letters = {s[0] if len(s) == 1 else s for s in SCENARIOS}
-        if not isinstance(self.scenario, str) or (self.scenario not in SCENARIOS and self.scenario not in letters):
-            bad("scenario", f"must be one of {list(SCENARIOS)}")
+        integer("num_envs", 1, _core.MAX_ENVS)  # first: a per-env list is checked against it
+
+        def per_env(name: str, ok) -> None:
+            v = getattr(self, name)
+            if isinstance(v, list):
+                if len(v) != self.num_envs:
+                    bad(name, f"a list needs one entry per env (num_envs = {self.num_envs}), got {len(v)}")
+                for x in v:
+                    ok(x, name)
+            else:
+                ok(v, name)
+
+        def scenario_ok(x, name: str) -> None:
+            if not isinstance(x, str) or (x not in SCENARIOS and x not in letters):
+                bad(name, f"must be one of {list(SCENARIOS)}, or a list of them, one per env")
+
+        def force_ok(x, name: str) -> None:
+            if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x) or x < 0:
+                bad(name, "must be a finite number >= 0 (N), or a list of them, one per env")
+        per_env("scenario", scenario_ok)
+        per_env("push_force_n", force_ok)
         choice("physics_preset", tuple(_core.PHYSICS_PRESETS))
         choice("algorithm", ALGORITHMS)
         choice("lr_schedule", LR_SCHEDULES)
         choice("activation", ("tanh", "elu", "relu"))
         integer("seed", 0, 2 ** 64 - 1)
-        integer("num_envs", 1, _core.MAX_ENVS)
         integer("num_threads", 1, _core.MAX_THREADS)
         for name in ("total_steps", "steps_per_env", "epochs", "minibatches", "checkpoint_every"):
             integer(name, 1, 10 ** 12)
@@ -99,7 +117,7 @@ class TrainConfig:
             number(name, 0, open_lo=True)
         for name in ("gamma", "gae_lambda"):
             number(name, 0, 1, open_lo=True)
-        for name in ("symmetry_weight", "entropy_coef", "value_coef", "max_episode_s", "push_force_n"):
+        for name in ("symmetry_weight", "entropy_coef", "value_coef", "max_episode_s"):
             number(name, 0)
         number("observation_noise", 0, 1)
         if self.observation_noise == 1:
@@ -124,6 +142,17 @@ class TrainConfig:
         if self.num_envs % self.workers:
             bad("workers", f"must divide num_envs = {self.num_envs} (each worker owns num_envs / workers envs)")
         return self
+
+    @property
+    def scenario_label(self) -> str:
+        """The scenario, or the mixed batch's scenarios joined by '+' (for run names)."""
+        return self.scenario if isinstance(self.scenario, str) else "+".join(sorted(set(self.scenario)))
+
+    def envs(self, first: int, count: int) -> "TrainConfig":
+        """The config of envs first .. first + count - 1 of this batch (a Ray worker's share)."""
+        pick = lambda v: v[first:first + count] if isinstance(v, list) else v  # noqa: E731
+        return dataclasses.replace(self, num_envs=count, scenario=pick(self.scenario),
+                                   push_force_n=pick(self.push_force_n))
 
     @property
     def batch_size(self) -> int:

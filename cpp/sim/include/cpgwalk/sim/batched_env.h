@@ -38,6 +38,9 @@ class BatchedEnv {
   /// num_envs outside [1, kMaxEnvs] or num_threads outside [1, kMaxThreads], before any
   /// thread is started or world built.
   BatchedEnv(const EnvConfig& config, int num_envs, int num_threads, std::uint64_t seed);
+  /// One config per env (env i runs configs[i], seed `seed + i`): a batch that mixes
+  /// scenarios or push forces, e.g. to keep flat-ground walking in a policy trained on (b).
+  BatchedEnv(const std::vector<EnvConfig>& configs, int num_threads, std::uint64_t seed);
 
   int num_envs() const { return static_cast<int>(envs_.size()); }
   int num_threads() const { return pool_.num_threads(); }
