@@ -173,3 +173,12 @@ def test_a_mixed_batch_trains_and_a_ray_share_gets_its_envs(tmp_path):
     share.validate()
     row = Trainer(cfg, tmp_path / "mixed", quiet=True).run()
     assert row["steps"] == cfg.total_steps and np.isfinite(row["reward_per_episode"])
+
+
+def test_snapshots_every_n_steps_for_validation_curves(tmp_path):
+    # 8 updates of 128 steps, checkpoints every 2 (256 steps): snapshots past 300 and 600 and 900.
+    cfg = TrainConfig.from_dict(dict(TINY, total_steps=8 * 2 * 64, snapshot_every_steps=300))
+    Trainer(cfg, tmp_path / "run", quiet=True).run()
+    got = sorted(p.name for p in (tmp_path / "run" / "snapshots").iterdir())
+    assert got == ["policy_1024.pt", "policy_512.pt", "policy_768.pt"]
+    assert LoadedPolicy(tmp_path / "run" / "snapshots" / "policy_512.pt").config == cfg

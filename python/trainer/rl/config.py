@@ -53,6 +53,9 @@ class TrainConfig:
     obs_clip: float = 10.0
     # Run management
     checkpoint_every: int = 5           # updates; envs are reset at every checkpoint
+    # > 0: the first checkpoint past every multiple of this many steps also saves the
+    # policy as snapshots/policy_<steps>.pt (validation curves); 0: none.
+    snapshot_every_steps: int = 0
     tensorboard: bool = True
     # Distributed rollouts (rl/distributed.py); they do not change the results.
     ray: str = ""                       # "": local; "auto", "local" or a Ray cluster address
@@ -111,6 +114,7 @@ class TrainConfig:
         integer("num_threads", 1, _core.MAX_THREADS)
         for name in ("total_steps", "steps_per_env", "epochs", "minibatches", "checkpoint_every"):
             integer(name, 1, 10 ** 12)
+        integer("snapshot_every_steps", 0, 10 ** 12)
         for name in ("learning_rate", "clip_eps"):
             number(name, 0, 1, open_lo=True)
         for name in ("max_grad_norm", "obs_clip", "target_kl"):

@@ -49,7 +49,8 @@ def make_env(config: TrainConfig):
 # Fields that may differ between a run's config.json and its checkpoint: raising the
 # step budget continues the same run; tensorboard only decides whether logs are written.
 # Any other change (num_envs, the seed, the learning rate, ...) would not resume exactly.
-RESUMABLE_CHANGES = ("total_steps", "tensorboard", "ray", "workers")  # none changes the results
+# None of these changes the results.
+RESUMABLE_CHANGES = ("total_steps", "tensorboard", "ray", "workers", "snapshot_every_steps")
 
 
 def check_resumable(run_dir: Path, config: TrainConfig, checkpoint_config: dict) -> None:
@@ -269,6 +270,12 @@ class Trainer:
                     self.best_reward = float(np.mean(recent))
                     export_policy(self.agent, cfg, self.run_dir / "best_policy.pt",
                                   note=f"update {self.updates_done}, reward/episode {self.best_reward:.3f}")
+                every = cfg.snapshot_every_steps
+                previous = self.steps_done - cfg.checkpoint_every * cfg.batch_size
+                if every and self.steps_done // every > max(previous, 0) // every:
+                    (self.run_dir / "snapshots").mkdir(exist_ok=True)
+                    export_policy(self.agent, cfg, self.run_dir / "snapshots" / f"policy_{self.steps_done}.pt",
+                                  note=f"snapshot, update {self.updates_done}, {self.steps_done} steps")
                 ckpt.save_atomic(self._state(), self.run_dir / ckpt.CHECKPOINT)
                 self.checkpoint_update = self.updates_done
                 obs = self.env.reset(env_seed(cfg.seed, self.updates_done))
