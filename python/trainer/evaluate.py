@@ -41,6 +41,7 @@ import numpy as np
 from . import PHYSICS_PRESETS, SCENARIOS
 from .envs import FALL_REASONS, MAX_ENVS, MAX_THREADS, BatchedEnv
 from .outputs import check_output_dir, check_output_file
+from .rl.config import PRE_PRESET_PHYSICS
 from .rl.progress import ProgressBar
 
 RESULTS_FORMAT = "cpgwalk-evaluation-1"
@@ -174,7 +175,8 @@ class ResultsFile:
             header = lines[0]
             if header.get("type") != "header" or header.get("format") != RESULTS_FORMAT:
                 raise ResultsMismatch(f"{self.path}: not a cpgwalk evaluation results file")
-            theirs = header.get("settings", {})
+            theirs = dict(header.get("settings", {}))
+            theirs.setdefault("physics_preset", PRE_PRESET_PHYSICS)  # files from before presets
             diff = [f"{k}: file {theirs.get(k)!r}, now {v!r}" for k, v in self.key.items() if theirs.get(k) != v]
             if diff:
                 raise ResultsMismatch(f"{self.path} was written with other settings ({'; '.join(diff)}); "

@@ -65,7 +65,7 @@ def chunk_task(policy_name: str, policy_bytes: Optional[bytes], digest: str, sce
     policy = _policy_from_bytes(policy_name, policy_bytes, digest)
     env = BatchedEnv(scenario, n_envs, min(threads, n_envs), 0, max_episode_s=s.cap_s, push_force_n=force,
                      observation_noise=s.noise, push_interval_s=s.push_interval_s,
-                     push_duration_s=s.push_duration_s)
+                     push_duration_s=s.push_duration_s, physics_preset=s.physics_preset)
     make_recorder = None
     if record_label is not None:
         from .replay import ReplayRecorder

@@ -168,7 +168,7 @@ def add_commands(sub) -> None:
     t.add_argument("--checkpoint-every", type=int, help="updates between checkpoints")
     t.add_argument("--run-dir", help="where to write the run (default runs/<scenario>-<algo>-s<seed>)")
     t.add_argument("--resume", metavar="RUN", help="continue the run in this folder where it stopped, with its "
-                   "own config; only --total-steps (a larger budget) and --quiet may be given with it")
+                   "own config; only --total-steps (a larger budget), --ray, --workers and --quiet may be given with it")
     t.add_argument("--quiet", action="store_true", help="no progress bar")
     t.add_argument("--ray", metavar="ADDRESS", help="collect rollouts on this Ray cluster: 'auto', 'local' "
                    "(a one-machine cluster started here), HOST:PORT or ray://HOST:10001; 'none' trains "

@@ -208,6 +208,11 @@ def test_ray_evaluation_equals_the_local_one_row_for_row(cluster, reference, tmp
     assert (tmp_path / "ray.md").read_text() == (tmp_path / "local.md").read_text()
     # The trained policy and the baseline did differ (the policy file did reach the tasks).
     assert remote["rows"][0]["mean_reward"] != remote["rows"][4]["mean_reward"]
+    # The physics preset reaches the tasks too.
+    other = ["--policy", "baseline", "--physics", "iterations20", "--scenarios", "b", "--forces", "300"]
+    local = _evaluate(capsys, *other)["rows"]
+    assert _evaluate(capsys, *other, "--ray", cluster)["rows"] == local
+    assert local[0]["physics_preset"] == "iterations20" and local[0] != remote["rows"][3]
 
 
 def test_ray_and_local_evaluations_resume_each_other(cluster, tmp_path, capsys):

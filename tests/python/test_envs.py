@@ -163,7 +163,7 @@ def test_a_mixed_batch_runs_each_env_as_its_own_scenario_and_force():
     np.testing.assert_array_equal(mixed[:, 0], run("a", 0.0)[:, 0])
     np.testing.assert_array_equal(mixed[:, 1], run("b", 0.0)[:, 1])
     np.testing.assert_array_equal(mixed[:, 2], run("a", 300.0)[:, 2])
-    assert not np.array_equal(mixed[:, 2], mixed[:, 0])
+    assert not np.array_equal(mixed[:, 2], run("a", 0.0)[:, 2])  # the pushes did land
     with pytest.raises(ValueError, match=r"scenario: a list needs one entry per env \(num_envs = 3\), got 2"):
         envs.BatchedEnv(["a", "b"], 3, 1, 0)
     with pytest.raises(ValueError, match=r"unknown scenario"):

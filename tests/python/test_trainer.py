@@ -182,3 +182,29 @@ def test_snapshots_every_n_steps_for_validation_curves(tmp_path):
     got = sorted(p.name for p in (tmp_path / "run" / "snapshots").iterdir())
     assert got == ["policy_1024.pt", "policy_512.pt", "policy_768.pt"]
     assert LoadedPolicy(tmp_path / "run" / "snapshots" / "policy_512.pt").config == cfg
+
+
+def test_snapshots_are_not_repeated_at_a_final_checkpoint_off_the_period(tmp_path):
+    # 7 updates of 128 steps, checkpoints at updates 5 and 7: one snapshot, past 512 steps.
+    cfg = TrainConfig.from_dict(dict(TINY, total_steps=7 * 2 * 64, checkpoint_every=5, snapshot_every_steps=512))
+    Trainer(cfg, tmp_path / "run", quiet=True).run()
+    assert sorted(p.name for p in (tmp_path / "run" / "snapshots").iterdir()) == ["policy_640.pt"]
+
+
+def test_a_run_from_before_physics_presets_resumes_under_its_own_physics(tmp_path):
+    """config.json and checkpoint written before presets existed (no physics_preset): the
+    run continues under iterations20, the settings it was trained in, and says so in its
+    config.json."""
+    run = tmp_path / "old"
+    cfg = TrainConfig.from_dict(dict(TINY, total_steps=2 * 2 * 64))
+    Trainer(cfg, run, quiet=True).run()
+    old = json.loads((run / "config.json").read_text())
+    del old["physics_preset"]
+    (run / "config.json").write_text(json.dumps(old))
+    state = torch.load(run / "checkpoint.pt", weights_only=False)
+    del state["config"]["physics_preset"]
+    torch.save(state, run / "checkpoint.pt")
+    t = Trainer(None, run, resume=True, quiet=True, total_steps=4 * 2 * 64)
+    assert t.config.physics_preset == "iterations20"
+    assert json.loads((run / "config.json").read_text())["physics_preset"] == "iterations20"
+    t.run()

@@ -9,6 +9,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 ALGORITHMS = ("ppo", "ppo+msl", "ppo+psl")
+# Runs and results written before physics presets existed ran under these settings.
+PRE_PRESET_PHYSICS = "iterations20"
 LR_SCHEDULES = ("constant", "linear", "kl")
 
 

@@ -123,7 +123,7 @@ class RolloutWorker:
         self.first, self.count = first_env, num_envs
         # The construction seed does not matter (every rollout starts after a seeded reset);
         # it is the local trainer's env seed of these envs all the same.
-        self.env = make_env(dataclasses.replace(cfg.envs(first_env, num_envs), seed=cfg.seed + first_env,
+        self.env = make_env(dataclasses.replace(cfg.envs(first_env, num_envs), seed=(cfg.seed + first_env) % 2 ** 64,
                                                 num_threads=min(cfg.num_threads, num_envs)))
         self.agent = PpoAgent(cfg, self.env.observation_size, self.env.action_size, mirrors=[])
         self.obs: Optional[np.ndarray] = None

@@ -23,7 +23,7 @@ import torch
 
 from . import checkpoint as ckpt
 from .agent import Batch, PpoAgent, gae
-from .config import ConfigError, TrainConfig
+from .config import PRE_PRESET_PHYSICS, ConfigError, TrainConfig
 from .policy_file import export_policy
 from .progress import ProgressBar
 
@@ -138,6 +138,10 @@ class Trainer:
             if not (self.run_dir / "config.json").is_file():
                 raise ConfigError(f"{self.run_dir}: not a run folder (no config.json) to resume")
             config = TrainConfig.load(self.run_dir / "config.json")
+            if "physics_preset" not in json.loads((self.run_dir / "config.json").read_text()):
+                # A run started before presets existed keeps the physics it was trained in.
+                config.physics_preset = PRE_PRESET_PHYSICS
+                (self.run_dir / "config.json").write_text(config.to_json())
             if (self.run_dir / ckpt.CHECKPOINT).exists():
                 state = ckpt.load(self.run_dir / ckpt.CHECKPOINT)
                 check_resumable(self.run_dir, config, state["config"])
@@ -271,7 +275,7 @@ class Trainer:
                     export_policy(self.agent, cfg, self.run_dir / "best_policy.pt",
                                   note=f"update {self.updates_done}, reward/episode {self.best_reward:.3f}")
                 every = cfg.snapshot_every_steps
-                previous = self.steps_done - cfg.checkpoint_every * cfg.batch_size
+                previous = (self.checkpoint_update or 0) * cfg.batch_size  # the last checkpoint's steps
                 if every and self.steps_done // every > max(previous, 0) // every:
                     (self.run_dir / "snapshots").mkdir(exist_ok=True)
                     export_policy(self.agent, cfg, self.run_dir / "snapshots" / f"policy_{self.steps_done}.pt",
