@@ -330,9 +330,11 @@ def _make_recorder(Recorder, env, scenario: str, seed: int, label: str):
         return Recorder(env, scenario, seed)
 
 
-def evaluate(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads: int = 1,
-             results: Optional[Path] = None, record_dir: Optional[Path] = None,
-             progress: bool = True, stream=None) -> dict:
+def prepare(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads: int,
+            results: Optional[Path], record_dir: Optional[Path]):
+    """Checks shared by the local and the Ray evaluator, before any episode runs: returns
+    the replay recorder class (or None), the results file (or None), the chunk ranges and
+    the (policy, scenario, force) configurations."""
     settings.validate()
     if num_threads < 1:
         raise ValueError(f"--threads must be >= 1, got {num_threads}")
@@ -341,9 +343,16 @@ def evaluate(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads
     if store:
         for spec in policies:
             store.check_policy(spec)
-    stream = stream or sys.stderr
     ranges = chunk_ranges(settings.episodes, settings.chunk_episodes)
     configs = [(spec, s, f) for spec in policies for s in settings.scenarios for f in settings.forces]
+    return Recorder, store, ranges, configs
+
+
+def evaluate(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads: int = 1,
+             results: Optional[Path] = None, record_dir: Optional[Path] = None,
+             progress: bool = True, stream=None) -> dict:
+    Recorder, store, ranges, configs = prepare(policies, settings, num_threads, results, record_dir)
+    stream = stream or sys.stderr
     total_reused = 0
     if store:
         for c in configs:

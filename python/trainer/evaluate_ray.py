@@ -29,8 +29,8 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Optional, Sequence
 
-from .evaluate import (EvalSettings, PolicySpec, ResultsFile, ResultsMismatch, _make_recorder, _record_dir_check,
-                       chunk_ranges, chunk_seed, force_label, run_chunk, summarize)
+from .evaluate import (EvalSettings, PolicySpec, ResultsMismatch, _make_recorder, chunk_seed, force_label,
+                       prepare, run_chunk, summarize)
 from .rl.progress import ProgressBar
 
 TASK_RETRIES = 3
@@ -90,17 +90,8 @@ def evaluate_on_ray(policies: Sequence[PolicySpec], settings: EvalSettings, num_
                     progress: bool = True, stream=None, address: str = "auto") -> dict:
     from .rl.distributed import connect, import_ray
     ray = import_ray("--ray")
-    settings.validate()
-    if num_threads < 1:
-        raise ValueError(f"--threads must be >= 1, got {num_threads}")
-    Recorder = _record_dir_check(record_dir)
-    store = ResultsFile(results, settings) if results else None
-    if store:
-        for spec in policies:
-            store.check_policy(spec)
+    Recorder, store, ranges, configs = prepare(policies, settings, num_threads, results, record_dir)
     stream = stream or sys.stderr
-    ranges = chunk_ranges(settings.episodes, settings.chunk_episodes)
-    configs = [(spec, s, f) for spec in policies for s in settings.scenarios for f in settings.forces]
     n_envs = min(settings.num_envs, settings.chunk_episodes, settings.episodes)
     threads = min(num_threads, n_envs)
 

@@ -65,7 +65,8 @@ import torch
 
 from .agent import PpoAgent
 from .config import ConfigError, TrainConfig
-from .trainer import Rollout, Trainer, collect_rollout, count_episodes, make_env, rollout_batch
+from .trainer import (Rollout, Trainer, append_csv_row, collect_rollout, count_episodes, make_env,
+                      rollout_batch)
 
 WORKERS_LOG = "workers.log"
 DISTRIBUTED_CSV = "distributed.csv"
@@ -387,13 +388,8 @@ class DistributedTrainer(Trainer):
         return batch, None, raw_obs
 
     def _log_transfer(self, update: int, stats: dict) -> None:
-        path = self.run_dir / DISTRIBUTED_CSV
-        new = not path.exists()
-        with open(path, "a", newline="") as fh:
-            w = csv.DictWriter(fh, fieldnames=DISTRIBUTED_FIELDS, extrasaction="ignore")
-            if new:
-                w.writeheader()
-            w.writerow({"update": update, **{k: (round(v, 3) if isinstance(v, float) else v)
+        append_csv_row(self.run_dir / DISTRIBUTED_CSV, DISTRIBUTED_FIELDS,
+                       {"update": update, **{k: (round(v, 3) if isinstance(v, float) else v)
                                              for k, v in stats.items()}})
 
     def transfer_summary(self) -> dict:

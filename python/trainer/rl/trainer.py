@@ -34,6 +34,16 @@ CSV_FIELDS = ["update", "steps", "wall_s", "samples_per_s", "episodes", "reward_
               "psl_active"]
 
 
+def append_csv_row(path: Path, fields: list[str], row: dict) -> None:
+    """Appends a row to a CSV log, writing the header first if the file is new."""
+    new = not path.exists()
+    with open(path, "a", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=fields, extrasaction="ignore")
+        if new:
+            w.writeheader()
+        w.writerow(row)
+
+
 def env_seed(run_seed: int, updates_done: int) -> int:
     return (run_seed * 1_000_003 + updates_done * 7_919) % (2 ** 63)
 
@@ -219,13 +229,7 @@ class Trainer:
                "samples_per_s": round(samples_per_s, 1), "episodes": len(self.recent),
                "reward_per_episode": float(np.mean(rewards)) if rewards else float("nan"),
                "episode_s": float(np.mean(lengths)) if lengths else float("nan"), **stats}
-        path = self.run_dir / PROGRESS_CSV
-        new = not path.exists()
-        with open(path, "a", newline="") as fh:
-            w = csv.DictWriter(fh, fieldnames=CSV_FIELDS, extrasaction="ignore")
-            if new:
-                w.writeheader()
-            w.writerow(row)
+        append_csv_row(self.run_dir / PROGRESS_CSV, CSV_FIELDS, row)
         if self.writer is not None:
             for key in CSV_FIELDS[3:]:
                 v = row.get(key)
