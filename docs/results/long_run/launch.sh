@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Issue 12's long run: PPO+PSL on (b) with the recipe study's winner (discount 0.995),
+# aiming at the paper's 100M steps. It continues the recipe study's gamma0995 run (same
+# config and seed; steps 0-3M are that run's), with a policy snapshot every 10M steps
+# (b_psl/snapshots/) for the validation curve. Rerunning this script resumes it exactly.
+# Stop with `pkill -TERM -f "cpgwalk train --resume b_psl"`.
+set -euo pipefail
+cd "$(dirname "$0")"
+nohup cpgwalk train --resume b_psl --total-steps "${TOTAL_STEPS:-100000000}" --quiet >> b_psl.log 2>&1 &
