@@ -1,0 +1,234 @@
+"""Issue 13's report: PPO, PPO+MSL and PPO+PSL runs compared on their training logs.
+
+    python tools/psl_study_report.py --run ppo=DIR --run ppo=DIR ... --run ppo+psl=DIR \
+        --steps 5000000 --out-dir docs/results/psl_study
+
+Reads each run's progress.csv (a run longer than --steps is cut there, e.g. the long run
+whose first 5M steps are PPO+PSL seed 1) and writes, into --out-dir:
+- evolution.png: the paper's layout: reward per episode against steps, each run dotted,
+  the mean over seeds solid, a band of the 95 % interval of that mean (Student t);
+- report.md and report.json: reward per episode at 1M, 2M, 3M and 5M steps (mean and 95 %
+  interval over seeds; Welch's t-test between methods), the steps each run needs to reach
+  --threshold (the reward per episode averaged over --smooth updates), the PSL z shares
+  per million steps.
+
+The reward per episode of a progress row is the mean over the last 100 training episodes
+(with exploration noise). "At S steps" is the mean of the rows in the last --smooth
+updates up to S, so that one noisy row does not decide a cell.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+
+COLOURS = {"ppo": "tab:green", "ppo+msl": "tab:red", "ppo+psl": "tab:blue"}
+CHECKPOINTS = (1_000_000, 2_000_000, 3_000_000, 5_000_000)
+Z_FIELDS = ("psl_z_below_1", "psl_z_1_to_cap", "psl_z_above_cap", "psl_active")
+
+
+def _betacf(a: float, b: float, x: float) -> float:
+    """Continued fraction of the regularized incomplete beta function (modified Lentz)."""
+    tiny, qab, qap, qam = 1e-300, a + b, a + 1.0, a - 1.0
+    c, d = 1.0, 1.0 - qab * x / qap
+    d = 1.0 / (d if abs(d) > tiny else tiny)
+    h = d
+    for m in range(1, 300):
+        m2 = 2 * m
+        for num in (m * (b - m) * x / ((qam + m2) * (a + m2)), -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2))):
+            d = 1.0 + num * d
+            d = 1.0 / (d if abs(d) > tiny else tiny)
+            c = 1.0 + num / c
+            c = c if abs(c) > tiny else tiny
+            h *= d * c
+        if abs(d * c - 1.0) < 1e-14:
+            break
+    return h
+
+
+def betainc(a: float, b: float, x: float) -> float:
+    if x <= 0.0:
+        return 0.0
+    if x >= 1.0:
+        return 1.0
+    front = math.exp(math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) + a * math.log(x) + b * math.log1p(-x))
+    if x < (a + 1.0) / (a + b + 2.0):
+        return front * _betacf(a, b, x) / a
+    return 1.0 - front * _betacf(b, a, 1.0 - x) / b
+
+
+def t_sf_two_sided(t: float, df: float) -> float:
+    """P(|T| >= |t|) for Student's t with df degrees of freedom."""
+    return betainc(df / 2.0, 0.5, df / (df + t * t))
+
+
+def t_quantile_975(df: float) -> float:
+    """The 97.5 % quantile of Student's t, by bisection on the two-sided tail."""
+    lo, hi = 0.0, 100.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if t_sf_two_sided(mid, df) > 0.05 else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+def mean_ci(values: list[float]) -> tuple[float, float]:
+    """Mean and the half-width of its 95 % interval (Student t over seeds)."""
+    v = np.asarray(values, float)
+    if v.size < 2:
+        return float(v.mean()), float("nan")
+    return float(v.mean()), t_quantile_975(v.size - 1) * float(v.std(ddof=1)) / math.sqrt(v.size)
+
+
+def welch(a: list[float], b: list[float]) -> tuple[float, float]:
+    """Welch's t statistic and two-sided p-value for mean(a) != mean(b)."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    va, vb = a.var(ddof=1) / a.size, b.var(ddof=1) / b.size
+    if va + vb == 0.0:
+        return float("nan"), float("nan")
+    t = (a.mean() - b.mean()) / math.sqrt(va + vb)
+    df = (va + vb) ** 2 / (va ** 2 / (a.size - 1) + vb ** 2 / (b.size - 1))
+    return float(t), t_sf_two_sided(float(t), df)
+
+
+def read_progress(run_dir: Path, max_steps: int) -> dict[str, np.ndarray]:
+    path = run_dir / "progress.csv"
+    if not path.is_file():
+        raise FileNotFoundError(f"{path}: no progress log (is {run_dir} a run folder?)")
+    with open(path, newline="") as fh:
+        rows = [r for r in csv.DictReader(fh) if int(r["steps"]) <= max_steps]
+    if not rows:
+        raise ValueError(f"{path}: no rows up to {max_steps} steps")
+    return {k: np.array([float(r[k]) if r.get(k) not in (None, "") else np.nan for r in rows])
+            for k in rows[0].keys()}
+
+
+def value_at(p: dict[str, np.ndarray], steps: int, smooth: int) -> float:
+    """Mean reward per episode over the last `smooth` rows at or before `steps` (nan if
+    the run has not got there)."""
+    idx = np.flatnonzero(p["steps"] <= steps)
+    if idx.size == 0 or p["steps"][idx[-1]] < steps - 2 * (p["steps"][1] - p["steps"][0]):
+        return float("nan")
+    return float(np.nanmean(p["reward_per_episode"][idx[-smooth:]]))
+
+
+def steps_to_reach(p: dict[str, np.ndarray], threshold: float, smooth: int) -> float:
+    r = p["reward_per_episode"]
+    avg = np.convolve(np.nan_to_num(r, nan=-np.inf), np.ones(smooth) / smooth, mode="valid")
+    hit = np.flatnonzero(avg >= threshold)
+    return float(p["steps"][hit[0] + smooth - 1]) if hit.size else float("nan")
+
+
+def evolution_figure(runs: dict[str, list[tuple[str, dict]]], out: Path, title: str) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    for method, items in runs.items():
+        colour = COLOURS.get(method, None)
+        n = min(len(p["steps"]) for _, p in items)
+        steps = items[0][1]["steps"][:n]
+        curves = np.stack([p["reward_per_episode"][:n] for _, p in items])
+        for c in curves:
+            ax.plot(steps / 1e6, c, ls=":", lw=0.9, color=colour)
+        mean = curves.mean(0)
+        ax.plot(steps / 1e6, mean, lw=2.0, color=colour, label=f"{method.upper()} ({len(items)} seeds)")
+        if len(items) > 1:
+            half = t_quantile_975(len(items) - 1) * curves.std(0, ddof=1) / math.sqrt(len(items))
+            ax.fill_between(steps / 1e6, mean - half, mean + half, color=colour, alpha=0.15, lw=0)
+    ax.set_xlabel("time steps (millions)")
+    ax.set_ylabel("average reward per episode")
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="upper left")
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--run", action="append", required=True, metavar="METHOD=DIR",
+                    help="one run: its method (ppo, ppo+msl, ppo+psl) and its folder; repeat")
+    ap.add_argument("--steps", type=int, default=5_000_000, help="cut every run here")
+    ap.add_argument("--threshold", type=float, default=4.0, help="reward per episode for the samples-needed column")
+    ap.add_argument("--smooth", type=int, default=10, help="updates averaged for 'at S steps' and the threshold")
+    ap.add_argument("--title", default="PPO, PPO+MSL, PPO+PSL on (b), 8 envs x 1,024 steps per update")
+    ap.add_argument("--out-dir", type=Path, required=True)
+    args = ap.parse_args()
+    runs: dict[str, list[tuple[str, dict]]] = defaultdict(list)
+    for spec in args.run:
+        method, sep, folder = spec.partition("=")
+        if not sep:
+            raise SystemExit(f"--run {spec!r}: expected METHOD=DIR")
+        runs[method].append((folder, read_progress(Path(folder), args.steps)))
+    for method, items in runs.items():
+        grids = {float(p["steps"][1] - p["steps"][0]) for _, p in items if len(p["steps"]) > 1}
+        if len(grids) > 1:
+            raise SystemExit(f"{method}: its runs collect different batches ({sorted(grids)} steps per update); "
+                             "the mean over seeds needs one batch size per method")
+    args.out_dir.mkdir(parents=True, exist_ok=True)
+    evolution_figure(runs, args.out_dir / "evolution.png", args.title)
+
+    report: dict = {"steps": args.steps, "threshold": args.threshold, "smooth_updates": args.smooth,
+                    "runs": {m: [f for f, _ in items] for m, items in runs.items()},
+                    "reached_steps": {}, "at": {}, "tests": {}, "z_shares": {}}
+    lines = [f"Reward per episode (training, mean of the last 100 episodes, averaged over the last {args.smooth} "
+             "updates), mean +- 95 % interval over seeds (Student t):", "",
+             "| method | seeds | " + " | ".join(f"{s / 1e6:g}M" for s in CHECKPOINTS) +
+             f" | steps to reach {args.threshold:g} |", "|---|---|" + "---|" * (len(CHECKPOINTS) + 1)]
+    for method, items in runs.items():
+        cells = []
+        for s in CHECKPOINTS:
+            vals = [value_at(p, s, args.smooth) for _, p in items]
+            vals = [v for v in vals if np.isfinite(v)]
+            report["at"].setdefault(method, {})[s] = vals
+            m, h = mean_ci(vals) if vals else (float("nan"), float("nan"))
+            cells.append(f"{m:.2f} +- {h:.2f} ({len(vals)})" if vals else "-")
+        reach = [steps_to_reach(p, args.threshold, args.smooth) for _, p in items]
+        report["reached_steps"][method] = reach
+        got = [r for r in reach if np.isfinite(r)]
+        if got:
+            m, h = mean_ci(got)
+            reach_cell = f"{m / 1e6:.2f}M +- {h / 1e6:.2f}M ({len(got)} of {len(reach)})"
+        else:
+            reach_cell = f"not reached (0 of {len(reach)})"
+        lines.append(f"| {method.upper()} | {len(items)} | " + " | ".join(cells) + f" | {reach_cell} |")
+    methods = list(runs)
+    lines += ["", "Welch's t-test on the reward per episode (two-sided p):", "",
+              "| pair | " + " | ".join(f"{s / 1e6:g}M" for s in CHECKPOINTS) + " |", "|---|" + "---|" * len(CHECKPOINTS)]
+    for i, a in enumerate(methods):
+        for b in methods[i + 1:]:
+            cells = []
+            for s in CHECKPOINTS:
+                va, vb = report["at"][a][s], report["at"][b][s]
+                if len(va) >= 2 and len(vb) >= 2:
+                    t, p = welch(va, vb)
+                    report["tests"].setdefault(f"{a} vs {b}", {})[s] = {"t": t, "p": p}
+                    cells.append(f"t = {t:+.2f}, p = {p:.3f}")
+                else:
+                    cells.append("-")
+            lines.append(f"| {a.upper()} vs {b.upper()} | " + " | ".join(cells) + " |")
+    psl = [p for _, p in runs.get("ppo+psl", [])]
+    if psl and "psl_z_below_1" in psl[0]:
+        lines += ["", "PSL: where the samples fall (update means, averaged over each million steps and over seeds):", "",
+                  "| steps | z < 1 | 1 <= z < 1 + eps | z >= 1 + eps | terms with a gradient |", "|---|---|---|---|---|"]
+        for lo in range(0, args.steps, 1_000_000):
+            shares = []
+            for f in Z_FIELDS:
+                window = [p[f][(p["steps"] > lo) & (p["steps"] <= lo + 1_000_000)] for p in psl]
+                v = [float(np.mean(w[np.isfinite(w)])) for w in window if np.isfinite(w).any()]
+                shares.append(float(np.mean(v)) if v else float("nan"))
+            report["z_shares"][f"{lo // 1_000_000}-{lo // 1_000_000 + 1}M"] = dict(zip(Z_FIELDS, shares))
+            lines.append(f"| {lo / 1e6:g}-{lo / 1e6 + 1:g}M | " + " | ".join(f"{100 * x:.0f} %" for x in shares) + " |")
+    (args.out_dir / "report.md").write_text("\n".join(lines) + "\n")
+    (args.out_dir / "report.json").write_text(json.dumps(report, indent=1, default=float) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
