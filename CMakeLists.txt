@@ -27,11 +27,33 @@ if(CPGWALK_SANITIZE)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(PkgConfig REQUIRED)
-# Double-precision Bullet: the -float64 libraries, with BT_USE_DOUBLE_PRECISION.
-pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
-pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
 find_package(Threads REQUIRED)
+# The simulator needs double-precision Bullet (the -float64 libraries, with
+# BT_USE_DOUBLE_PRECISION) and tinyxml2; the walk engine and its tests need neither. Where
+# they are missing, CPGWALK_WITH_SIM defaults to OFF and only the engine is built.
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(BULLET QUIET IMPORTED_TARGET bullet-float64)
+  pkg_check_modules(TINYXML2 QUIET IMPORTED_TARGET tinyxml2)
+endif()
+if(BULLET_FOUND AND TINYXML2_FOUND)
+  set(_cpgwalk_have_sim_deps ON)
+else()
+  set(_cpgwalk_have_sim_deps OFF)
+endif()
+option(CPGWALK_WITH_SIM "Build the Bullet simulator, the apps and the module (needs bullet-float64, tinyxml2)"
+       ${_cpgwalk_have_sim_deps})
+if(CPGWALK_WITH_SIM AND NOT _cpgwalk_have_sim_deps)
+  message(FATAL_ERROR "CPGWALK_WITH_SIM needs pkg-config modules bullet-float64 and tinyxml2 "
+                      "(Debian: libbullet-dev libtinyxml2-dev); set CPGWALK_WITH_SIM=OFF for the engine alone")
+endif()
+if(NOT CPGWALK_WITH_SIM)
+  if(DEFINED SKBUILD)
+    message(FATAL_ERROR "the Python module needs the simulator: install libbullet-dev and libtinyxml2-dev")
+  endif()
+  message(STATUS "cpgwalk: no simulator (CPGWALK_WITH_SIM=OFF): the walk engine and its tests only")
+  set(CPGWALK_BUILD_PYTHON OFF)
+endif()
 
 # Where the default COMAN model lives for binaries run from the build tree.
 set(CPGWALK_SOURCE_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
@@ -42,8 +64,10 @@ if(CPGWALK_BUILD_TESTS)
 endif()
 
 add_subdirectory(cpp/engine)
-add_subdirectory(cpp/sim)
-add_subdirectory(cpp/sim/apps)
+if(CPGWALK_WITH_SIM)
+  add_subdirectory(cpp/sim)
+  add_subdirectory(cpp/sim/apps)
+endif()
 
 if(CPGWALK_BUILD_PYTHON)
   add_subdirectory(cpp/bindings)

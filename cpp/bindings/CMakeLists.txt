@@ -15,7 +15,7 @@ pybind11_add_module(_core
   bind_scene.cpp
   bind_bench.cpp
 )
-target_link_libraries(_core PRIVATE cpgwalk_sim)
+target_link_libraries(_core PRIVATE cpgwalk_sim cpgwalk_sim_bench)
 if(DEFINED SKBUILD)
   install(TARGETS _core DESTINATION cpgwalk)
 endif()

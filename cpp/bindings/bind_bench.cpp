@@ -8,8 +8,8 @@
 
 #include "bind.h"
 #include "convert.h"
-#include "cpgwalk/sim/benchmark.h"
-#include "cpgwalk/sim/engine_bench.h"
+#include "cpgwalk/sim/bench/benchmark.h"
+#include "cpgwalk/sim/bench/engine_bench.h"
 
 namespace cpgwalk::bindings {
 

@@ -13,7 +13,7 @@
 #include "bind.h"
 #include "checks.h"
 #include "convert.h"
-#include "cpgwalk/sim/walk_controller.h"
+#include "cpgwalk/sim/control/walk_controller.h"
 
 namespace cpgwalk::bindings {
 

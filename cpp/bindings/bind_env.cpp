@@ -13,10 +13,10 @@
 #include "bind.h"
 #include "bind_env.h"
 #include "checks.h"
-#include "cpgwalk/sim/batched_env.h"
-#include "cpgwalk/sim/coman_spec.h"
-#include "cpgwalk/sim/env_layout.h"
-#include "cpgwalk/sim/mlp_policy.h"
+#include "cpgwalk/sim/env/batched_env.h"
+#include "cpgwalk/sim/model/coman_spec.h"
+#include "cpgwalk/sim/env/env_layout.h"
+#include "cpgwalk/sim/env/mlp_policy.h"
 
 namespace cpgwalk::bindings {
 

@@ -11,8 +11,8 @@
 #include <string>
 
 #include "bind.h"
-#include "cpgwalk/sim/batched_env.h"
-#include "cpgwalk/sim/env_layout.h"
+#include "cpgwalk/sim/env/batched_env.h"
+#include "cpgwalk/sim/env/env_layout.h"
 
 namespace cpgwalk::bindings {
 

@@ -8,7 +8,7 @@
 
 #include "bind.h"
 #include "bind_env.h"
-#include "cpgwalk/sim/scene_snapshot.h"
+#include "cpgwalk/sim/replay/scene_snapshot.h"
 
 namespace cpgwalk::bindings {
 

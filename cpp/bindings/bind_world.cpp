@@ -8,7 +8,7 @@
 #include "bind.h"
 #include "checks.h"
 #include "convert.h"
-#include "cpgwalk/sim/world.h"
+#include "cpgwalk/sim/world/world.h"
 
 namespace cpgwalk::bindings {
 

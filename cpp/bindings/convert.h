@@ -9,7 +9,7 @@
 #include <optional>
 #include <string>
 
-#include "cpgwalk/sim/world.h"
+#include "cpgwalk/sim/world/world.h"
 
 namespace cpgwalk::bindings {
 

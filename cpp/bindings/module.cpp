@@ -7,8 +7,8 @@
 
 #include "bind.h"
 #include "cpgwalk/engine/joint_layout.h"
-#include "cpgwalk/sim/coman_spec.h"
-#include "cpgwalk/sim/world.h"
+#include "cpgwalk/sim/model/coman_spec.h"
+#include "cpgwalk/sim/world/world.h"
 
 namespace py = pybind11;
 using namespace cpgwalk;

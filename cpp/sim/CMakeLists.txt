@@ -1,34 +1,43 @@
-# The simulator: Bullet, the robot model, scenarios and worlds.
-add_library(cpgwalk_sim STATIC
-  src/urdf_model.cpp
-  src/articulated_model.cpp
-  src/tree_dynamics.cpp
-  src/stable_pd.cpp
-  src/multibody_robot.cpp
-  src/servo_rows.cpp
-  src/coman_spec.cpp
-  src/terrain_parts.cpp
-  src/scenarios.cpp
-  src/physics_settings.cpp
-  src/world.cpp
-  src/benchmark.cpp
-  src/walk_controller.cpp
-  src/engine_bench.cpp
-  src/fall_detector.cpp
-  src/gait_meter.cpp
-  src/env_layout.cpp
-  src/objective_task.cpp
-  src/steering.cpp
-  src/locomotion_env.cpp
-  src/thread_pool.cpp
-  src/batched_env.cpp
-  src/scene_snapshot.cpp
-  src/mlp_policy.cpp
-)
-target_include_directories(cpgwalk_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# The simulator in wings, bottom to top. Each wing is a static library that links only
+# the wings below it, and its headers live under cpgwalk/sim/<wing>/, so an include of a
+# wing above fails to compile (docs/architecture_cpp.md draws the graph):
+#
+#   model    URDF, articulated model, COMAN spec                 (engine, tinyxml2)
+#   physics  settings and presets, tree dynamics, stable PD,
+#            servo rows, MultiBodyRobot                          (model, Bullet)
+#   terrain  scenario registry, scenarios a-d, terrain parts     (physics)
+#   world    World: robot + terrain + sensors + pushes           (terrain)
+#   control  WalkController, fall rule, gait meter               (world)
+#   env      observation terms and layouts, task, steering,
+#            LocomotionEnv, BatchedEnv, thread pool, MlpPolicy   (control)
+#   replay   scene snapshots                                     (env)
+#   bench    physics and engine benchmarks                       (env); linked only by
+#            the bindings and the apps, never by a wing.
+
+# cpgwalk_wing(<wing> DEPS <targets...> [PRIVATE_DEPS <targets...>]): the library
+# cpgwalk_sim_<wing> from <wing>/src/*.cpp, headers in <wing>/include.
+function(cpgwalk_wing wing)
+  cmake_parse_arguments(W "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${wing}/src/*.cpp)
+  set(target cpgwalk_sim_${wing})
+  add_library(${target} STATIC ${sources})
+  target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${wing}/include
+                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/${wing}/src)
+  target_link_libraries(${target} PUBLIC ${W_DEPS} PRIVATE ${W_PRIVATE_DEPS})
+  target_compile_options(${target} PRIVATE -Wall -Wextra)
+endfunction()
+
 # PkgConfig::BULLET carries -DBT_USE_DOUBLE_PRECISION; as an imported target its headers
 # are SYSTEM, so -Wextra stays readable.
-target_link_libraries(cpgwalk_sim PUBLIC cpgwalk_engine Eigen3::Eigen PkgConfig::BULLET
-                                  PRIVATE PkgConfig::TINYXML2 Threads::Threads)
-target_compile_options(cpgwalk_sim PRIVATE -Wall -Wextra)
+cpgwalk_wing(model   DEPS cpgwalk_engine Eigen3::Eigen PRIVATE_DEPS PkgConfig::TINYXML2)
+cpgwalk_wing(physics DEPS cpgwalk_sim_model PkgConfig::BULLET)
+cpgwalk_wing(terrain DEPS cpgwalk_sim_physics)
+cpgwalk_wing(world   DEPS cpgwalk_sim_terrain)
+cpgwalk_wing(control DEPS cpgwalk_sim_world)
+cpgwalk_wing(env     DEPS cpgwalk_sim_control PRIVATE_DEPS Threads::Threads)
+cpgwalk_wing(replay  DEPS cpgwalk_sim_env)
+cpgwalk_wing(bench   DEPS cpgwalk_sim_env PRIVATE_DEPS Threads::Threads)
+
+# Everything but the benchmarks, for the apps and tests.
+add_library(cpgwalk_sim INTERFACE)
+target_link_libraries(cpgwalk_sim INTERFACE cpgwalk_sim_replay)

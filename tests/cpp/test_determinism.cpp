@@ -10,9 +10,9 @@
 #include <thread>
 #include <vector>
 
-#include "cpgwalk/sim/coman_spec.h"
-#include "cpgwalk/sim/physics_settings.h"
-#include "cpgwalk/sim/thread_pool.h"
+#include "cpgwalk/sim/model/coman_spec.h"
+#include "cpgwalk/sim/physics/physics_settings.h"
+#include "cpgwalk/sim/env/thread_pool.h"
 #include "test_util.h"
 
 namespace cpgwalk::sim {

@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <random>
 
-#include "cpgwalk/sim/batched_env.h"
-#include "cpgwalk/sim/env_layout.h"
-#include "cpgwalk/sim/locomotion_env.h"
+#include "cpgwalk/sim/env/batched_env.h"
+#include "cpgwalk/sim/env/env_layout.h"
+#include "cpgwalk/sim/env/locomotion_env.h"
 #include "test_util.h"
 
 namespace cpgwalk::sim {

@@ -5,9 +5,9 @@
 #include <fstream>
 
 #include "cpgwalk/engine/walk_engine.h"
-#include "cpgwalk/sim/batched_env.h"
-#include "cpgwalk/sim/mlp_policy.h"
-#include "cpgwalk/sim/walk_controller.h"
+#include "cpgwalk/sim/env/batched_env.h"
+#include "cpgwalk/sim/env/mlp_policy.h"
+#include "cpgwalk/sim/control/walk_controller.h"
 #include "test_util.h"
 
 namespace cpgwalk::sim {

@@ -1,29 +1,23 @@
-// Leg IK/FK: round trips, reported failures, and agreement with the simulated model.
+// Leg IK/FK: round trips and reported failures. (Agreement with the simulated model is
+// in test_model.cpp, which has the simulator.)
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "cpgwalk/engine/leg_kinematics.h"
-#include "test_util.h"
+#include "leg_samples.h"
 
 namespace cpgwalk::engine {
 namespace {
 
-LegAngles random_reachable(std::mt19937& rng, int side) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  // Inside the limits and away from the straight knee (where the solution is unique but
-  // ill-conditioned).
-  LegAngles q{-0.6 + 0.7 * u(rng), side * 0.15 + 0.2 * u(rng), 0.6 * u(rng),
-              0.9 + 0.7 * u(rng), 0.45 * u(rng), 0.8 * u(rng)};
-  return q;
-}
+using test::random_reachable_leg;
 
 TEST(LegKinematics, RoundTripBelowMicrometreOverRandomPoses) {
   std::mt19937 rng(42);
   double worst_pose = 0.0, worst_angle = 0.0;
   for (int k = 0; k < 20000; ++k) {
     const int side = k % 2 ? 1 : -1;
-    const LegAngles q = random_reachable(rng, side);
+    const LegAngles q = random_reachable_leg(rng, side);
     const Eigen::Isometry3d sole = leg_fk(q, side);
     const IkResult ik = solve_leg_ik(sole, side);
     ASSERT_TRUE(ik.ok) << ik.failure;
@@ -69,32 +63,6 @@ TEST(LegKinematics, FullyStretchedLegRoundTrips) {
     ASSERT_TRUE(ik.ok) << ik.failure;
     for (int i = 0; i < kLegJointCount; ++i) EXPECT_NEAR(ik.angles[i], 0.0, 1e-6) << i;
   }
-}
-
-// The engine's kinematics (written from link lengths) must agree with the simulated
-// robot built from the URDF: same sole pose in the waist frame for random joint angles.
-TEST(LegKinematics, MatchesTheSimulatedModel) {
-  sim::World world(test::coman_config("a"));
-  sim::MultiBodyRobot& robot = world.robot();
-  const sim::ArticulatedModel& model = robot.model();
-  std::mt19937 rng(7);
-  double worst = 0.0;
-  for (int k = 0; k < 50; ++k) {
-    const LegAngles qr = random_reachable(rng, -1), ql = random_reachable(rng, 1);
-    Eigen::VectorXd q = Eigen::VectorXd::Zero(kJointCount);
-    for (int i = 0; i < kLegJointCount; ++i) {
-      q[kRightLegFirst + i] = qr[i];
-      q[kLeftLegFirst + i] = ql[i];
-    }
-    robot.reset(Eigen::Isometry3d::Identity(), q);
-    const Eigen::Isometry3d base = robot.body_pose(0).inverse();
-    for (int side : {-1, 1}) {
-      const Eigen::Isometry3d sim_sole = base * robot.frame_pose(model.frame(side < 0 ? "r_sole" : "l_sole"));
-      const Eigen::Isometry3d eng_sole = leg_fk(side < 0 ? qr : ql, side);
-      worst = std::max(worst, (sim_sole.matrix() - eng_sole.matrix()).cwiseAbs().maxCoeff());
-    }
-  }
-  EXPECT_LT(worst, 1e-9);
 }
 
 }  // namespace

@@ -1,8 +1,11 @@
 // The COMAN model: real masses, merged fixed joints, principal inertia axes.
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "cpgwalk/engine/joint_layout.h"
-#include "cpgwalk/sim/articulated_model.h"
+#include "cpgwalk/sim/model/articulated_model.h"
+#include "leg_samples.h"
 #include "test_util.h"
 
 namespace cpgwalk::sim {
@@ -69,6 +72,32 @@ TEST(ArticulatedModel, MergesInertiaWithParallelAxisTheorem) {
   EXPECT_NEAR(m.bodies[0].com_in_body_m.y(), 0.1, 1e-12);
   EXPECT_NEAR(m.bodies[0].inertia_about_com_kgm2(0, 0), 0.002 + 2 * 0.01, 1e-12);
   EXPECT_NEAR(m.bodies[0].inertia_about_com_kgm2(1, 1), 0.002, 1e-12);
+}
+
+// The engine's kinematics (written from link lengths) must agree with the simulated
+// robot built from the URDF: same sole pose in the waist frame for random joint angles.
+TEST(LegKinematics, MatchesTheSimulatedModel) {
+  World world(test::coman_config("a"));
+  MultiBodyRobot& robot = world.robot();
+  const ArticulatedModel& model = robot.model();
+  std::mt19937 rng(7);
+  double worst = 0.0;
+  for (int k = 0; k < 50; ++k) {
+    const engine::LegAngles qr = test::random_reachable_leg(rng, -1), ql = test::random_reachable_leg(rng, 1);
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(kJointCount);
+    for (int i = 0; i < kLegJointCount; ++i) {
+      q[kRightLegFirst + i] = qr[i];
+      q[kLeftLegFirst + i] = ql[i];
+    }
+    robot.reset(Eigen::Isometry3d::Identity(), q);
+    const Eigen::Isometry3d base = robot.body_pose(0).inverse();
+    for (int side : {-1, 1}) {
+      const Eigen::Isometry3d sim_sole = base * robot.frame_pose(model.frame(side < 0 ? "r_sole" : "l_sole"));
+      const Eigen::Isometry3d eng_sole = engine::leg_fk(side < 0 ? qr : ql, side);
+      worst = std::max(worst, (sim_sole.matrix() - eng_sole.matrix()).cwiseAbs().maxCoeff());
+    }
+  }
+  EXPECT_LT(worst, 1e-9);
 }
 
 }  // namespace

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <random>
 
-#include "cpgwalk/sim/stable_pd.h"
-#include "cpgwalk/sim/tree_dynamics.h"
+#include "cpgwalk/sim/physics/stable_pd.h"
+#include "cpgwalk/sim/physics/tree_dynamics.h"
 #include "test_util.h"
 
 namespace cpgwalk::sim {

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "cpgwalk/sim/world.h"
+#include "cpgwalk/sim/world/world.h"
 
 namespace cpgwalk::test {
 

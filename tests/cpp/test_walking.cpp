@@ -3,9 +3,9 @@
 #include <gtest/gtest.h>
 
 #include "cpgwalk/engine/velocity_command.h"
-#include "cpgwalk/sim/fall_detector.h"
-#include "cpgwalk/sim/gait_meter.h"
-#include "cpgwalk/sim/walk_controller.h"
+#include "cpgwalk/sim/control/fall_detector.h"
+#include "cpgwalk/sim/control/gait_meter.h"
+#include "cpgwalk/sim/control/walk_controller.h"
 #include "test_util.h"
 
 namespace cpgwalk::sim {

@@ -8,9 +8,9 @@
 #include "cpgwalk/engine/velocity_command.h"
 #include "cpgwalk/engine/walk_engine.h"
 #include "cpgwalk/engine/walk_parameters.h"
-#include "cpgwalk/sim/fall_detector.h"
-#include "cpgwalk/sim/physics_settings.h"
-#include "cpgwalk/sim/scenario.h"
+#include "cpgwalk/sim/control/fall_detector.h"
+#include "cpgwalk/sim/physics/physics_settings.h"
+#include "cpgwalk/sim/terrain/scenario.h"
 
 namespace cpgwalk::apps {
 namespace {

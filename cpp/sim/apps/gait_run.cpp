@@ -9,10 +9,10 @@
 
 #include "cpgwalk/engine/joint_layout.h"
 #include "cpgwalk/engine/walk_parameters.h"
-#include "cpgwalk/sim/fall_detector.h"
-#include "cpgwalk/sim/gait_meter.h"
-#include "cpgwalk/sim/walk_controller.h"
-#include "cpgwalk/sim/world.h"
+#include "cpgwalk/sim/control/fall_detector.h"
+#include "cpgwalk/sim/control/gait_meter.h"
+#include "cpgwalk/sim/control/walk_controller.h"
+#include "cpgwalk/sim/world/world.h"
 #include "csv_writer.h"
 
 namespace cpgwalk::apps {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "cpgwalk/sim/physics_settings.h"
+#include "cpgwalk/sim/physics/physics_settings.h"
 #include "json_writer.h"
 
 namespace cpgwalk::apps {

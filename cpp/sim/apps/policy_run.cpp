@@ -6,8 +6,8 @@
 #include <ostream>
 #include <stdexcept>
 
-#include "cpgwalk/sim/locomotion_env.h"
-#include "cpgwalk/sim/mlp_policy.h"
+#include "cpgwalk/sim/env/locomotion_env.h"
+#include "cpgwalk/sim/env/mlp_policy.h"
 #include "gait_run.h"
 #include "json_writer.h"
 

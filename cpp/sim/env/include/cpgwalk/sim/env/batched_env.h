@@ -1,0 +1,61 @@
+// N learning environments stepped together by a thread pool, with automatic reset.
+// Results are written into caller-owned arrays (the numpy buffers of the Python side),
+// so a step allocates nothing.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "cpgwalk/sim/env/locomotion_env.h"
+#include "cpgwalk/sim/env/thread_pool.h"
+
+namespace cpgwalk::sim {
+
+/// Caller-owned output arrays of one batched step (row-major, one row per env).
+struct BatchOutputs {
+  float* observations = nullptr;        // [N, kObservationSize]: after auto-reset
+  float* rewards = nullptr;             // [N]
+  std::uint8_t* terminated = nullptr;   // [N]
+  std::uint8_t* truncated = nullptr;    // [N]
+  float* final_observations = nullptr;  // [N, kObservationSize]: last obs of an ended episode
+  std::int32_t* fall_reasons = nullptr; // [N]: FallReason of an ended episode, else 0
+  float* episode_seconds = nullptr;     // [N]: episode time (before the reset)
+  std::int32_t* conquered = nullptr;    // [N]: objectives conquered in the episode
+};
+
+/// Resource bounds of one batch. Each env holds a world of about 7.6 MB, so the env cap
+/// keeps a batch under about 8 GB; the thread cap is far above the cores of any machine
+/// this runs on (more threads than cores only add switching) and stops a typo from
+/// exhausting the process limit.
+constexpr int kMaxEnvs = 1024;
+constexpr int kMaxThreads = 64;
+
+class BatchedEnv {
+ public:
+  /// Env i gets seed `seed + i`. Throws like LocomotionEnv, or std::invalid_argument for
+  /// num_envs outside [1, kMaxEnvs] or num_threads outside [1, kMaxThreads], before any
+  /// thread is started or world built.
+  BatchedEnv(const EnvConfig& config, int num_envs, int num_threads, std::uint64_t seed);
+  /// One config per env (env i runs configs[i], seed `seed + i`): a batch that mixes
+  /// scenarios or push forces, e.g. to keep flat-ground walking in a policy trained on (b).
+  BatchedEnv(const std::vector<EnvConfig>& configs, int num_threads, std::uint64_t seed);
+
+  int num_envs() const { return static_cast<int>(envs_.size()); }
+  int num_threads() const { return pool_.num_threads(); }
+  LocomotionEnv& env(int i) { return *envs_.at(i); }
+
+  /// Resets every env (rebuilding worlds from seed + i if a seed is given).
+  void reset(std::optional<std::uint64_t> seed, float* observations);
+  /// `actions` is [N, kActionSize]. An env whose episode ends is reset in the same call:
+  /// its final observation goes to `final_observations`, the first one of the next
+  /// episode to `observations`. Non-finite actions throw before any env is stepped.
+  void step(const float* actions, const BatchOutputs& out);
+
+ private:
+  std::vector<std::unique_ptr<LocomotionEnv>> envs_;
+  ThreadPool pool_;
+};
+
+}  // namespace cpgwalk::sim

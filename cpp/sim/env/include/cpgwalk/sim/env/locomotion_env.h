@@ -1,0 +1,104 @@
+// One learning environment: COMAN in a scenario, the walk engine driven by residual
+// actions, the walk-to-objective task, pushes and observation noise. Everything per
+// step is here in C++; Python only wraps it.
+//
+// Rates: physics 400 Hz, walk engine 200 Hz (2 physics steps per update), policy 50 Hz
+// (4 engine updates per env step) by default.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+
+#include "cpgwalk/sim/env/env_layout.h"
+#include "cpgwalk/sim/control/fall_detector.h"
+#include "cpgwalk/sim/env/objective_task.h"
+#include "cpgwalk/sim/env/steering.h"
+#include "cpgwalk/sim/control/walk_controller.h"
+#include "cpgwalk/sim/world/world.h"
+
+namespace cpgwalk::sim {
+
+struct EnvConfig {
+  std::string scenario = "b";
+  std::string model_path;  // COMAN URDF (required)
+  PhysicsSettings physics;
+  int engine_updates_per_step = 4;
+  int physics_steps_per_update = 2;
+  /// Episode time limit (s); 0: none (the learning setting). Testing uses 1000 s.
+  double max_episode_s = 0.0;
+  /// Pushes: every `push_interval_s` from the episode start, horizontal, random direction.
+  double push_force_n = 0.0;
+  double push_interval_s = 4.0;
+  double push_duration_s = 0.025;
+  /// Multiplicative observation noise U[1 - n, 1 + n], drawn every step for every
+  /// sensor-derived observation (and the engine's own sensor readings).
+  double observation_noise = 0.0;
+  double residual_cutoff_hz = 4.0;
+  /// Nominal step duration (s) the steering command uses; the action adds to it.
+  double nominal_step_duration_s = 0.3;
+  TaskConfig task;
+  SteeringGains steering;
+  FallRule fall;
+};
+
+struct StepInfo {
+  FallReason fall = FallReason::kNone;
+  int conquered = 0;        // objectives conquered so far in the episode
+  double episode_s = 0.0;   // simulated time since reset
+  bool pushed = false;      // a push started during this step
+};
+
+class LocomotionEnv {
+ public:
+  /// Throws std::invalid_argument (bad values) or ModelError (bad model file).
+  LocomotionEnv(const EnvConfig& config, std::uint64_t seed);
+  ~LocomotionEnv();
+
+  const EnvConfig& config() const { return config_; }
+  double control_period_s() const;
+
+  /// New episode. With a seed, the world (terrain included) is rebuilt from it and the
+  /// episode RNG reseeded; without one, the terrain is kept and the RNG continues.
+  void reset(std::optional<std::uint64_t> seed, float* observation_out);
+  /// As reset, but the first step stands on `first_support` and the first objective is
+  /// `objective` (world frame): the two episodes of a mirror-symmetry test.
+  void reset_with(engine::Foot first_support, const Objective& objective, float* observation_out);
+
+  /// One control step. `action` has kActionSize entries; values outside [-1, 1] are
+  /// clipped, non-finite values throw std::invalid_argument naming the entry.
+  /// Returns the reward; sets terminated (fall) and truncated (time limit).
+  double step(const float* action, float* observation_out, bool& terminated, bool& truncated, StepInfo& info);
+
+  /// The action that reproduces the baseline exactly (all zeros).
+  static std::array<float, kActionSize> zero_action();
+
+  World& world() { return *world_; }
+  WalkController& controller() { return *controller_; }
+  const ObjectiveTask& task() const { return *task_; }
+  /// Pushes started since the env was built.
+  std::int64_t push_count() const { return push_count_; }
+  /// Robot position (m) and heading (rad) on the ground plane, from the base.
+  Eigen::Vector3d robot_xy_yaw() const;
+
+ private:
+  void build_world(std::uint64_t seed);
+  void begin_episode(engine::Foot first_support);
+  void apply_action(const std::array<double, kActionSize>& a);
+  void observe(float* out);
+
+  EnvConfig config_;
+  std::mt19937_64 rng_;
+  std::unique_ptr<World> world_;
+  std::unique_ptr<WalkController> controller_;
+  std::unique_ptr<ObjectiveTask> task_;
+  std::array<NamedFrame, 2> sole_frames_;  // right, left: looked up once per world
+  std::array<float, kActionSize> previous_action_{};
+  double episode_s_ = 0.0, next_push_s_ = 0.0;
+  std::int64_t push_count_ = 0;
+};
+
+}  // namespace cpgwalk::sim

@@ -1,0 +1,209 @@
+#include "cpgwalk/sim/env/locomotion_env.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "cpgwalk/engine/joint_layout.h"
+#include "cpgwalk/sim/model/coman_spec.h"
+
+namespace cpgwalk::sim {
+namespace {
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("env config: " + what);
+}
+
+}  // namespace
+
+LocomotionEnv::LocomotionEnv(const EnvConfig& config, std::uint64_t seed) : config_(config) {
+  require(config_.engine_updates_per_step >= 1, "engine_updates_per_step must be >= 1");
+  require(config_.physics_steps_per_update >= 1, "physics_steps_per_update must be >= 1");
+  require(config_.max_episode_s >= 0.0, "max_episode_s must be >= 0 (0: no limit)");
+  require(config_.push_force_n >= 0.0 && std::isfinite(config_.push_force_n), "push_force_n must be >= 0");
+  require(config_.push_interval_s > 0.0, "push_interval_s must be > 0");
+  require(config_.push_duration_s > 0.0, "push_duration_s must be > 0");
+  require(config_.observation_noise >= 0.0 && config_.observation_noise < 1.0, "observation_noise must be in [0, 1)");
+  require(config_.nominal_step_duration_s > 0.0, "nominal_step_duration_s must be > 0");
+  build_world(seed);
+  std::array<float, kObservationSize> scratch{};
+  reset(std::nullopt, scratch.data());
+}
+
+LocomotionEnv::~LocomotionEnv() = default;
+
+double LocomotionEnv::control_period_s() const {
+  return config_.engine_updates_per_step * controller_->update_period_s();
+}
+
+void LocomotionEnv::build_world(std::uint64_t seed) {
+  rng_.seed(seed);
+  WorldConfig wc;
+  wc.scenario = config_.scenario;
+  wc.seed = seed;
+  wc.model_path = config_.model_path;
+  wc.physics = config_.physics;
+  wc.observation_noise = config_.observation_noise;
+  controller_.reset();  // it refers to the old world: destroy it before the world
+  world_ = std::make_unique<World>(wc);
+  WalkControllerConfig cc;
+  cc.physics_steps_per_update = config_.physics_steps_per_update;
+  cc.residual_cutoff_hz = config_.residual_cutoff_hz;
+  cc.noisy_sensors = config_.observation_noise > 0.0;
+  controller_ = std::make_unique<WalkController>(*world_, cc);
+  task_ = std::make_unique<ObjectiveTask>(world_->scenario().objective_regions(), config_.task);
+  const ArticulatedModel& m = world_->robot().model();
+  sole_frames_ = {m.frame(coman_spec().right_sole_frame), m.frame(coman_spec().left_sole_frame)};
+}
+
+Eigen::Vector3d LocomotionEnv::robot_xy_yaw() const {
+  const BaseState b = world_->base_state();
+  const Eigen::Vector3d heading = b.orientation * Eigen::Vector3d::UnitX();
+  return {b.position_m.x(), b.position_m.y(), std::atan2(heading.y(), heading.x())};
+}
+
+void LocomotionEnv::begin_episode(engine::Foot first_support) {
+  controller_->reset(first_support);
+  controller_->engine().set_walking(true);  // the learning task always walks
+  previous_action_.fill(0.0f);
+  episode_s_ = 0.0;
+  next_push_s_ = config_.push_interval_s;
+}
+
+void LocomotionEnv::reset(std::optional<std::uint64_t> seed, float* obs_out) {
+  if (seed) build_world(*seed);
+  begin_episode(engine::Foot::kRight);
+  const Eigen::Vector3d r = robot_xy_yaw();
+  task_->reset(r.head<2>(), r.z(), rng_);
+  apply_action({});
+  observe(obs_out);
+}
+
+void LocomotionEnv::reset_with(engine::Foot first_support, const Objective& objective, float* obs_out) {
+  begin_episode(first_support);
+  const Eigen::Vector3d r = robot_xy_yaw();
+  task_->set_objective(objective, r.head<2>(), r.z());
+  apply_action({});
+  observe(obs_out);
+}
+
+std::array<float, kActionSize> LocomotionEnv::zero_action() { return {}; }
+
+void LocomotionEnv::apply_action(const std::array<double, kActionSize>& a) {
+  const std::vector<double>& scale = action_scales();
+  engine::WalkEngine& eng = controller_->engine();
+  // Step command: the baseline steering plus the residuals, clamped to the engine's limits.
+  const Eigen::Vector3d r = robot_xy_yaw();
+  const engine::BodyVelocity v = steer(task_->objective_in_robot(r.head<2>(), r.z()), config_.steering);
+  const double duration = config_.nominal_step_duration_s + scale[act::kStepDuration] * a[act::kStepDuration];
+  const engine::CommandLimits& lim = eng.config().limits;
+  engine::WalkCommand cmd = engine::command_from_velocity(
+      v.vx_mps, v.vy_mps, v.vtheta_rad_s, std::clamp(duration, lim.lower.duration_s, lim.upper.duration_s));
+  cmd.step_length_m += scale[act::kStepLength] * a[act::kStepLength];
+  cmd.step_width_m += scale[act::kStepWidth] * a[act::kStepWidth];
+  cmd.rotation_rad += scale[act::kRotation] * a[act::kRotation];
+  eng.set_command(cmd);  // clamped to the limits by the filter
+  // Engine parameters relative to their defaults.
+  using engine::Param;
+  auto set = [&](Param p, int entry) {
+    eng.parameters().set_clamped(p, engine::param_info(p).default_value + scale[entry] * a[entry]);
+  };
+  set(Param::kComHeight, act::kComHeight);
+  set(Param::kPitchKp, act::kPitchKp);
+  set(Param::kPitchKd, act::kPitchKd);
+  set(Param::kRollKp, act::kRollKp);
+  set(Param::kRollKd, act::kRollKd);
+  engine::JointTargets residual{};
+  for (int j = 0; j < kNumJoints; ++j) residual[j] = scale[act::kJointResiduals + j] * a[act::kJointResiduals + j];
+  controller_->set_joint_residuals(residual);
+}
+
+double LocomotionEnv::step(const float* action, float* obs_out, bool& terminated, bool& truncated, StepInfo& info) {
+  std::array<double, kActionSize> a{};
+  for (int i = 0; i < kActionSize; ++i) {
+    if (!std::isfinite(action[i])) {
+      throw std::invalid_argument("action[" + std::to_string(i) + "] is not finite");
+    }
+    a[i] = std::clamp(static_cast<double>(action[i]), -1.0, 1.0);
+    previous_action_[i] = static_cast<float>(a[i]);
+  }
+  apply_action(a);
+  info = StepInfo{};
+  terminated = truncated = false;
+  for (int k = 0; k < config_.engine_updates_per_step; ++k) {
+    if (config_.push_force_n > 0.0 && episode_s_ + 1e-9 >= next_push_s_) {
+      std::uniform_real_distribution<double> angle(0.0, 2 * M_PI);
+      const double phi = angle(rng_);
+      world_->push(config_.push_force_n * Eigen::Vector3d(std::cos(phi), std::sin(phi), 0.0),
+                   config_.push_duration_s, Eigen::Vector3d::Zero());
+      next_push_s_ += config_.push_interval_s;
+      info.pushed = true;
+      ++push_count_;
+    }
+    controller_->step();
+    episode_s_ += controller_->update_period_s();
+    if (world_->diverged()) break;
+  }
+  const Eigen::Vector3d r = robot_xy_yaw();
+  double reward = 0.0;
+  info.fall = check_fall(*world_, config_.fall);
+  if (info.fall == FallReason::kNone) {
+    reward = task_->update(r.head<2>(), r.z(), control_period_s(), rng_);
+  }
+  terminated = info.fall != FallReason::kNone;
+  truncated = !terminated && config_.max_episode_s > 0.0 && episode_s_ + 1e-9 >= config_.max_episode_s;
+  info.conquered = task_->conquered();
+  info.episode_s = episode_s_;
+  observe(obs_out);
+  if (!std::isfinite(reward)) reward = 0.0;
+  return reward;
+}
+
+void LocomotionEnv::observe(float* out) {
+  std::fill(out, out + kObservationSize, 0.0f);
+  if (world_->diverged()) return;  // no NaN reaches the policy; the episode ends
+  const SensorReadings& s = controller_->last_sensors();
+  const engine::EngineOutput& eo = controller_->last_output();
+  std::uniform_real_distribution<double> noise(1.0 - config_.observation_noise, 1.0 + config_.observation_noise);
+  const bool noisy = config_.observation_noise > 0.0;
+  auto n = [&]() { return noisy ? noise(rng_) : 1.0; };
+  auto put = [&](int i, double v) {
+    out[i] = static_cast<float>(std::clamp(std::isfinite(v) ? v : 0.0, -kObservationClip, kObservationClip));
+  };
+  // Joint readings are already noisy when the world applies noise.
+  for (int j = 0; j < kNumJoints; ++j) {
+    put(obs::kJointPos + j, s.joint_pos_rad[j]);
+    put(obs::kJointVel + j, 0.1 * s.joint_vel_rad_s[j]);
+  }
+  // The engine's own reading of the waist attitude (the same noisy IMU sample).
+  const engine::TorsoAttitude& att = controller_->last_attitude();
+  put(obs::kTorsoRollPitch + 0, att.roll_rad * n());
+  put(obs::kTorsoRollPitch + 1, att.pitch_rad * n());
+  const Eigen::Quaterniond imu_in_waist(world_->imu_in_base().linear());
+  const Eigen::Vector3d gyro = imu_in_waist * s.imu_angular_velocity_rad_s;
+  for (int i = 0; i < 3; ++i) put(obs::kGyro + i, 0.25 * gyro[i]);
+  const double weight = world_->robot().model().total_mass_kg() * world_->config().physics.gravity_mps2;
+  const FootContact* feet[2] = {&s.right_foot, &s.left_foot};
+  for (int f = 0; f < 2; ++f) {
+    const int o = f == 0 ? obs::kRightFoot : obs::kLeftFoot;
+    put(o, feet[f]->force_world_n.z() / weight);
+    if (feet[f]->in_contact) {
+      const Eigen::Vector3d cop = world_->robot().frame_pose(sole_frames_[f]).inverse() * feet[f]->cop_world_m;
+      put(o + 1, 10.0 * cop.x());
+      put(o + 2, 10.0 * cop.y());
+    }
+  }
+  const Eigen::Vector3d r = robot_xy_yaw();
+  Eigen::Vector3d q = task_->objective_in_robot(r.head<2>(), r.z());
+  const double d = q.head<2>().norm();
+  if (d > config_.task.max_objective_distance_m) q.head<2>() *= config_.task.max_objective_distance_m / d;
+  for (int i = 0; i < 3; ++i) put(obs::kObjective + i, q[i] * n());
+  put(obs::kPhase + 0, std::sin(2 * M_PI * eo.phase));
+  put(obs::kPhase + 1, std::cos(2 * M_PI * eo.phase));
+  put(obs::kState + static_cast<int>(eo.state), 1.0);
+  if (eo.state != engine::WalkState::kIdle) put(obs::kSupport, eo.support_foot == engine::Foot::kLeft ? 1.0 : -1.0);
+  for (int i = 0; i < kActionSize; ++i) put(obs::kPreviousAction + i, previous_action_[i]);
+}
+
+}  // namespace cpgwalk::sim

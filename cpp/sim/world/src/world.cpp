@@ -1,0 +1,328 @@
+#include "cpgwalk/sim/world/world.h"
+
+#include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
+#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
+#include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
+#include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "cpgwalk/sim/physics/bullet_eigen.h"
+#include "cpgwalk/engine/joint_layout.h"
+#include "cpgwalk/sim/model/coman_spec.h"
+
+namespace cpgwalk::sim {
+namespace {
+
+void validate(const PhysicsSettings& p) {
+  if (!(p.time_step_s > 0.0 && p.time_step_s <= 0.02)) {
+    throw std::invalid_argument("physics.time_step_s must be in (0, 0.02] s, got " +
+                                std::to_string(p.time_step_s));
+  }
+  if (p.solver_iterations < 1 || p.solver_iterations > 1000) {
+    throw std::invalid_argument("physics.solver_iterations must be in [1, 1000], got " +
+                                std::to_string(p.solver_iterations));
+  }
+  // 0 (weightless tests) up to about 3 g: beyond it the servos and contacts are far outside
+  // what they were tuned for, and NaN or a huge value diverges on the first step.
+  if (!(p.gravity_mps2 >= 0.0 && p.gravity_mps2 <= 30.0)) {
+    throw std::invalid_argument("physics.gravity_mps2 must be in [0, 30] m/s^2, got " +
+                                std::to_string(p.gravity_mps2));
+  }
+}
+
+MultiBodyRobot::Options robot_options(const WorldConfig& c) {
+  MultiBodyRobot::Options o;
+  o.fixed_base = c.fixed_base;
+  if (c.coman) {
+    for (auto name : kJointNames) o.joint_order.emplace_back(name);
+    o.right_leg_roots = {"RHipSag"};
+    o.left_leg_roots = {"LHipSag"};
+  }
+  return o;
+}
+
+Eigen::VectorXd to_vector(const JointArray& a) {
+  return Eigen::Map<const Eigen::VectorXd>(a.data(), static_cast<Eigen::Index>(a.size()));
+}
+
+}  // namespace
+
+World::World(const WorldConfig& config) : config_(config), rng_(config.seed) {
+  validate(config_.physics);
+  if (config_.observation_noise < 0.0 || config_.observation_noise >= 1.0) {
+    throw std::invalid_argument("observation_noise must be in [0, 1), got " +
+                                std::to_string(config_.observation_noise));
+  }
+  scenario_ = make_scenario(config_.scenario);  // validates the name before any work
+  const ArticulatedModel model = build_articulated_model(parse_urdf_file(config_.model_path));
+
+  collision_config_ = std::make_unique<btDefaultCollisionConfiguration>();
+  dispatcher_ = std::make_unique<btCollisionDispatcher>(collision_config_.get());
+  broadphase_ = std::make_unique<btDbvtBroadphase>();
+  solver_ = std::make_unique<btMultiBodyConstraintSolver>();
+  dynamics_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
+                                                         solver_.get(), collision_config_.get());
+  dynamics_->setGravity(btVector3(0, 0, -config_.physics.gravity_mps2));
+  btContactSolverInfo& info = dynamics_->getSolverInfo();
+  info.m_numIterations = config_.physics.solver_iterations;
+  info.m_erp = config_.physics.erp;
+  info.m_erp2 = config_.physics.erp;
+  info.m_frictionERP = config_.physics.friction_erp;
+  info.m_linearSlop = config_.physics.linear_slop_m;
+  info.m_warmstartingFactor = config_.physics.warmstarting_factor;
+  info.m_leastSquaresResidualThreshold = 1e-7;
+  info.m_minimumSolverBatchSize = 0;
+  // Cone friction made feet creep in PyBullet; use the two-direction pyramid.
+  info.m_solverMode |= SOLVER_DISABLE_IMPLICIT_CONE_FRICTION;
+
+  scenario_->build(*dynamics_, config_.physics, rng_);
+  robot_ = std::make_unique<MultiBodyRobot>(model, *dynamics_, config_.physics, robot_options(config_));
+
+  if (config_.coman) {
+    const ComanSpec& spec = coman_spec();
+    right_foot_body_ = model.frame(spec.right_sole_frame).body;
+    left_foot_body_ = model.frame(spec.left_sole_frame).body;
+    imu_frame_ = model.frame(spec.imu_frame);
+    torso_frame_ = model.frame(spec.torso_frame);
+    if (imu_frame_.body != 0) {
+      throw ModelError(model.source + ": the IMU frame must be on the base link");
+    }
+    for (int b : {right_foot_body_, left_foot_body_}) {
+      auto* col = robot_->multibody()->getLink(b - 1).m_collider;
+      col->setFriction(config_.physics.foot_friction);
+    }
+    robot_->set_gains(to_vector(spec.default_kp_nm_per_rad), to_vector(spec.default_kd_nms_per_rad));
+  } else {
+    imu_frame_ = model.frames.front();
+    torso_frame_ = model.frames.front();
+  }
+  torso_body_ = torso_frame_.body;
+  reset_robot();
+}
+
+World::~World() {
+  robot_.reset();
+  scenario_->destroy(*dynamics_);
+}
+
+void World::reset_robot() {
+  time_s_ = 0.0;
+  steps_ = 0;
+  diverged_ = false;
+  push_steps_left_ = 0;
+  contacts_scanned_at_ = -1;
+  scenario_->update(0.0, 0.0);
+  if (config_.coman) {
+    const Eigen::Vector3d start = scenario_->start_xy_yaw();
+    place_robot_on_ground(start.x(), start.y(), start.z(), to_vector(coman_spec().nominal_pose_rad));
+  } else {
+    Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+    base.translation() = config_.base_position_m;
+    robot_->reset(base, Eigen::VectorXd::Zero(robot_->num_joints()));
+  }
+  imu_prev_velocity_ = imu_velocity();
+  imu_accel_world_.setZero();
+}
+
+void World::place_robot_on_ground(double x, double y, double yaw, const Eigen::VectorXd& q) {
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  base.translation() = Eigen::Vector3d(x, y, 0.0);
+  robot_->reset(base, q);
+  // Highest ground under either sole (a 5 x 3 grid over each 0.2 x 0.1 m foot), lowest sole.
+  const ArticulatedModel& m = robot_->model();
+  double ground = -INFINITY, sole = INFINITY;
+  for (const std::string& f : {coman_spec().right_sole_frame, coman_spec().left_sole_frame}) {
+    const Eigen::Isometry3d s = robot_->frame_pose(m.frame(f));
+    sole = std::min(sole, s.translation().z());
+    for (double dx : {-0.07, -0.02, 0.03, 0.08, 0.13}) {
+      for (double dy : {-0.05, 0.0, 0.05}) {
+        const Eigen::Vector3d p = s * Eigen::Vector3d(dx, dy, 0.0);
+        const double h = terrain_height(p.x(), p.y());
+        if (std::isfinite(h)) ground = std::max(ground, h);
+      }
+    }
+  }
+  if (!std::isfinite(ground)) ground = 0.0;
+  base.translation().z() = ground - sole + 1e-3;  // drop 1 mm onto the ground
+  robot_->reset(base, q);
+}
+
+double World::terrain_height(double x, double y) const {
+  const btVector3 from(x, y, 10.0), to(x, y, -10.0);
+  btCollisionWorld::ClosestRayResultCallback hit(from, to);
+  hit.m_collisionFilterGroup = -1;
+  hit.m_collisionFilterMask = kGroupTerrain;
+  dynamics_->rayTest(from, to, hit);
+  return hit.hasHit() ? hit.m_hitPointWorld.z() : NAN;
+}
+
+Eigen::Vector3d World::imu_velocity() const {
+  const Eigen::Vector3d p = robot_->frame_pose(imu_frame_).translation();
+  return robot_->base_point_velocity(p);
+}
+
+int World::step(int n) {
+  if (n < 0) throw std::invalid_argument("step count must be >= 0, got " + std::to_string(n));
+  const double dt = time_step_s();
+  int taken = 0;
+  for (; taken < n && !diverged_; ++taken) {
+    scenario_->update(time_s_, dt);
+    if (push_steps_left_ > 0) {
+      const Eigen::Vector3d point = robot_->frame_pose(torso_frame_) * push_point_in_torso_m_;
+      robot_->add_force(torso_body_, push_force_n_, point);
+      --push_steps_left_;
+    }
+    scan_contacts();  // the points that pushed last step: the servo holds them at rest
+    robot_->apply_servos(dt, pushing_contacts_);
+    dynamics_->stepSimulation(dt, 0, dt);
+    time_s_ += dt;
+    ++steps_;
+    if (!robot_->state_is_finite()) {
+      diverged_ = true;
+      break;
+    }
+    const Eigen::Vector3d v = imu_velocity();
+    imu_accel_world_ = (v - imu_prev_velocity_) / dt;
+    imu_prev_velocity_ = v;
+  }
+  return taken;
+}
+
+void World::push(const Eigen::Vector3d& force_world_n, double duration_s,
+                 const Eigen::Vector3d& point_in_torso_m) {
+  if (!force_world_n.allFinite() || force_world_n.norm() > 1e4) {
+    throw std::invalid_argument("push force must be finite and at most 10000 N");
+  }
+  if (!(duration_s > 0.0 && duration_s <= 10.0)) {
+    throw std::invalid_argument("push duration must be in (0, 10] s, got " + std::to_string(duration_s));
+  }
+  if (!point_in_torso_m.allFinite() || point_in_torso_m.norm() > 1.0) {
+    throw std::invalid_argument("push point must be finite and within 1 m of the torso frame");
+  }
+  push_force_n_ = force_world_n;
+  push_point_in_torso_m_ = point_in_torso_m;
+  push_steps_left_ = std::max(1, static_cast<int>(std::lround(duration_s / time_step_s())));
+}
+
+void World::scan_contacts() {
+  if (contacts_scanned_at_ == steps_) return;
+  contacts_scanned_at_ = steps_;
+  right_contact_ = left_contact_ = FootContact{};
+  water_contact_ = non_foot_contact_ = false;
+  pushing_contacts_.clear();
+  // Since a reset (or construction) no collision pass has run: the manifolds Bullet holds
+  // are the old pose's, and the robot now hangs 1 mm above the ground.
+  if (steps_ == 0) return;
+  const double dt = time_step_s();
+  double right_fn = 0.0, left_fn = 0.0;
+  Eigen::Vector3d right_cop = Eigen::Vector3d::Zero(), left_cop = Eigen::Vector3d::Zero();
+  const int n = dispatcher_->getNumManifolds();
+  for (int m = 0; m < n; ++m) {
+    const btPersistentManifold* man = dispatcher_->getManifoldByIndexInternal(m);
+    if (man->getNumContacts() == 0) continue;
+    const btCollisionObject* a = man->getBody0();
+    const btCollisionObject* b = man->getBody1();
+    int body_a = robot_->body_of(a), body_b = robot_->body_of(b);
+    if ((body_a < 0) == (body_b < 0)) continue;  // not robot-vs-environment
+    const bool robot_is_a = body_a >= 0;
+    const int body = robot_is_a ? body_a : body_b;
+    const btCollisionObject* other = robot_is_a ? b : a;
+    if (scenario_->is_water(other)) {
+      for (int i = 0; i < man->getNumContacts(); ++i) {
+        if (man->getContactPoint(i).getDistance() < 0.0) water_contact_ = true;
+      }
+      continue;
+    }
+    for (int i = 0; i < man->getNumContacts(); ++i) {
+      const btManifoldPoint& pt = man->getContactPoint(i);
+      if (pt.getAppliedImpulse() <= 0.0) continue;
+      pushing_contacts_.push_back({body, to_eigen(robot_is_a ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB())});
+    }
+    const bool right = body == right_foot_body_, left = body == left_foot_body_;
+    if (!right && !left) {
+      non_foot_contact_ = true;
+      continue;
+    }
+    FootContact& fc = right ? right_contact_ : left_contact_;
+    double& fn_sum = right ? right_fn : left_fn;
+    Eigen::Vector3d& cop = right ? right_cop : left_cop;
+    const double sign = robot_is_a ? 1.0 : -1.0;  // impulses act on body A along +normal
+    for (int i = 0; i < man->getNumContacts(); ++i) {
+      const btManifoldPoint& pt = man->getContactPoint(i);
+      const double fn = pt.getAppliedImpulse() / dt;
+      if (fn <= 0.0) continue;
+      const Eigen::Vector3d f = (to_eigen(pt.m_normalWorldOnB) * pt.getAppliedImpulse() +
+                                 to_eigen(pt.m_lateralFrictionDir1) * pt.m_appliedImpulseLateral1 +
+                                 to_eigen(pt.m_lateralFrictionDir2) * pt.m_appliedImpulseLateral2) /
+                                dt;
+      fc.force_world_n += sign * f;
+      fc.in_contact = true;
+      fn_sum += fn;
+      cop += fn * to_eigen(robot_is_a ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
+    }
+  }
+  if (right_fn > 0.0) right_contact_.cop_world_m = right_cop / right_fn;
+  if (left_fn > 0.0) left_contact_.cop_world_m = left_cop / left_fn;
+}
+
+SensorReadings World::sensors(bool noisy) {
+  if (!config_.coman) throw std::logic_error("sensors() needs the COMAN model (IMU and feet)");
+  SensorReadings s;
+  s.time_s = time_s_;
+  s.joint_pos_rad = robot_->joint_positions();
+  s.joint_vel_rad_s = robot_->joint_velocities();
+  s.joint_torque_nm = robot_->joint_torques();
+  const Eigen::Isometry3d imu = robot_->frame_pose(imu_frame_);
+  const Eigen::Matrix3d world_to_imu = imu.linear().transpose();
+  s.imu_orientation = Eigen::Quaterniond(imu.linear());
+  s.imu_angular_velocity_rad_s = world_to_imu * robot_->base_angular_velocity();
+  const Eigen::Vector3d gravity(0, 0, -config_.physics.gravity_mps2);
+  s.imu_linear_acceleration_mps2 = world_to_imu * (imu_accel_world_ - gravity);
+  scan_contacts();
+  s.right_foot = right_contact_;
+  s.left_foot = left_contact_;
+  if (noisy && config_.observation_noise > 0.0) {
+    std::uniform_real_distribution<double> u(1.0 - config_.observation_noise,
+                                             1.0 + config_.observation_noise);
+    auto scale = [&](auto& v) {
+      for (Eigen::Index i = 0; i < v.size(); ++i) v[i] *= u(rng_);
+    };
+    scale(s.joint_pos_rad);
+    scale(s.joint_vel_rad_s);
+    scale(s.joint_torque_nm);
+    scale(s.imu_angular_velocity_rad_s);
+    scale(s.imu_linear_acceleration_mps2);
+    scale(s.right_foot.force_world_n);
+    scale(s.left_foot.force_world_n);
+  }
+  return s;
+}
+
+BaseState World::base_state() const {
+  BaseState b;
+  const Eigen::Isometry3d pose = robot_->body_pose(0);
+  b.position_m = pose.translation();
+  b.orientation = Eigen::Quaterniond(pose.linear());
+  b.linear_velocity_mps = robot_->base_point_velocity(b.position_m);
+  b.angular_velocity_rad_s = robot_->base_angular_velocity();
+  return b;
+}
+
+bool World::touching_water() {
+  scan_contacts();
+  return water_contact_;
+}
+
+bool World::non_foot_contact() {
+  scan_contacts();
+  return non_foot_contact_;
+}
+
+}  // namespace cpgwalk::sim
