@@ -73,7 +73,9 @@ void bind_bench(py::module_& m) {
   m.def("bench_physics",
         [](const std::string& scenario, const std::string& model_path, double sim_seconds, bool moving_targets,
            int threads, const std::string& physics_preset, std::optional<double> dt, std::optional<int> iterations) {
-          if (threads < 1 || threads > 256) throw py::value_error("threads must be in [1, 256]");
+          if (threads < 1 || threads > kMaxThreads) {
+            throw py::value_error("threads must be in [1, " + std::to_string(kMaxThreads) + "]");
+          }
           check_seconds(sim_seconds);
           const WorldConfig c =
               make_config(scenario, 1, model_path, physics_preset, dt, iterations, 0.0, true, false, std::nullopt, std::nullopt);

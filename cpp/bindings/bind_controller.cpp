@@ -25,10 +25,16 @@ void bind_controller(py::module_& m) {
   py::class_<WalkController>(m, "WalkController",
                              "The walk engine driving COMAN in a World: sensors -> engine -> + residuals -> servos -> "
                              "physics. Not thread-safe: one thread per controller and world.")
-      .def(py::init([](World& world, int steps_per_update, bool noisy, double cutoff_hz,
+      .def(py::init([](World& world, std::optional<int> steps_per_update, bool noisy, double cutoff_hz,
                        const std::optional<engine::EngineConfig>& ec) {
              WalkControllerConfig c;
-             c.physics_steps_per_update = steps_per_update;  // checked (>= 1) by the controller
+             if (steps_per_update) {
+               if (*steps_per_update < 1) {
+                 throw py::value_error("physics_steps_per_update must be >= 1, got " +
+                                       std::to_string(*steps_per_update));
+               }
+               c.physics_steps_per_update = *steps_per_update;
+             }  // else derived from the world's time step
              c.noisy_sensors = noisy;
              if (!(cutoff_hz >= 0.0) || !std::isfinite(cutoff_hz)) {
                throw py::value_error("residual_cutoff_hz must be finite and >= 0 (0: unfiltered)");
@@ -37,7 +43,7 @@ void bind_controller(py::module_& m) {
              if (ec) c.engine = *ec;
              return std::make_unique<WalkController>(world, c);
            }),
-           py::arg("world"), py::arg("physics_steps_per_update") = WalkControllerConfig{}.physics_steps_per_update,
+           py::arg("world"), py::arg("physics_steps_per_update") = py::none(),
            py::arg("noisy_sensors") = WalkControllerConfig{}.noisy_sensors,
            py::arg("residual_cutoff_hz") = WalkControllerConfig{}.residual_cutoff_hz,
            py::arg("engine_config") = py::none(),

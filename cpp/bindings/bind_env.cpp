@@ -14,9 +14,9 @@
 #include "bind_env.h"
 #include "checks.h"
 #include "cpgwalk/sim/env/batched_env.h"
-#include "cpgwalk/sim/model/coman_spec.h"
 #include "cpgwalk/sim/env/env_layout.h"
 #include "cpgwalk/sim/env/mlp_policy.h"
+#include "cpgwalk/sim/model/coman_spec.h"
 
 namespace cpgwalk::bindings {
 
@@ -32,8 +32,9 @@ py::list blocks(const std::vector<LayoutBlock>& bs) {
     d["offset"] = b.offset;
     d["size"] = b.size;
     d["unit"] = b.unit;
-    d["scale"] = b.scale;
+    d["scale"] = b.scale;  // NaN where the entries differ: see "scales"
     d["doc"] = b.doc;
+    d["scales"] = b.scales;
     out.append(d);
   }
   return out;

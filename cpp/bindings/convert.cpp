@@ -32,6 +32,33 @@ py::dict sensors_dict(const sim::SensorReadings& s) {
   return d;
 }
 
+pybind11::dict physics_dict(const sim::PhysicsSettings& p) {
+  auto gains = [](const sim::ServoGains& g) {
+    py::dict d;
+    d["kp_nm_per_rad"] = g.kp_nm_per_rad;
+    d["kd_nms_per_rad"] = g.kd_nms_per_rad;
+    return d;
+  };
+  py::dict d;
+  d["time_step_s"] = p.time_step_s;
+  d["solver_iterations"] = p.solver_iterations;
+  d["warmstarting_factor"] = p.warmstarting_factor;
+  d["erp"] = p.erp;
+  d["friction_erp"] = p.friction_erp;
+  d["linear_slop_m"] = p.linear_slop_m;
+  d["residual_threshold"] = p.residual_threshold;
+  d["minimum_solver_batch_size"] = p.minimum_solver_batch_size;
+  d["pyramid_friction"] = p.pyramid_friction;
+  d["gravity_mps2"] = p.gravity_mps2;
+  d["foot_friction"] = p.foot_friction;
+  d["ground_friction"] = p.ground_friction;
+  d["body_friction"] = p.body_friction;
+  d["collision_margin_m"] = p.collision_margin_m;
+  d["servo"] = gains(p.servo);
+  d["ankle_servo"] = gains(p.ankle_servo);
+  return d;
+}
+
 sim::WorldConfig make_config(const std::string& scenario, std::uint64_t seed, const std::string& model,
                              const std::string& physics_preset,
                              std::optional<double> dt, std::optional<int> iterations, double noise,

@@ -15,6 +15,8 @@ namespace cpgwalk::bindings {
 
 /// Every reading as a dict of numpy arrays (quaternions as x, y, z, w).
 pybind11::dict sensors_dict(const sim::SensorReadings& s);
+/// Every field of the physics settings, by its C++ name (servo gains as {kp, kd} dicts).
+pybind11::dict physics_dict(const sim::PhysicsSettings& p);
 
 /// Quaternion as a numpy (x, y, z, w).
 Eigen::Vector4d quat_xyzw(const Eigen::Quaterniond& q);

@@ -6,8 +6,12 @@
 #include <pybind11/stl.h>
 
 #include "bind.h"
+#include "convert.h"
 #include "cpgwalk/engine/joint_layout.h"
+#include "cpgwalk/engine/walk_engine.h"
+#include "cpgwalk/sim/control/walk_controller.h"
 #include "cpgwalk/sim/model/coman_spec.h"
+#include "cpgwalk/sim/terrain/scenario.h"
 #include "cpgwalk/sim/world/world.h"
 
 namespace py = pybind11;
@@ -21,10 +25,28 @@ PYBIND11_MODULE(_core, m) {
   std::vector<std::string> names(kJointNames.begin(), kJointNames.end());
   m.attr("JOINT_NAMES") = names;
   m.attr("SCENARIOS") = scenario_names();
+  py::list registry;
+  for (const ScenarioInfo& info : scenario_registry()) {
+    py::dict d;
+    d["letter"] = info.letter;
+    d["name"] = info.name;
+    d["gym_id"] = info.gym_id;
+    d["doc"] = info.doc;
+    registry.append(d);
+  }
+  m.attr("SCENARIO_REGISTRY") = registry;
   const PhysicsSettings defaults;
   m.attr("DEFAULT_TIME_STEP_S") = defaults.time_step_s;
   m.attr("DEFAULT_SOLVER_ITERATIONS") = defaults.solver_iterations;
+  m.attr("MAX_TIME_STEP_S") = kMaxTimeStep_s;
+  m.attr("ENGINE_UPDATE_PERIOD_S") = engine::kUpdatePeriod_s;
   m.attr("PHYSICS_PRESETS") = physics_preset_names();
+  m.def("physics_settings", [](const std::string& preset) { return bindings::physics_dict(physics_preset(preset)); },
+        py::arg("preset") = "default",
+        "Every field of a physics preset (PHYSICS_PRESETS) as a dict; ValueError for an unknown name.");
+  m.def("physics_steps_per_update", &physics_steps_per_update, py::arg("time_step_s"),
+        "Physics steps per walk-engine update at this physics step: round(ENGINE_UPDATE_PERIOD_S / time_step_s), "
+        "at least 1.");
   m.attr("NOMINAL_POSE_RAD") = Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(
       coman_spec().nominal_pose_rad.data(), kJointCount));
 

@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "cpgwalk/sim/env/batched_env.h"
 #include "cpgwalk/sim/env/env_layout.h"
 #include "cpgwalk/sim/env/locomotion_env.h"
+#include "cpgwalk/sim/env/observation_terms.h"
 #include "test_util.h"
 
 namespace cpgwalk::sim {
@@ -22,6 +24,28 @@ EnvConfig env_config(const std::string& scenario) {
 
 using Obs = std::array<float, kObservationSize>;
 using Act = std::array<float, kActionSize>;
+
+// The observation is its table of terms: they tile the vector in ObsTerm order, and the
+// layout blocks are the terms.
+TEST(ObservationTerms, TileTheVectorAndAreTheBlocks) {
+  const std::vector<ObservationTerm>& terms = observation_terms();
+  const std::vector<LayoutBlock>& blocks = observation_blocks();
+  ASSERT_EQ(terms.size(), static_cast<std::size_t>(ObsTerm::kCount));
+  ASSERT_EQ(blocks.size(), terms.size());
+  int offset = 0;
+  for (std::size_t i = 0; i < terms.size(); ++i) {
+    EXPECT_EQ(obs_offset(terms[i].id), offset) << terms[i].name;
+    EXPECT_EQ(blocks[i].name, terms[i].name);
+    EXPECT_EQ(blocks[i].offset, offset);
+    EXPECT_EQ(blocks[i].scales, terms[i].scales);
+    offset += kObsTermSize[i];
+  }
+  EXPECT_EQ(offset, kObservationSize);
+  // The feet's CoP is scaled x10, their force not: the block says so entry by entry.
+  const LayoutBlock& foot = blocks[static_cast<int>(ObsTerm::kRightFoot)];
+  EXPECT_EQ(foot.scales, (std::vector<double>{1.0, 10.0, 10.0}));
+  EXPECT_TRUE(std::isnan(foot.scale));
+}
 
 TEST(Symmetry, MapsAreSignedPermutationsAndInvolutions) {
   ASSERT_FALSE(symmetries().empty());

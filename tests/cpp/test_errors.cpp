@@ -5,9 +5,9 @@
 #include <fstream>
 
 #include "cpgwalk/engine/walk_engine.h"
+#include "cpgwalk/sim/control/walk_controller.h"
 #include "cpgwalk/sim/env/batched_env.h"
 #include "cpgwalk/sim/env/mlp_policy.h"
-#include "cpgwalk/sim/control/walk_controller.h"
 #include "test_util.h"
 
 namespace cpgwalk::sim {
@@ -67,10 +67,39 @@ TEST(Errors, UnknownScenarioListsTheChoices) {
   EXPECT_NE(msg.find("flat"), std::string::npos) << msg;
 }
 
+// Letters and names come from one registry, which also gives each its Gymnasium id.
+TEST(Errors, ScenarioRegistryNamesEveryScenarioOnce) {
+  const std::vector<ScenarioInfo>& r = scenario_registry();
+  ASSERT_EQ(r.size(), scenario_names().size());
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    EXPECT_EQ(static_cast<std::size_t>(r[i].id), i);
+    EXPECT_EQ(parse_scenario(r[i].letter), r[i].id);
+    EXPECT_EQ(parse_scenario(r[i].name), r[i].id);
+    EXPECT_EQ(scenario_letter(r[i].id), scenario_names()[i]);
+    EXPECT_EQ(r[i].gym_id.rfind("cpgwalk/Coman-", 0), 0u) << r[i].gym_id;
+    EXPECT_EQ(r[i].make()->id(), r[i].id);
+  }
+  EXPECT_EQ(scenario_choices(), "a (flat), b (uneven), c (tilting) or d (islands)");
+}
+
 TEST(Errors, BadPhysicsSettings) {
   WorldConfig c = test::coman_config("a");
   c.physics.time_step_s = 0.0;
   EXPECT_THROW(World w(c), std::invalid_argument);
+  c.physics.time_step_s = 1.5 * kMaxTimeStep_s;  // the one bound, also cpgwalk-gait's
+  const std::string msg = message_of<std::invalid_argument>([&] { World w(c); });
+  EXPECT_NE(msg.find("time_step_s must be in (0, 0.01] s"), std::string::npos) << msg;
+}
+
+// The engine rate is declared once; the physics steps per update follow from the time step.
+TEST(Errors, PhysicsStepsPerUpdateAreDerived) {
+  EXPECT_EQ(physics_steps_per_update(PhysicsSettings{}.time_step_s), 2);
+  EXPECT_EQ(physics_steps_per_update(1.0 / 800.0), 4);
+  EXPECT_EQ(physics_steps_per_update(kMaxTimeStep_s), 1);
+  World w(test::coman_config("a"));
+  WalkController ctl(w);
+  EXPECT_EQ(ctl.config().physics_steps_per_update, 2);
+  EXPECT_DOUBLE_EQ(ctl.update_period_s(), engine::kUpdatePeriod_s);
 }
 
 TEST(Errors, BadPushIsRejected) {
@@ -120,10 +149,10 @@ TEST(Errors, EngineUpdateBounds) {
 // The controller's update period is checked where the pairing is made.
 TEST(Errors, ControllerUpdatePeriodBeyondTheEngine) {
   WorldConfig c = test::coman_config("a");
-  c.physics.time_step_s = 0.02;
+  c.physics.time_step_s = kMaxTimeStep_s;
   World w(c);
   WalkControllerConfig cc;
-  cc.physics_steps_per_update = 3;  // 0.06 s
+  cc.physics_steps_per_update = 6;  // 0.06 s
   expect_contains(message_of<std::invalid_argument>([&] { WalkController ctl(w, cc); }),
                   "exceeds the engine's longest update");
 }

@@ -95,11 +95,10 @@ TEST(WalkingTimeStep, HalvingThePhysicsStepDoesNotChangeTheOutcome) {
   WorldConfig coarse = test::coman_config("a", 2), fine = coarse;
   fine.physics.time_step_s /= 2.0;
   const WalkRun a = walk(coarse, cmd, 15.0);
-  // Same engine rate (200 Hz): 4 physics steps per update at 1/800 s.
+  // Same engine rate (200 Hz): the controller derives 4 physics steps per update at 1/800 s.
   World world(fine);
-  WalkControllerConfig cc;
-  cc.physics_steps_per_update = 4;
-  WalkController controller(world, cc);
+  WalkController controller(world);
+  ASSERT_EQ(controller.config().physics_steps_per_update, 4);
   const int stand = static_cast<int>(1.0 / controller.update_period_s());
   for (int i = 0; i < stand; ++i) controller.step();
   controller.engine().set_command(cmd);

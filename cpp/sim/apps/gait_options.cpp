@@ -18,9 +18,6 @@ namespace {
 // Longest run accepted: a day of simulated time. Guards against a typo (1e9) turning
 // into a run that never ends.
 constexpr double kMaxSeconds = 86400.0;
-// Coarsest physics step accepted: the servos and contacts are tuned for 1/400 s and
-// go unstable well before 1/100 s.
-constexpr double kMaxPhysicsDt = 0.01;
 
 double parse_double(const std::string& flag, const std::string& text) {
   const char* begin = text.c_str();
@@ -174,8 +171,8 @@ GaitOptions parse_gait_options(const std::vector<std::string>& args) {
       o.step_duration_s = parse_double(flag, next());
     } else if (flag == "--physics-dt") {
       o.physics_dt_s = parse_double(flag, next());
-      require(o.physics_dt_s > 0 && o.physics_dt_s <= kMaxPhysicsDt, flag, o.physics_dt_s,
-              "must be in (0, " + fmt(kMaxPhysicsDt) + "] s");
+      require(o.physics_dt_s > 0 && o.physics_dt_s <= sim::kMaxTimeStep_s, flag, o.physics_dt_s,
+              "must be in (0, " + fmt(sim::kMaxTimeStep_s) + "] s");
     } else if (flag == "--stand-seconds") {
       o.stand_seconds = parse_double(flag, next());
       require(o.stand_seconds >= 0, flag, o.stand_seconds, "must be >= 0 s");
@@ -255,12 +252,16 @@ std::string gait_usage() {
   const double t = engine::WalkCommand{}.duration_s;
   const engine::VelocityLimits v = engine::velocity_limits(limits, t);
   const sim::FallRule rule;
+  std::string letters;
+  for (const std::string& l : sim::scenario_names()) letters += (letters.empty() ? "" : "|") + l;
   s << "cpgwalk-gait: COMAN walking with the baseline walk engine, no Python.\n"
        "\n"
-       "usage: cpgwalk-gait [--scenario a|b|c|d] [--vx M_S] [--vy M_S] [--vtheta RAD_S]\n"
+       "usage: cpgwalk-gait [--scenario "
+    << letters << "] [--vx M_S] [--vy M_S] [--vtheta RAD_S]\n"
        "                    [--seconds S] [--summary FILE.json] [--csv FILE.csv] [more flags]\n"
        "\n"
-       "  --scenario NAME        a (flat), b (uneven), c (tilting), d (islands); default a\n"
+       "  --scenario NAME        "
+    << sim::scenario_choices(", ") << "; default " << GaitOptions{}.scenario << "\n"
        "  --seed N               terrain and noise seed, default 0\n"
        "  --vx, --vy M_S         body velocity, robot frame (forward, left), default 0\n"
        "  --vtheta RAD_S         yaw rate, counter-clockwise, default 0\n"
@@ -275,7 +276,7 @@ std::string gait_usage() {
        "  --stand-seconds S      standing (engine Idle) before walking starts, default 1\n"
        "  --physics-dt S         physics step, default "
     << sim::PhysicsSettings{}.time_step_s
-    << " s; the engine runs every round(0.005 / dt) steps\n"
+    << " s; the engine runs every round(" << engine::kUpdatePeriod_s << " / dt) steps\n"
        "  --noise F              observation noise half-width (0.1 = +-10 %), default 0\n"
        "  --param NAME=VALUE     set a walk-engine parameter (repeatable), e.g. com_height=0.5\n"
        "  --schedule FILE        a command schedule instead of --vx/--vy/--vtheta (below)\n"

@@ -20,8 +20,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// The engine's intended control rate: 200 Hz (2 physics steps at the default 1/400 s).
-constexpr double kEnginePeriod_s = 0.005;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -165,10 +163,6 @@ std::vector<std::string> gait_csv_columns() {
   return c;
 }
 
-int physics_steps_per_engine_update(double physics_dt_s) {
-  return std::max(1, static_cast<int>(std::lround(kEnginePeriod_s / physics_dt_s)));
-}
-
 GaitSummary run_gait(const GaitOptions& o, const std::vector<ScheduleEntry>& schedule,
                      const std::string& model_path, std::ostream* csv_out, std::ostream* progress) {
   const Clock::time_point t_setup = Clock::now();
@@ -182,8 +176,7 @@ GaitSummary run_gait(const GaitOptions& o, const std::vector<ScheduleEntry>& sch
   wc.observation_noise = o.noise;
   sim::World world(wc);
 
-  sim::WalkControllerConfig cc;
-  cc.physics_steps_per_update = physics_steps_per_engine_update(o.physics_dt_s);
+  sim::WalkControllerConfig cc;  // physics steps per update: derived from the time step
   sim::WalkController ctl(world, cc);
   // Parameters first, then reset: the standing pose depends on them (com_height, ...).
   for (const auto& [name, value] : o.params) {
@@ -193,7 +186,7 @@ GaitSummary run_gait(const GaitOptions& o, const std::vector<ScheduleEntry>& sch
 
   const double period = ctl.update_period_s();
   s.engine_period_s = period;
-  s.physics_steps_per_update = cc.physics_steps_per_update;
+  s.physics_steps_per_update = ctl.config().physics_steps_per_update;
   const long n_updates = std::max(1L, std::lround(o.seconds / period));
   const long n_stand = std::lround(o.stand_seconds / period);
   const Eigen::Vector3d start = world.scenario().start_xy_yaw();

@@ -49,8 +49,6 @@ struct GaitSummary {
   std::vector<SegmentStats> segments;
 };
 
-/// Physics steps per walk-engine update: the engine runs every 5 ms, whatever the step.
-int physics_steps_per_engine_update(double physics_dt_s);
 
 /// The CSV header, in column order (see --help).
 std::vector<std::string> gait_csv_columns();

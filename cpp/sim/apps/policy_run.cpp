@@ -26,7 +26,6 @@ PolicySummary run_policy(const GaitOptions& o, const std::string& model_path, st
   cfg.scenario = o.scenario;
   cfg.model_path = model_path;
   cfg.physics.time_step_s = o.physics_dt_s;
-  cfg.physics_steps_per_update = physics_steps_per_engine_update(o.physics_dt_s);
   cfg.max_episode_s = o.seconds;
   cfg.push_force_n = o.push_force_n;
   cfg.observation_noise = o.noise;

@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -55,6 +57,10 @@ PhysicsBenchResult bench_world(const WorldConfig& config, double sim_seconds, bo
 
 PhysicsBenchResult bench_threads(const WorldConfig& config, int threads, double sim_seconds,
                                  bool moving_targets) {
+  if (threads < 1 || threads > kMaxThreads) {
+    throw std::invalid_argument("threads must be in [1, " + std::to_string(kMaxThreads) + "], got " +
+                                std::to_string(threads));
+  }
   std::vector<std::unique_ptr<World>> worlds;
   for (int i = 0; i < threads; ++i) {
     WorldConfig c = config;

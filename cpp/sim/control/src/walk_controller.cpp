@@ -1,9 +1,14 @@
 #include "cpgwalk/sim/control/walk_controller.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace cpgwalk::sim {
+
+int physics_steps_per_update(double physics_dt_s) {
+  return std::max(1, static_cast<int>(std::lround(engine::kUpdatePeriod_s / physics_dt_s)));
+}
 
 WalkController::WalkController(World& world, WalkControllerConfig config)
     : world_(world), config_(config), engine_(config.engine) {
@@ -11,9 +16,12 @@ WalkController::WalkController(World& world, WalkControllerConfig config)
   if (!(config_.residual_cutoff_hz >= 0.0)) {
     throw std::invalid_argument("residual_cutoff_hz must be >= 0");
   }
-  if (config_.physics_steps_per_update < 1) {
-    throw std::invalid_argument("physics_steps_per_update must be >= 1, got " +
+  if (config_.physics_steps_per_update < 0) {
+    throw std::invalid_argument("physics_steps_per_update must be >= 1 (0: derived from the time step), got " +
                                 std::to_string(config_.physics_steps_per_update));
+  }
+  if (config_.physics_steps_per_update == 0) {
+    config_.physics_steps_per_update = physics_steps_per_update(world_.time_step_s());
   }
   // Checked here, not at the first step, so that a bad pairing fails where it is made.
   if (update_period_s() > engine::kMaxUpdatePeriod_s) {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cpgwalk/engine/joint_layout.h"
+#include "cpgwalk/sim/env/observation_terms.h"
 #include "cpgwalk/sim/model/coman_spec.h"
 
 namespace cpgwalk::sim {
@@ -19,7 +20,7 @@ void require(bool ok, const std::string& what) {
 
 LocomotionEnv::LocomotionEnv(const EnvConfig& config, std::uint64_t seed) : config_(config) {
   require(config_.engine_updates_per_step >= 1, "engine_updates_per_step must be >= 1");
-  require(config_.physics_steps_per_update >= 1, "physics_steps_per_update must be >= 1");
+  require(config_.physics_steps_per_update >= 0, "physics_steps_per_update must be >= 1 (0: derived)");
   require(config_.max_episode_s >= 0.0, "max_episode_s must be >= 0 (0: no limit)");
   require(config_.push_force_n >= 0.0 && std::isfinite(config_.push_force_n), "push_force_n must be >= 0");
   require(config_.push_interval_s > 0.0, "push_interval_s must be > 0");
@@ -160,50 +161,39 @@ double LocomotionEnv::step(const float* action, float* obs_out, bool& terminated
   return reward;
 }
 
+ObservationInputs LocomotionEnv::observation_inputs() const {
+  ObservationInputs in;
+  in.sensors = &controller_->last_sensors();
+  in.engine = &controller_->last_output();
+  in.attitude = &controller_->last_attitude();
+  const Eigen::Quaterniond imu_in_waist(world_->imu_in_base().linear());
+  in.gyro_waist_rad_s = imu_in_waist * in.sensors->imu_angular_velocity_rad_s;
+  in.weight_n = world_->robot().model().total_mass_kg() * world_->config().physics.gravity_mps2;
+  for (int f = 0; f < 2; ++f) in.world_to_sole[f] = world_->robot().frame_pose(sole_frames_[f]).inverse();
+  const Eigen::Vector3d r = robot_xy_yaw();
+  in.objective = task_->objective_in_robot(r.head<2>(), r.z());
+  const double d = in.objective.head<2>().norm();
+  if (d > config_.task.max_objective_distance_m) in.objective.head<2>() *= config_.task.max_objective_distance_m / d;
+  in.previous_action = previous_action_.data();
+  return in;
+}
+
 void LocomotionEnv::observe(float* out) {
   std::fill(out, out + kObservationSize, 0.0f);
   if (world_->diverged()) return;  // no NaN reaches the policy; the episode ends
-  const SensorReadings& s = controller_->last_sensors();
-  const engine::EngineOutput& eo = controller_->last_output();
+  const ObservationInputs in = observation_inputs();
   std::uniform_real_distribution<double> noise(1.0 - config_.observation_noise, 1.0 + config_.observation_noise);
   const bool noisy = config_.observation_noise > 0.0;
-  auto n = [&]() { return noisy ? noise(rng_) : 1.0; };
-  auto put = [&](int i, double v) {
-    out[i] = static_cast<float>(std::clamp(std::isfinite(v) ? v : 0.0, -kObservationClip, kObservationClip));
-  };
-  // Joint readings are already noisy when the world applies noise.
-  for (int j = 0; j < kNumJoints; ++j) {
-    put(obs::kJointPos + j, s.joint_pos_rad[j]);
-    put(obs::kJointVel + j, 0.1 * s.joint_vel_rad_s[j]);
-  }
-  // The engine's own reading of the waist attitude (the same noisy IMU sample).
-  const engine::TorsoAttitude& att = controller_->last_attitude();
-  put(obs::kTorsoRollPitch + 0, att.roll_rad * n());
-  put(obs::kTorsoRollPitch + 1, att.pitch_rad * n());
-  const Eigen::Quaterniond imu_in_waist(world_->imu_in_base().linear());
-  const Eigen::Vector3d gyro = imu_in_waist * s.imu_angular_velocity_rad_s;
-  for (int i = 0; i < 3; ++i) put(obs::kGyro + i, 0.25 * gyro[i]);
-  const double weight = world_->robot().model().total_mass_kg() * world_->config().physics.gravity_mps2;
-  const FootContact* feet[2] = {&s.right_foot, &s.left_foot};
-  for (int f = 0; f < 2; ++f) {
-    const int o = f == 0 ? obs::kRightFoot : obs::kLeftFoot;
-    put(o, feet[f]->force_world_n.z() / weight);
-    if (feet[f]->in_contact) {
-      const Eigen::Vector3d cop = world_->robot().frame_pose(sole_frames_[f]).inverse() * feet[f]->cop_world_m;
-      put(o + 1, 10.0 * cop.x());
-      put(o + 2, 10.0 * cop.y());
+  std::array<double, kObservationSize> raw{};
+  for (const ObservationTerm& term : observation_terms()) {
+    const int offset = obs_offset(term.id), size = kObsTermSize[static_cast<int>(term.id)];
+    term.fill(in, raw.data() + offset);
+    for (int i = 0; i < size; ++i) {
+      const double v = term.noisy && noisy ? raw[offset + i] * noise(rng_) : raw[offset + i];
+      const double entry = term.scales[i] * v;
+      out[offset + i] = static_cast<float>(std::clamp(std::isfinite(entry) ? entry : 0.0, -kObservationClip, kObservationClip));
     }
   }
-  const Eigen::Vector3d r = robot_xy_yaw();
-  Eigen::Vector3d q = task_->objective_in_robot(r.head<2>(), r.z());
-  const double d = q.head<2>().norm();
-  if (d > config_.task.max_objective_distance_m) q.head<2>() *= config_.task.max_objective_distance_m / d;
-  for (int i = 0; i < 3; ++i) put(obs::kObjective + i, q[i] * n());
-  put(obs::kPhase + 0, std::sin(2 * M_PI * eo.phase));
-  put(obs::kPhase + 1, std::cos(2 * M_PI * eo.phase));
-  put(obs::kState + static_cast<int>(eo.state), 1.0);
-  if (eo.state != engine::WalkState::kIdle) put(obs::kSupport, eo.support_foot == engine::Foot::kLeft ? 1.0 : -1.0);
-  for (int i = 0; i < kActionSize; ++i) put(obs::kPreviousAction + i, previous_action_[i]);
 }
 
 }  // namespace cpgwalk::sim

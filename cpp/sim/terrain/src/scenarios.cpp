@@ -198,32 +198,62 @@ class IslandsScenario : public ScenarioBase {
 
 }  // namespace
 
+const std::vector<ScenarioInfo>& scenario_registry() {
+  static const std::vector<ScenarioInfo> registry = [] {
+    std::vector<ScenarioInfo> r = {
+        {ScenarioId::kFlat, "a", "flat", "cpgwalk/Coman-Flat-v0", "flat ground",
+         [] { return std::unique_ptr<Scenario>(std::make_unique<FlatScenario>()); }},
+        {ScenarioId::kUneven, "b", "uneven", "cpgwalk/Coman-Uneven-v0", "uneven ground: bumps of up to 2 cm every 25 cm",
+         [] { return std::unique_ptr<Scenario>(std::make_unique<UnevenScenario>()); }},
+        {ScenarioId::kTiltingPlatform, "c", "tilting", "cpgwalk/Coman-Tilting-v0",
+         "a platform 0.5 m up, tilting by up to 4.5 deg",
+         [] { return std::unique_ptr<Scenario>(std::make_unique<TiltingPlatformScenario>()); }},
+        {ScenarioId::kIslands, "d", "islands", "cpgwalk/Coman-Islands-v0",
+         "two islands joined by three seesaws over water",
+         [] { return std::unique_ptr<Scenario>(std::make_unique<IslandsScenario>()); }},
+    };
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      if (static_cast<std::size_t>(r[i].id) != i) throw std::logic_error("scenario registry out of ScenarioId order");
+    }
+    return r;
+  }();
+  return registry;
+}
+
+std::string scenario_choices(const std::string& last_joiner) {
+  const std::vector<ScenarioInfo>& r = scenario_registry();
+  std::string s;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    if (i > 0) s += i + 1 == r.size() ? last_joiner : ", ";
+    s += r[i].letter + " (" + r[i].name + ")";
+  }
+  return s;
+}
+
+const ScenarioInfo& scenario_info(const std::string& letter_or_name) {
+  for (const ScenarioInfo& info : scenario_registry()) {
+    if (letter_or_name == info.letter || letter_or_name == info.name) return info;
+  }
+  throw std::invalid_argument("unknown scenario '" + letter_or_name + "': choose " + scenario_choices());
+}
+
+const ScenarioInfo& scenario_info(ScenarioId id) { return scenario_registry().at(static_cast<std::size_t>(id)); }
+
 const std::vector<std::string>& scenario_names() {
-  static const std::vector<std::string> names = {"a", "b", "c", "d"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const ScenarioInfo& info : scenario_registry()) n.push_back(info.letter);
+    return n;
+  }();
   return names;
 }
 
-ScenarioId parse_scenario(const std::string& name) {
-  if (name == "a" || name == "flat") return ScenarioId::kFlat;
-  if (name == "b" || name == "uneven") return ScenarioId::kUneven;
-  if (name == "c" || name == "tilting") return ScenarioId::kTiltingPlatform;
-  if (name == "d" || name == "islands") return ScenarioId::kIslands;
-  throw std::invalid_argument("unknown scenario '" + name +
-                              "': choose a (flat), b (uneven), c (tilting) or d (islands)");
-}
+ScenarioId parse_scenario(const std::string& letter_or_name) { return scenario_info(letter_or_name).id; }
 
-std::string scenario_letter(ScenarioId id) {
-  return scenario_names()[static_cast<int>(id)];
-}
+std::string scenario_letter(ScenarioId id) { return scenario_info(id).letter; }
 
-std::unique_ptr<Scenario> make_scenario(const std::string& name) {
-  switch (parse_scenario(name)) {
-    case ScenarioId::kFlat: return std::make_unique<FlatScenario>();
-    case ScenarioId::kUneven: return std::make_unique<UnevenScenario>();
-    case ScenarioId::kTiltingPlatform: return std::make_unique<TiltingPlatformScenario>();
-    case ScenarioId::kIslands: return std::make_unique<IslandsScenario>();
-  }
-  throw std::logic_error("unreachable");
+std::unique_ptr<Scenario> make_scenario(const std::string& letter_or_name) {
+  return scenario_info(letter_or_name).make();
 }
 
 }  // namespace cpgwalk::sim

@@ -10,19 +10,21 @@
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
-#include "cpgwalk/sim/physics/bullet_eigen.h"
 #include "cpgwalk/engine/joint_layout.h"
 #include "cpgwalk/sim/model/coman_spec.h"
+#include "cpgwalk/sim/physics/bullet_eigen.h"
 
 namespace cpgwalk::sim {
 namespace {
 
 void validate(const PhysicsSettings& p) {
-  if (!(p.time_step_s > 0.0 && p.time_step_s <= 0.02)) {
-    throw std::invalid_argument("physics.time_step_s must be in (0, 0.02] s, got " +
-                                std::to_string(p.time_step_s));
+  if (!(p.time_step_s > 0.0 && p.time_step_s <= kMaxTimeStep_s)) {
+    std::ostringstream msg;
+    msg << "physics.time_step_s must be in (0, " << kMaxTimeStep_s << "] s, got " << p.time_step_s;
+    throw std::invalid_argument(msg.str());
   }
   if (p.solver_iterations < 1 || p.solver_iterations > 1000) {
     throw std::invalid_argument("physics.solver_iterations must be in [1, 1000], got " +
@@ -45,6 +47,13 @@ MultiBodyRobot::Options robot_options(const WorldConfig& c) {
     o.left_leg_roots = {"LHipSag"};
   }
   return o;
+}
+
+/// One field of COMAN's servo gains per joint, `Joint` order: the ankles soft.
+Eigen::VectorXd servo_gains(const PhysicsSettings& p, double ServoGains::*field) {
+  Eigen::VectorXd v = Eigen::VectorXd::Constant(kJointCount, p.servo.*field);
+  for (int j : {kRAnkLat, kRAnkSag, kLAnkLat, kLAnkSag}) v[j] = p.ankle_servo.*field;
+  return v;
 }
 
 Eigen::VectorXd to_vector(const JointArray& a) {
@@ -76,10 +85,9 @@ World::World(const WorldConfig& config) : config_(config), rng_(config.seed) {
   info.m_frictionERP = config_.physics.friction_erp;
   info.m_linearSlop = config_.physics.linear_slop_m;
   info.m_warmstartingFactor = config_.physics.warmstarting_factor;
-  info.m_leastSquaresResidualThreshold = 1e-7;
-  info.m_minimumSolverBatchSize = 0;
-  // Cone friction made feet creep in PyBullet; use the two-direction pyramid.
-  info.m_solverMode |= SOLVER_DISABLE_IMPLICIT_CONE_FRICTION;
+  info.m_leastSquaresResidualThreshold = config_.physics.residual_threshold;
+  info.m_minimumSolverBatchSize = config_.physics.minimum_solver_batch_size;
+  if (config_.physics.pyramid_friction) info.m_solverMode |= SOLVER_DISABLE_IMPLICIT_CONE_FRICTION;
 
   scenario_->build(*dynamics_, config_.physics, rng_);
   robot_ = std::make_unique<MultiBodyRobot>(model, *dynamics_, config_.physics, robot_options(config_));
@@ -97,7 +105,8 @@ World::World(const WorldConfig& config) : config_(config), rng_(config.seed) {
       auto* col = robot_->multibody()->getLink(b - 1).m_collider;
       col->setFriction(config_.physics.foot_friction);
     }
-    robot_->set_gains(to_vector(spec.default_kp_nm_per_rad), to_vector(spec.default_kd_nms_per_rad));
+    robot_->set_gains(servo_gains(config_.physics, &ServoGains::kp_nm_per_rad),
+                      servo_gains(config_.physics, &ServoGains::kd_nms_per_rad));
   } else {
     imu_frame_ = model.frames.front();
     torso_frame_ = model.frames.front();

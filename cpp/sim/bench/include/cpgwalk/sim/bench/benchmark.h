@@ -2,6 +2,7 @@
 // simulator's own (the bench command of the console tool prints them).
 #pragma once
 
+#include "cpgwalk/sim/env/thread_pool.h"
 #include "cpgwalk/sim/world/world.h"
 
 namespace cpgwalk::sim {
@@ -23,6 +24,7 @@ struct PhysicsBenchResult {
 PhysicsBenchResult bench_world(const WorldConfig& config, double sim_seconds, bool moving_targets);
 
 /// One world per thread, all stepped for `sim_seconds`; returns the summed throughput.
+/// Throws std::invalid_argument for `threads` outside [1, kMaxThreads] (thread_pool.h).
 PhysicsBenchResult bench_threads(const WorldConfig& config, int threads, double sim_seconds,
                                  bool moving_targets);
 

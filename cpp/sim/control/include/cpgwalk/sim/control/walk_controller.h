@@ -11,9 +11,14 @@
 
 namespace cpgwalk::sim {
 
+/// Physics steps per engine update for a physics step of `physics_dt_s`: the engine's
+/// period over the physics step, rounded, at least 1 (2 at the default 1/400 s).
+int physics_steps_per_update(double physics_dt_s);
+
 struct WalkControllerConfig {
-  /// Physics steps per engine update: 2 at the default 1/400 s gives a 200 Hz engine.
-  int physics_steps_per_update = 2;
+  /// Physics steps per engine update; 0 (the default): physics_steps_per_update() of the
+  /// world's time step. The controller's config() holds the value in use.
+  int physics_steps_per_update = 0;
   /// Read sensors with the world's observation noise (the engine sees what a robot would).
   bool noisy_sensors = true;
   /// Cut-off (Hz) of the first-order low-pass filter the joint residuals go through,

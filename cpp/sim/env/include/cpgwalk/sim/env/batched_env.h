@@ -25,12 +25,9 @@ struct BatchOutputs {
   std::int32_t* conquered = nullptr;    // [N]: objectives conquered in the episode
 };
 
-/// Resource bounds of one batch. Each env holds a world of about 7.6 MB, so the env cap
-/// keeps a batch under about 8 GB; the thread cap is far above the cores of any machine
-/// this runs on (more threads than cores only add switching) and stops a typo from
-/// exhausting the process limit.
+/// Most envs in one batch. Each env holds a world of about 7.6 MB, so a batch stays under
+/// about 8 GB. (Its threads: at most kMaxThreads, thread_pool.h.)
 constexpr int kMaxEnvs = 1024;
-constexpr int kMaxThreads = 64;
 
 class BatchedEnv {
  public:

@@ -1,8 +1,11 @@
 // The one definition of the learning environment's observation and action vectors:
 // their blocks, units, scales, bounds, and the symmetry maps f(s) and g(a) as signed
-// permutations. Python receives all of it through the bindings.
+// permutations. Python receives all of it through the bindings. The observation is a
+// list of terms: their order and sizes here, everything else about each term (name,
+// scales, noise, mirror, how it is read) in one row of observation_terms.cpp.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -15,8 +18,11 @@ struct LayoutBlock {
   std::string name;
   int offset = 0, size = 0;
   std::string unit;      // of the raw quantity
-  double scale = 1.0;    // entry = raw * scale (observations) / raw = entry * scale (actions)
+  /// entry = raw * scale (observations) / raw = entry * scale (actions), when every entry
+  /// of the block shares it; NaN when they differ (the feet: force x 1, CoP x 10).
+  double scale = 1.0;
   std::string doc;
+  std::vector<double> scales;  // per entry (size entries)
 };
 
 /// mirrored[i] = sign[i] * v[source[i]]; applying it twice is the identity.
@@ -32,21 +38,14 @@ struct SignedPermutation {
   }
 };
 
-/// Observation entries (float32 in Python). Raw quantities are multiplied by the block's
-/// scale so that most entries are of order 1; the bound is the clip applied after scaling.
-namespace obs {
-inline constexpr int kJointPos = 0;                               // 23, rad
-inline constexpr int kJointVel = kJointPos + kNumJoints;         // 23, rad/s * 0.1
-inline constexpr int kTorsoRollPitch = kJointVel + kNumJoints;   // 2, rad (IMU)
-inline constexpr int kGyro = kTorsoRollPitch + 2;                 // 3, rad/s * 0.25, waist frame
-inline constexpr int kRightFoot = kGyro + 3;                      // 3: force/(m g), CoP x, y in sole frame * 10
-inline constexpr int kLeftFoot = kRightFoot + 3;                  // 3
-inline constexpr int kObjective = kLeftFoot + 3;                  // 3: x, y (m, robot frame, clipped to 5), theta (rad)
-inline constexpr int kPhase = kObjective + 3;                     // 2: sin, cos of 2 pi * step phase
-inline constexpr int kState = kPhase + 2;                         // 5: one-hot walking state
-inline constexpr int kSupport = kState + 5;                       // 1: +1 left support, -1 right, 0 idle
-inline constexpr int kPreviousAction = kSupport + 1;              // action size
-}  // namespace obs
+/// Observation terms, in vector order. Entries are float32 in Python: raw quantities
+/// times the term's scales, so that most are of order 1, clipped to kObservationClip.
+/// Units, scales and meaning of each: its row in observation_terms.cpp.
+enum class ObsTerm : int {
+  kJointPos, kJointVel, kTorsoRollPitch, kGyro, kRightFoot, kLeftFoot, kObjective, kPhase,
+  kState, kSupport, kPreviousAction,
+  kCount
+};
 
 /// Action entries, each in [-1, 1] and scaled to a residual of the physical quantity.
 namespace act {
@@ -63,11 +62,37 @@ inline constexpr int kJointResiduals = 9;  // 23, rad, low-pass filtered, added 
 inline constexpr int kSize = kJointResiduals + kNumJoints;
 }  // namespace act
 
-inline constexpr int kObservationSize = obs::kPreviousAction + act::kSize;
 inline constexpr int kActionSize = act::kSize;
+
+/// Entries per observation term, ObsTerm order.
+inline constexpr std::array<int, static_cast<int>(ObsTerm::kCount)> kObsTermSize = {
+    kNumJoints, kNumJoints, 2, 3, 3, 3, 3, 2, 5, 1, kActionSize};
+/// First entry of a term (kCount: the observation size).
+constexpr int obs_offset(ObsTerm term) {
+  int offset = 0;
+  for (int t = 0; t < static_cast<int>(term); ++t) offset += kObsTermSize[t];
+  return offset;
+}
+inline constexpr int kObservationSize = obs_offset(ObsTerm::kCount);
+
+/// The terms' offsets under short names, for code that reads single entries.
+namespace obs {
+inline constexpr int kJointPos = obs_offset(ObsTerm::kJointPos);
+inline constexpr int kJointVel = obs_offset(ObsTerm::kJointVel);
+inline constexpr int kTorsoRollPitch = obs_offset(ObsTerm::kTorsoRollPitch);
+inline constexpr int kGyro = obs_offset(ObsTerm::kGyro);
+inline constexpr int kRightFoot = obs_offset(ObsTerm::kRightFoot);
+inline constexpr int kLeftFoot = obs_offset(ObsTerm::kLeftFoot);
+inline constexpr int kObjective = obs_offset(ObsTerm::kObjective);
+inline constexpr int kPhase = obs_offset(ObsTerm::kPhase);
+inline constexpr int kState = obs_offset(ObsTerm::kState);
+inline constexpr int kSupport = obs_offset(ObsTerm::kSupport);
+inline constexpr int kPreviousAction = obs_offset(ObsTerm::kPreviousAction);
+}  // namespace obs
 
 /// Physical size of a full-scale (|a| = 1) action entry, `act` order.
 const std::vector<double>& action_scales();
+/// One block per observation term (from observation_terms()).
 const std::vector<LayoutBlock>& observation_blocks();
 const std::vector<LayoutBlock>& action_blocks();
 /// Clip bound of every observation entry (after scaling).

@@ -2,8 +2,9 @@
 // actions, the walk-to-objective task, pushes and observation noise. Everything per
 // step is here in C++; Python only wraps it.
 //
-// Rates: physics 400 Hz, walk engine 200 Hz (2 physics steps per update), policy 50 Hz
-// (4 engine updates per env step) by default.
+// Rates: physics at PhysicsSettings::time_step_s (400 Hz), the walk engine every
+// physics_steps_per_update() physics steps (200 Hz), the policy every
+// `engine_updates_per_step` engine updates (50 Hz) by default.
 #pragma once
 
 #include <array>
@@ -13,11 +14,12 @@
 #include <random>
 #include <string>
 
-#include "cpgwalk/sim/env/env_layout.h"
 #include "cpgwalk/sim/control/fall_detector.h"
-#include "cpgwalk/sim/env/objective_task.h"
-#include "cpgwalk/sim/env/steering.h"
 #include "cpgwalk/sim/control/walk_controller.h"
+#include "cpgwalk/sim/env/env_layout.h"
+#include "cpgwalk/sim/env/objective_task.h"
+#include "cpgwalk/sim/env/observation_terms.h"
+#include "cpgwalk/sim/env/steering.h"
 #include "cpgwalk/sim/world/world.h"
 
 namespace cpgwalk::sim {
@@ -27,7 +29,8 @@ struct EnvConfig {
   std::string model_path;  // COMAN URDF (required)
   PhysicsSettings physics;
   int engine_updates_per_step = 4;
-  int physics_steps_per_update = 2;
+  /// 0: derived from the physics time step (WalkControllerConfig).
+  int physics_steps_per_update = 0;
   /// Episode time limit (s); 0: none (the learning setting). Testing uses 1000 s.
   double max_episode_s = 0.0;
   /// Pushes: every `push_interval_s` from the episode start, horizontal, random direction.
@@ -88,7 +91,9 @@ class LocomotionEnv {
   void build_world(std::uint64_t seed);
   void begin_episode(engine::Foot first_support);
   void apply_action(const std::array<double, kActionSize>& a);
+  /// Loops over observation_terms(): fill, noise, scale, clip.
   void observe(float* out);
+  ObservationInputs observation_inputs() const;
 
   EnvConfig config_;
   std::mt19937_64 rng_;

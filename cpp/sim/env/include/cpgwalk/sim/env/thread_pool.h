@@ -15,6 +15,11 @@
 
 namespace cpgwalk::sim {
 
+/// Most threads any one call starts (a thread pool, a batched env, a benchmark): far
+/// above the cores of any machine this runs on (more threads than cores only add
+/// switching), and it stops a typo from exhausting the process limit.
+inline constexpr int kMaxThreads = 64;
+
 class ThreadPool {
  public:
   explicit ThreadPool(int num_threads);

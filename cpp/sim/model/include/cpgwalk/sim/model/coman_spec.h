@@ -1,5 +1,6 @@
 // What the simulator needs to know about COMAN beyond its URDF: which frames are the
-// soles, the IMU and the push point, the nominal standing pose and the servo defaults.
+// soles, the IMU and the push point, and the nominal standing pose. (The servo gains are
+// physics settings: PhysicsSettings::servo.)
 #pragma once
 
 #include <array>
@@ -18,9 +19,6 @@ struct ComanSpec {
   std::string torso_frame = "torso";         // pushes are applied relative to it
   /// Standing pose (rad), knees bent so the engine has room to lower the COM.
   JointArray nominal_pose_rad{};
-  /// Servo stiffness (N m/rad) and damping (N m s/rad) of the stable PD servos.
-  JointArray default_kp_nm_per_rad{};
-  JointArray default_kd_nms_per_rad{};
 };
 
 /// The one COMAN specification used by worlds, tests and the engine.

@@ -1,5 +1,7 @@
-// Physics rate and solver settings, chosen once for the whole project, and the named
-// presets that runs, evaluations and benchmarks select them by.
+// The physics settings: the time step, Bullet's solver, friction and the servo gains,
+// chosen once for the whole project, and the named presets that runs, evaluations and
+// benchmarks select them by. World reads every field from here; nothing about the physics
+// is set anywhere else. docs/servo_history.md tells how the values were chosen.
 #pragma once
 
 #include <string>
@@ -7,28 +9,53 @@
 
 namespace cpgwalk::sim {
 
+/// Coarsest physics step accepted anywhere (World, cpgwalk-gait): the servos and contacts
+/// are tuned for 1/400 s and go unstable well before 1/100 s.
+inline constexpr double kMaxTimeStep_s = 0.01;
+
+/// Stiffness (N m/rad) and damping (N m s/rad) of one stable-PD servo.
+struct ServoGains {
+  double kp_nm_per_rad = 0.0;
+  double kd_nms_per_rad = 0.0;
+};
+
 /// Defaults are the project's chosen settings. TimeStep.* in tests/cpp/test_standing.cpp
 /// shows that halving `time_step_s` leaves the standing outcome within tolerance
 /// (walking follows with the walk engine).
 struct PhysicsSettings {
-  /// Physics step (s). 1/400 s keeps the joint servos stiff while leaving the
-  /// engine at 200 Hz two physics steps per control tick.
+  /// Physics step (s), at most kMaxTimeStep_s. 1/400 s keeps the servos stiff at the
+  /// gains below; the walk engine runs every round(5 ms / time_step_s) steps.
   double time_step_s = 1.0 / 400.0;
-  /// Sequential-impulse iterations per step. The solver sees only foot contacts and joint
-  /// limits (the servo is our own); 8 hold every standing, mirror and walking test that 20
-  /// did, and fewer let the tilting platform (c) creep the feet by more than 1 cm.
+
+  // Bullet's sequential-impulse solver. It sees only foot contacts and joint limits (the
+  // servos are our own stable PD, applied as joint torques).
+  /// Iterations per step: 8 hold every standing, mirror and walking test that 20 did, and
+  /// fewer let the tilting platform (c) creep the feet by more than 1 cm.
   int solver_iterations = 8;
   double warmstarting_factor = 0.1;    // share of last step's impulses reused
-  /// Contact position correction per step. 0.8 (not Bullet's 0.2) let 20 iterations
-  /// converge on flat ground without the force spikes seen at 0.2.
+  /// Contact position correction per step (Bullet's erp and erp2). 0.8, not Bullet's 0.2:
+  /// 20 iterations then converge on flat ground without force spikes.
   double erp = 0.8;
   double friction_erp = 0.2;
   double linear_slop_m = 1e-5;
+  /// The solver stops early once the squared residual falls below this.
+  double residual_threshold = 1e-7;
+  /// 0: every constraint in one batch (Bullet's default of 128 splits large islands).
+  int minimum_solver_batch_size = 0;
+  /// Two-direction pyramid friction instead of Bullet's implicit cone, which made the
+  /// feet creep.
+  bool pyramid_friction = true;
+
   double gravity_mps2 = 9.81;          // along world -z
   double foot_friction = 1.0;          // combined by product with the ground's
   double ground_friction = 1.0;
   double body_friction = 0.5;
   double collision_margin_m = 0.001;
+
+  /// COMAN's servo gains, tuned together with `time_step_s`: stiff everywhere, the four
+  /// ankle joints softer (an ankle torque beyond what the sole carries tips the foot).
+  ServoGains servo{1000.0, 20.0};
+  ServoGains ankle_servo{500.0, 5.0};
 };
 
 /// Named settings: "default" (the defaults above) and "iterations20" (the same with 20

@@ -1,5 +1,6 @@
 // The paper's four scenarios: the terrain, its moving parts, where the robot starts and
-// where objectives may be placed. Terrain is generated from the world's seed.
+// where objectives may be placed (terrain is generated from the world's seed), and the
+// registry that names them.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -14,7 +15,7 @@ class btCollisionObject;
 namespace cpgwalk::sim {
 
 struct PhysicsSettings;
-class TerrainParts;  // src/terrain_parts.h
+class TerrainParts;  // cpgwalk/sim/terrain/terrain_parts.h
 
 /// Axis-aligned rectangle on the ground plane (m, world frame).
 struct Rect {
@@ -49,11 +50,32 @@ class Scenario {
   virtual const TerrainParts* terrain_parts() const { return nullptr; }
 };
 
-/// Accepts "a".."d" or "flat", "uneven", "tilting", "islands". Throws
-/// std::invalid_argument naming the valid choices.
-std::unique_ptr<Scenario> make_scenario(const std::string& name);
-ScenarioId parse_scenario(const std::string& name);
+/// One entry of the scenario registry: everything the project says about a scenario
+/// outside its terrain code. Adding a scenario: its ScenarioId, its class in
+/// scenarios.cpp, and its row in the registry there; the bindings, cpgwalk-gait and the
+/// Python side read the list.
+struct ScenarioInfo {
+  ScenarioId id;
+  std::string letter;  // "a": the paper's label, what runs and results name it by
+  std::string name;    // "flat": accepted wherever a letter is
+  std::string gym_id;  // "cpgwalk/Coman-Flat-v0": the Gymnasium registration
+  std::string doc;     // one line
+  std::unique_ptr<Scenario> (*make)();
+};
+
+/// The scenarios, in ScenarioId order.
+const std::vector<ScenarioInfo>& scenario_registry();
+/// Accepts a letter or a name. Throws std::invalid_argument naming the valid choices.
+const ScenarioInfo& scenario_info(const std::string& letter_or_name);
+const ScenarioInfo& scenario_info(ScenarioId id);
+/// "a (flat), b (uneven), c (tilting) or d (islands)", `last_joiner` before the last.
+std::string scenario_choices(const std::string& last_joiner = " or ");
+
+// Shorthands over the registry.
+std::unique_ptr<Scenario> make_scenario(const std::string& letter_or_name);
+ScenarioId parse_scenario(const std::string& letter_or_name);
 std::string scenario_letter(ScenarioId id);
+/// The letters, registry order.
 const std::vector<std::string>& scenario_names();
 
 }  // namespace cpgwalk::sim
