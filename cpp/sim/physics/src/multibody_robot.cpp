@@ -158,6 +158,8 @@ MultiBodyRobot::MultiBodyRobot(const ArticulatedModel& model, btMultiBodyDynamic
   lower_ = lower_limits();
   upper_ = upper_limits();
   target_q_ = Eigen::VectorXd::Zero(n);
+  // Soft placeholder gains for test models until set_gains; World gives COMAN the gains
+  // of its PhysicsSettings.
   set_gains(Eigen::VectorXd::Constant(n, 100.0), Eigen::VectorXd::Constant(n, 2.0));
   set_effort_limits(effort_limits_urdf());
   applied_torque_ = Eigen::VectorXd::Zero(n);

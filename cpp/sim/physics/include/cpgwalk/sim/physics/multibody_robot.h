@@ -2,10 +2,9 @@
 // constraint per joint, and the state readings every sensor is built from.
 //
 // The servo is a stable PD (stable_pd.h) computed here from the joint-space dynamics and
-// applied as joint torques, so Bullet's solver only sees contacts and limits. Two servos
-// came before it: an explicit PD, whose damping the light feet bound (kd dt / I_foot < 1)
-// far below what the whole body needs, and Bullet's joint motors, one solver row each,
-// which cost half of every physics step.
+// applied as joint torques, so Bullet's solver only sees contacts and limits: an explicit
+// PD cannot be damped enough for the light feet, and solver rows per joint would cost
+// half of every step (docs/servo_history.md).
 #pragma once
 
 #include <Eigen/Geometry>
@@ -77,7 +76,7 @@ class MultiBodyRobot {
   /// `contacts` (points that pushed on the ground last step) are predicted as fixed.
   void apply_servos(double dt_s, const std::vector<ContactPoint>& contacts);
   /// Actuated joints whose servo law Bullet's solver also enforces, for the contacts it
-  /// really finds (ServoRows, src/servo_rows.h); empty (the default): none.
+  /// really finds (ServoRows, physics/src/servo_rows.h); empty (the default): none.
   void set_solver_servo_joints(const std::vector<int>& joints);
 
   Eigen::VectorXd joint_positions() const;
