@@ -88,7 +88,7 @@ void bind_bench(py::module_& m) {
           return physics_dict(r);
         },
         py::arg("scenario"), py::arg("model_path"), py::arg("sim_seconds") = 10.0, py::arg("moving_targets") = false,
-        py::arg("threads") = 1, py::arg("physics_preset") = "default", py::arg("time_step_s") = py::none(), py::arg("solver_iterations") = py::none(),
+        py::arg("threads") = 1, py::arg("physics_preset") = kDefaultPhysicsPreset, py::arg("time_step_s") = py::none(), py::arg("solver_iterations") = py::none(),
         "Physics throughput, measured in C++ with one world per thread.");
 
   m.def("bench_engine",
@@ -101,7 +101,7 @@ void bind_bench(py::module_& m) {
           }
           return engine_dict(r);
         },
-        py::arg("sim_seconds") = 60.0, py::arg("dt_s") = 0.005, py::arg("command") = bench_walk_command(),
+        py::arg("sim_seconds") = 60.0, py::arg("dt_s") = engine::kUpdatePeriod_s, py::arg("command") = bench_walk_command(),
         py::arg("fit_repeats") = 3,
         "WalkEngine.update alone (no physics, synthetic sensors, walking forward) in ns per update, and the "
         "per-step COM fits (fit_com) cold and warm-started in us per fit with their LM iterations.");
@@ -120,7 +120,7 @@ void bind_bench(py::module_& m) {
           return controller_dict(r);
         },
         py::arg("scenario"), py::arg("model_path"), py::arg("sim_seconds") = 10.0,
-        py::arg("command") = bench_walk_command(), py::arg("physics_preset") = "default",
+        py::arg("command") = bench_walk_command(), py::arg("physics_preset") = kDefaultPhysicsPreset,
         "WalkController.step (engine update + its physics steps) per second while walking.");
 }
 

@@ -102,6 +102,7 @@ void bind_env(py::module_& m) {
         py::arg("seed"), py::arg("name") = "seed",
         "The seed as an int if it is an integer in [0, 2**64 - 1]; TypeError or ValueError naming it otherwise.");
 
+  const EnvConfig d;  // the keyword defaults are EnvConfig's
   py::class_<PyBatchedEnv>(m, "BatchedEnv",
                            "N learning environments stepped in C++ by a thread pool, with auto-reset.")
       .def(py::init([](const py::object& scenario, const py::object& num_envs, const py::object& num_threads,
@@ -134,12 +135,12 @@ void bind_env(py::module_& m) {
              }
              return std::make_unique<PyBatchedEnv>(configs, threads, seed_arg(seed, "seed"));
            }),
-           py::arg("scenario") = "b", py::arg("num_envs") = 1, py::arg("num_threads") = 1,
-           py::arg("seed") = 0, py::kw_only(), py::arg("model_path"), py::arg("max_episode_s") = 0.0,
-           py::arg("observation_noise") = 0.0, py::arg("push_force_n") = 0.0,
-           py::arg("push_interval_s") = 4.0, py::arg("push_duration_s") = 0.025,
-           py::arg("engine_updates_per_step") = 4, py::arg("residual_cutoff_hz") = 4.0,
-           py::arg("physics_preset") = "default")
+           py::arg("scenario") = d.scenario, py::arg("num_envs") = 1, py::arg("num_threads") = 1,
+           py::arg("seed") = 0, py::kw_only(), py::arg("model_path"), py::arg("max_episode_s") = d.max_episode_s,
+           py::arg("observation_noise") = d.observation_noise, py::arg("push_force_n") = d.push_force_n,
+           py::arg("push_interval_s") = d.push_interval_s, py::arg("push_duration_s") = d.push_duration_s,
+           py::arg("engine_updates_per_step") = d.engine_updates_per_step,
+           py::arg("residual_cutoff_hz") = d.residual_cutoff_hz, py::arg("physics_preset") = kDefaultPhysicsPreset)
       .def_property_readonly("num_envs", [](const PyBatchedEnv& e) { return e.env->num_envs(); })
       .def_property_readonly("num_threads", [](const PyBatchedEnv& e) { return e.env->num_threads(); })
       .def_property_readonly("control_period_s", [](PyBatchedEnv& e) { return e.env->env(0).control_period_s(); })

@@ -25,7 +25,7 @@ void bind_world(py::module_& m) {
                                                         fixed_base, base_position, gravity));
            }),
            py::arg("scenario") = "a", py::arg("seed") = 0, py::kw_only(), py::arg("model_path"),
-           py::arg("physics_preset") = "default", py::arg("time_step_s") = py::none(), py::arg("solver_iterations") = py::none(),
+           py::arg("physics_preset") = kDefaultPhysicsPreset, py::arg("time_step_s") = py::none(), py::arg("solver_iterations") = py::none(),
            py::arg("observation_noise") = 0.0, py::arg("coman") = true,
            py::arg("fixed_base") = false, py::arg("base_position") = py::none(),
            py::arg("gravity_mps2") = py::none())

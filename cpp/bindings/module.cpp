@@ -42,7 +42,7 @@ PYBIND11_MODULE(_core, m) {
   m.attr("ENGINE_UPDATE_PERIOD_S") = engine::kUpdatePeriod_s;
   m.attr("PHYSICS_PRESETS") = physics_preset_names();
   m.def("physics_settings", [](const std::string& preset) { return bindings::physics_dict(physics_preset(preset)); },
-        py::arg("preset") = "default",
+        py::arg("preset") = kDefaultPhysicsPreset,
         "Every field of a physics preset (PHYSICS_PRESETS) as a dict; ValueError for an unknown name.");
   m.def("physics_steps_per_update", &physics_steps_per_update, py::arg("time_step_s"),
         "Physics steps per walk-engine update at this physics step: round(ENGINE_UPDATE_PERIOD_S / time_step_s), "

@@ -30,3 +30,12 @@ if(CPGWALK_WITH_SIM)
     CPGWALK_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   gtest_discover_tests(cpgwalk_tests DISCOVERY_TIMEOUT 60)
 endif()
+
+# The engine alone, configured as a machine without Bullet sees it (engine_only_build.cmake).
+# Not under the sanitizers: the nested build is a plain one, the same as without them.
+if(CPGWALK_WITH_SIM AND NOT CPGWALK_SANITIZE)
+  add_test(NAME EngineOnlyBuild
+           COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DBIN=${CMAKE_CURRENT_BINARY_DIR}/engine_only
+                   -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/engine_only_build.cmake)
+  set_tests_properties(EngineOnlyBuild PROPERTIES TIMEOUT 900 LABELS build)
+endif()

@@ -11,7 +11,7 @@ const std::vector<std::pair<std::string, PhysicsSettings>>& presets() {
   static const std::vector<std::pair<std::string, PhysicsSettings>> table = [] {
     PhysicsSettings iterations20;
     iterations20.solver_iterations = 20;
-    return std::vector<std::pair<std::string, PhysicsSettings>>{{"default", PhysicsSettings{}},
+    return std::vector<std::pair<std::string, PhysicsSettings>>{{kDefaultPhysicsPreset, PhysicsSettings{}},
                                                                 {"iterations20", iterations20}};
   }();
   return table;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "cpgwalk/engine/walk_command.h"
+#include "cpgwalk/engine/walk_engine.h"
 #include "cpgwalk/sim/world/world.h"
 
 namespace cpgwalk::sim {
@@ -35,7 +36,7 @@ struct EngineBenchResult {
 /// synthetic sensor input: a small torso sway, the weight on the feet on the ground.
 /// Each COM fit is timed over `fit_repeats` runs. Throws std::invalid_argument for
 /// non-positive durations or repeats.
-EngineBenchResult bench_engine(double sim_seconds, double dt_s = 0.005,
+EngineBenchResult bench_engine(double sim_seconds, double dt_s = engine::kUpdatePeriod_s,
                                const engine::WalkCommand& command = bench_walk_command(), int fit_repeats = 3);
 
 struct ControllerBenchResult {

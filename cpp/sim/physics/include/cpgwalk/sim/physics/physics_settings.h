@@ -63,6 +63,8 @@ struct PhysicsSettings {
 /// resumed with it, and the benchmark compares the two). Throws std::invalid_argument
 /// naming the accepted presets.
 PhysicsSettings physics_preset(const std::string& name);
+/// The preset of the defaults, what every run takes unless told otherwise.
+inline constexpr const char* kDefaultPhysicsPreset = "default";
 const std::vector<std::string>& physics_preset_names();
 
 }  // namespace cpgwalk::sim
