@@ -8,8 +8,8 @@
 
 #include "bind.h"
 #include "convert.h"
-#include "cpgwalk/sim/benchmark.h"
-#include "cpgwalk/sim/engine_bench.h"
+#include "cpgwalk/sim/bench/benchmark.h"
+#include "cpgwalk/sim/bench/engine_bench.h"
 
 namespace cpgwalk::bindings {
 
@@ -73,7 +73,9 @@ void bind_bench(py::module_& m) {
   m.def("bench_physics",
         [](const std::string& scenario, const std::string& model_path, double sim_seconds, bool moving_targets,
            int threads, const std::string& physics_preset, std::optional<double> dt, std::optional<int> iterations) {
-          if (threads < 1 || threads > 256) throw py::value_error("threads must be in [1, 256]");
+          if (threads < 1 || threads > kMaxThreads) {
+            throw py::value_error("threads must be in [1, " + std::to_string(kMaxThreads) + "]");
+          }
           check_seconds(sim_seconds);
           const WorldConfig c =
               make_config(scenario, 1, model_path, physics_preset, dt, iterations, 0.0, true, false, std::nullopt, std::nullopt);
@@ -86,7 +88,7 @@ void bind_bench(py::module_& m) {
           return physics_dict(r);
         },
         py::arg("scenario"), py::arg("model_path"), py::arg("sim_seconds") = 10.0, py::arg("moving_targets") = false,
-        py::arg("threads") = 1, py::arg("physics_preset") = "default", py::arg("time_step_s") = py::none(), py::arg("solver_iterations") = py::none(),
+        py::arg("threads") = 1, py::arg("physics_preset") = kDefaultPhysicsPreset, py::arg("time_step_s") = py::none(), py::arg("solver_iterations") = py::none(),
         "Physics throughput, measured in C++ with one world per thread.");
 
   m.def("bench_engine",
@@ -99,7 +101,7 @@ void bind_bench(py::module_& m) {
           }
           return engine_dict(r);
         },
-        py::arg("sim_seconds") = 60.0, py::arg("dt_s") = 0.005, py::arg("command") = bench_walk_command(),
+        py::arg("sim_seconds") = 60.0, py::arg("dt_s") = engine::kUpdatePeriod_s, py::arg("command") = bench_walk_command(),
         py::arg("fit_repeats") = 3,
         "WalkEngine.update alone (no physics, synthetic sensors, walking forward) in ns per update, and the "
         "per-step COM fits (fit_com) cold and warm-started in us per fit with their LM iterations.");
@@ -118,7 +120,7 @@ void bind_bench(py::module_& m) {
           return controller_dict(r);
         },
         py::arg("scenario"), py::arg("model_path"), py::arg("sim_seconds") = 10.0,
-        py::arg("command") = bench_walk_command(), py::arg("physics_preset") = "default",
+        py::arg("command") = bench_walk_command(), py::arg("physics_preset") = kDefaultPhysicsPreset,
         "WalkController.step (engine update + its physics steps) per second while walking.");
 }
 
