@@ -1,12 +1,13 @@
-"""cpgwalk: a CPG-ZMP walk engine, a Bullet simulation of the COMAN humanoid, and (in
-later modules) residual reinforcement learning with symmetry losses.
+"""cpgwalk: a CPG-ZMP walk engine, a Bullet simulation of the COMAN humanoid, and residual
+reinforcement learning with symmetry losses.
 
-The walk engine and the simulator are C++ (`cpgwalk._core`); this package re-exports
-them, adds the default model path, the command-line tool and its figures.
+The walk engine and the simulator are C++ (`cpgwalk._core`); this package re-exports them
+and adds the default model path (`World`). The sub-packages, by job: `envs` (the learning
+environments, Gymnasium envs, the scenario registry), `rl` (PPO, MSL/PSL, the trainer),
+`evaluation` (Table I), `viz` (figures, plots, replays), `bench` (measurements) and `cli`
+(the `cpgwalk` command). docs/architecture_python.md draws how they depend on each other.
 """
 from __future__ import annotations
-
-from pathlib import Path
 
 from . import _core
 from ._core import (  # noqa: F401  (re-exported)
@@ -44,7 +45,7 @@ from ._core import (  # noqa: F401  (re-exported: the walk engine)
     velocity_limits,
 )
 
-__all__ = ["World", "ModelError", "JOINT_NAMES", "SCENARIOS", "NOMINAL_POSE_RAD",
+__all__ = ["World", "ModelError", "JOINT_NAMES", "SCENARIOS", "ENV_IDS", "NOMINAL_POSE_RAD",
            "DEFAULT_TIME_STEP_S", "DEFAULT_SOLVER_ITERATIONS", "PHYSICS_PRESETS", "assets_dir", "coman_urdf",
            "PARAMETERS", "PARAMETER_NAMES", "WalkParameters", "WalkCommand", "CommandLimits",
            "WalkState", "Foot", "Pose2", "PfsOscillator", "StepPlan", "EngineConfig", "EngineOutput",
@@ -53,35 +54,11 @@ __all__ = ["World", "ModelError", "JOINT_NAMES", "SCENARIOS", "NOMINAL_POSE_RAD"
            "upper_body_pose"]
 
 
-# Gymnasium ids, one per scenario of the paper. Registered on `import cpgwalk`, as
-# Gymnasium's third-party packages do, with string entry points: `gymnasium.make` imports
-# cpgwalk.envs only when an env is made.
-ENV_IDS = {"a": "cpgwalk/Coman-Flat-v0", "b": "cpgwalk/Coman-Uneven-v0",
-           "c": "cpgwalk/Coman-Tilting-v0", "d": "cpgwalk/Coman-Islands-v0"}
+from .paths import assets_dir, coman_urdf  # noqa: E402,F401  (re-exported)
+from .envs.registry import ENV_IDS, register_gymnasium_ids  # noqa: E402,F401  (ENV_IDS re-exported)
 
-
-def _register_gymnasium_ids() -> None:
-    try:
-        import gymnasium
-    except ImportError:  # gymnasium is optional for the C++ API
-        return
-    for letter, env_id in ENV_IDS.items():
-        if env_id not in gymnasium.registry:
-            gymnasium.register(id=env_id, entry_point="cpgwalk.envs:ComanEnv", kwargs={"scenario": letter},
-                               vector_entry_point="cpgwalk.envs:ComanVectorEnv")
-
-
-_register_gymnasium_ids()
-
-
-def assets_dir() -> Path:
-    """Folder of the installed models (``assets/`` in the source tree)."""
-    return Path(__file__).resolve().parent / "assets"
-
-
-def coman_urdf() -> str:
-    """Path of the COMAN model shipped with the package."""
-    return str(assets_dir() / "coman" / "coman.urdf")
+# Registered on `import cpgwalk`, as Gymnasium's third-party packages do.
+register_gymnasium_ids()
 
 
 class World(_core.World):

@@ -168,7 +168,7 @@ def test_readme_ik_example_at_full_stretch():
 # ---- policy and checkpoint files that are empty, cut short, garbage or mismatched ------
 
 def _shipped_policy_bytes() -> bytes:
-    from cpgwalk.train_cli import SHIPPED_POLICY
+    from cpgwalk.paths import SHIPPED_POLICY
     return SHIPPED_POLICY.read_bytes()
 
 

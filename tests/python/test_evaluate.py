@@ -10,7 +10,7 @@ import sys
 import pytest
 
 from cpgwalk import cli, envs
-from cpgwalk import evaluate as ev
+from cpgwalk.evaluation import runner as ev
 
 CAP = 5.0
 TINY = ["evaluate", "--policy", "baseline", "--scenarios", "a", "--episodes", "3", "--cap", str(CAP),
@@ -156,8 +156,8 @@ def test_not_a_results_file(tmp_path, capsys):
 def test_record_writes_a_replay_or_says_why_not(tmp_path, capsys):
     rec = tmp_path / "replays"
     rc, out, err = run(capsys, *TINY, "--forces", "0", "--record", str(rec), "--episodes", "2", "--cap", "1")
-    if importlib.util.find_spec("cpgwalk.replay") is None:
-        assert rc == 2 and "--record needs cpgwalk.replay" in err
+    if importlib.util.find_spec("cpgwalk.viz.replay") is None:
+        assert rc == 2 and "--record needs cpgwalk.viz.replay" in err
         return
     assert rc == 0, err
     files = list(rec.glob("*.html"))

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import cpgwalk
-from cpgwalk.walk_trace import trace_walk
+from cpgwalk.viz.walk_trace import trace_walk
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 

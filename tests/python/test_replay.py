@@ -17,7 +17,7 @@ from cpgwalk.envs import BaselinePolicy, BatchedEnv
 pytest.importorskip("meshcat")
 umsgpack = pytest.importorskip("umsgpack")
 
-from cpgwalk.replay import ReplayRecorder  # noqa: E402
+from cpgwalk.viz.replay import ReplayRecorder  # noqa: E402
 
 
 def run_episode(scenario, seconds, seed=0, **kwargs):

@@ -10,7 +10,7 @@ pytest.importorskip("torch")
 import cpgwalk  # noqa: E402
 from cpgwalk import cli, envs  # noqa: E402
 from cpgwalk.rl.policy_file import LoadedPolicy  # noqa: E402
-from cpgwalk.train_cli import SHIPPED_POLICY  # noqa: E402
+from cpgwalk.paths import SHIPPED_POLICY  # noqa: E402
 
 
 def test_shipped_policy_fits_the_environment():

@@ -6,7 +6,7 @@ import pytest
 
 pytest.importorskip("torch")
 
-from cpgwalk.sweep import run_sweep  # noqa: E402
+from cpgwalk.rl.sweep import run_sweep  # noqa: E402
 
 
 def progress(run_dir):

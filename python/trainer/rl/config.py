@@ -8,9 +8,10 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..envs import MAX_ENVS, MAX_THREADS
+from ..envs.registry import DEFAULT_PHYSICS_PRESET, PHYSICS_PRESETS, SCENARIO_LETTERS
+
 ALGORITHMS = ("ppo", "ppo+msl", "ppo+psl")
-# Runs and results written before physics presets existed ran under these settings.
-PRE_PRESET_PHYSICS = "iterations20"
 LR_SCHEDULES = ("constant", "linear", "kl")
 
 
@@ -36,7 +37,7 @@ class TrainConfig:
     max_episode_s: float = 0.0          # 0: no limit while learning (as in the paper)
     observation_noise: float = 0.0
     push_force_n: float | list = 0.0    # or one force per env
-    physics_preset: str = "default"     # cpgwalk.PHYSICS_PRESETS (solver settings)
+    physics_preset: str = DEFAULT_PHYSICS_PRESET  # envs.registry.PHYSICS_PRESETS (solver settings)
     # PPO
     learning_rate: float = 3e-4
     lr_schedule: str = "constant"
@@ -64,8 +65,6 @@ class TrainConfig:
     workers: int = 1                    # Ray actors, each owning num_envs / workers envs
 
     def validate(self) -> "TrainConfig":
-        from .. import SCENARIOS, _core  # late: keeps the config importable without the extension
-
         def bad(name: str, why: str) -> None:
             raise ConfigError(f"config field '{name}' = {getattr(self, name)!r}: {why}", field=name)
 
@@ -86,8 +85,7 @@ class TrainConfig:
             if v < lo or v > hi or (open_lo and v == lo):
                 bad(name, f"must be in {'(' if open_lo else '['}{lo:g}, {hi:g}]")
 
-        letters = {s[0] if len(s) == 1 else s for s in SCENARIOS}
-        integer("num_envs", 1, _core.MAX_ENVS)  # first: a per-env list is checked against it
+        integer("num_envs", 1, MAX_ENVS)  # first: a per-env list is checked against it
 
         def per_env(name: str, ok) -> None:
             v = getattr(self, name)
@@ -100,20 +98,20 @@ class TrainConfig:
                 ok(v, name)
 
         def scenario_ok(x, name: str) -> None:
-            if not isinstance(x, str) or (x not in SCENARIOS and x not in letters):
-                bad(name, f"must be one of {list(SCENARIOS)}, or a list of them, one per env")
+            if not isinstance(x, str) or x not in SCENARIO_LETTERS:
+                bad(name, f"must be one of {list(SCENARIO_LETTERS)}, or a list of them, one per env")
 
         def force_ok(x, name: str) -> None:
             if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x) or x < 0:
                 bad(name, "must be a finite number >= 0 (N), or a list of them, one per env")
         per_env("scenario", scenario_ok)
         per_env("push_force_n", force_ok)
-        choice("physics_preset", tuple(_core.PHYSICS_PRESETS))
+        choice("physics_preset", PHYSICS_PRESETS)
         choice("algorithm", ALGORITHMS)
         choice("lr_schedule", LR_SCHEDULES)
         choice("activation", ("tanh", "elu", "relu"))
         integer("seed", 0, 2 ** 64 - 1)
-        integer("num_threads", 1, _core.MAX_THREADS)
+        integer("num_threads", 1, MAX_THREADS)
         for name in ("total_steps", "steps_per_env", "epochs", "minibatches", "checkpoint_every"):
             integer(name, 1, 10 ** 12)
         integer("snapshot_every_steps", 0, 10 ** 12)

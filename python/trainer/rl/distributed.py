@@ -237,12 +237,6 @@ class WorkerPool:
         a, _ = self.envs_of(k)
         return self.actor_class.remote(self.config_dict, a, self.per_worker)
 
-    def mirrors(self):
-        from ..envs import SYMMETRIES
-        from .mirror import Mirror
-        return [Mirror.from_lists(s["name"], s["obs_source"], s["obs_sign"], s["act_source"], s["act_sign"])
-                for s in SYMMETRIES]
-
     def reset(self, seed: int):
         """The local env's seeded reset, done by each worker at its next rollout."""
         for k in range(self.n_workers):

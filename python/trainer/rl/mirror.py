@@ -38,3 +38,10 @@ class Mirror:
 
     def g(self, act: torch.Tensor) -> torch.Tensor:
         return act[..., self.act_source] * self.act_sign
+
+
+def env_mirrors() -> list[Mirror]:
+    """The learning environment's symmetries (`envs.SYMMETRIES`, from the C++ layouts)."""
+    from ..envs import SYMMETRIES
+    return [Mirror.from_lists(s["name"], s["obs_source"], s["obs_sign"], s["act_source"], s["act_sign"])
+            for s in SYMMETRIES]

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from ..paths import SHIPPED_POLICY
 from .checkpoint import read_torch_file, save_atomic
 from .config import TrainConfig
 from .networks import GaussianPolicy
@@ -64,3 +65,19 @@ class LoadedPolicy:
         z = torch.as_tensor(self.normalizer.normalize(raw_obs))
         mean, _ = self.policy(z)
         return mean.numpy()
+
+
+def load_policy(name: str):
+    """A policy by name: 'baseline' (the walk engine alone), 'shipped' (the trained policy
+    of this package) or a policy file's path. Returns (policy, where it came from)."""
+    from ..envs import ACTION_SIZE, OBSERVATION_SIZE, BaselinePolicy
+    if name == "baseline":
+        return BaselinePolicy(), "baseline"
+    path = SHIPPED_POLICY if name == "shipped" else Path(name)
+    if name == "shipped" and not path.is_file():
+        raise FileNotFoundError(f"no shipped policy in this installation ({path}); pass --policy baseline or a file")
+    policy = LoadedPolicy(path)
+    if (policy.obs_size, policy.act_size) != (OBSERVATION_SIZE, ACTION_SIZE):
+        raise ValueError(f"{path}: the policy takes {policy.obs_size} observations and gives {policy.act_size} "
+                         f"actions; this environment has {OBSERVATION_SIZE} and {ACTION_SIZE}")
+    return policy, str(path)

@@ -23,9 +23,11 @@ import torch
 
 from . import checkpoint as ckpt
 from .agent import Batch, PpoAgent, gae
-from .config import PRE_PRESET_PHYSICS, ConfigError, TrainConfig
+from ..envs.registry import PRE_PRESET_PHYSICS
+from .config import ConfigError, TrainConfig
+from .mirror import env_mirrors
 from .policy_file import export_policy
-from .progress import ProgressBar
+from ..progress import ProgressBar
 
 PROGRESS_CSV = "progress.csv"
 CSV_FIELDS = ["update", "steps", "wall_s", "samples_per_s", "episodes", "reward_per_episode",
@@ -177,7 +179,7 @@ class Trainer:
         torch.manual_seed(config.seed)
         self.generator = torch.Generator().manual_seed(config.seed)
         self.env = env_factory(config)
-        self.agent = PpoAgent(config, self.env.observation_size, self.env.action_size, self.env.mirrors())
+        self.agent = PpoAgent(config, self.env.observation_size, self.env.action_size, env_mirrors())
         self.updates_done = 0
         self.steps_done = 0
         self.wall_s = 0.0

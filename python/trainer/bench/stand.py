@@ -5,7 +5,7 @@ import time
 
 import numpy as np
 
-from . import World
+from .. import World
 
 
 def stand_summary(scenario: str, seconds: float, seed: int) -> dict:

@@ -15,9 +15,9 @@ from typing import Optional
 
 import numpy as np
 
-from . import SCENARIOS
-from .envs import FALL_REASONS, BatchedEnv
-from .rl.progress import ProgressBar
+from ..envs import FALL_REASONS, BatchedEnv
+from ..envs.registry import SCENARIO_LETTERS
+from ..progress import ProgressBar
 
 DIVERGED = "simulation diverged"
 
@@ -41,7 +41,7 @@ def soak(steps: int = 1_000_000, num_envs: int = 8, threads: int = 2, force_n: f
     if not (math.isfinite(action_std) and action_std >= 0):
         raise ValueError(f"action std must be finite and >= 0, got {action_std}")
     stream = stream or sys.stderr
-    scenarios = list(SCENARIOS)
+    scenarios = list(SCENARIO_LETTERS)
     per_round = max(num_envs, min(round_steps, math.ceil(steps / len(scenarios))))
     rng = np.random.default_rng(seed)
     rss_start = proc_status_kb("VmRSS")

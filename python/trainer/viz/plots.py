@@ -1,6 +1,6 @@
 """Figures people would rather look at than read: an episode's COM/ZMP/feet trajectories
-and joint tracking (from the CSV of `cpgwalk-gait --csv`), and training curves (from the
-progress.csv of one or more runs)."""
+and joint tracking (from the CSV of `cpgwalk-gait --csv`), training curves (from the
+progress.csv of one or more runs) and the sweep's evolution figure."""
 from __future__ import annotations
 
 import csv
@@ -105,3 +105,47 @@ def training_figure(run_dirs: Sequence[Path], out: Path) -> dict:
     fig.savefig(out, dpi=100)
     plt.close(fig)
     return {"figure": str(out), "runs": summary}
+
+
+def read_curve(run_dir: Path) -> tuple[np.ndarray, np.ndarray]:
+    steps, reward = [], []
+    with open(Path(run_dir) / "progress.csv", newline="") as fh:
+        for row in csv.DictReader(fh):
+            if row["reward_per_episode"] not in ("", "nan"):
+                steps.append(int(row["steps"]))
+                reward.append(float(row["reward_per_episode"]))
+    return np.asarray(steps), np.asarray(reward)
+
+
+def evolution_figure(specs: Sequence[dict], png: Path) -> None:
+    """The sweep's figure (the paper's evolution figure): per batch size, each run's reward
+    per episode against time steps dotted and the mean per algorithm solid."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    batches = sorted({s["config"]["steps_per_env"] for s in specs}, reverse=True)
+    algos = list(dict.fromkeys(s["config"]["algorithm"] for s in specs))
+    colors = dict(zip(algos, ["tab:gray", "tab:blue", "tab:red", "tab:green"]))
+    fig, axes = plt.subplots(1, len(batches), figsize=(5 * len(batches), 3.8), squeeze=False)
+    for ax, batch in zip(axes[0], batches):
+        for algo in algos:
+            curves = []
+            for s in specs:
+                if s["config"]["steps_per_env"] == batch and s["config"]["algorithm"] == algo:
+                    x, y = read_curve(Path(s["run_dir"]))
+                    if len(x):
+                        ax.plot(x / 1e3, y, ":", color=colors[algo], lw=1)
+                        curves.append((x, y))
+            if curves:
+                grid = curves[0][0]
+                ys = [np.interp(grid, x, y) for x, y in curves]
+                ax.plot(grid / 1e3, np.mean(ys, axis=0), "-", color=colors[algo], lw=2, label=algo.upper())
+        n_envs = specs[0]["config"]["num_envs"]
+        ax.set_title(f"{batch} samples/env x {n_envs} envs")
+        ax.set_xlabel("time steps (x1000)")
+        ax.set_ylabel("average reward per episode")
+        ax.grid(alpha=0.3)
+        ax.legend()
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+    plt.close(fig)

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import _core
+from .. import _core
 from .walk_trace import WARMUP_STEPS, WalkTrace, trace_walk
 
 RIGHT, LEFT = "tab:red", "tab:blue"

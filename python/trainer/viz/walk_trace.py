@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import _core
+from .. import _core
 
 #: The command filter moves 20 % of the way per step (gain 0.2), so after n steps the
 #: command is (1 - 0.8^n) of the target: 30 warm-up steps leave 0.8^30 = 0.12 % to go,

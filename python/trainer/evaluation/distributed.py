@@ -1,6 +1,6 @@
 """`cpgwalk evaluate --ray ADDRESS`: the evaluation's chunks as Ray tasks.
 
-A chunk (see evaluate.py) is a pure function of the settings, the configuration (policy,
+A chunk (see runner.py) is a pure function of the settings, the configuration (policy,
 scenario, force) and the chunk index: a fresh BatchedEnv of the local evaluation's size,
 reset from the chunk's seed, runs the chunk's episode indices. So each chunk can run
 anywhere: here it is one Ray task, on a fresh env, with the policy file's bytes shipped
@@ -29,9 +29,10 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Optional, Sequence
 
-from .evaluate import (EvalSettings, PolicySpec, ResultsMismatch, _make_recorder, chunk_seed, force_label,
-                       prepare, run_chunk, summarize)
-from .rl.progress import ProgressBar
+from ..progress import ProgressBar
+from .results import ResultsMismatch
+from .runner import _make_recorder, prepare, run_chunk, summarize
+from .settings import EvalSettings, PolicySpec, chunk_seed, force_label
 
 TASK_RETRIES = 3
 
@@ -40,12 +41,12 @@ _policy_cache: dict[str, object] = {}  # per worker process: sha256 -> loaded po
 
 def _policy_from_bytes(name: str, data: Optional[bytes], digest: str):
     if data is None:
-        from .envs import BaselinePolicy
+        from ..envs import BaselinePolicy
         return BaselinePolicy()
     if digest not in _policy_cache:
         import torch
         torch.set_num_threads(1)  # as the local evaluation (load_policies)
-        from .rl.policy_file import LoadedPolicy
+        from ..rl.policy_file import LoadedPolicy
         if hashlib.sha256(data).hexdigest() != digest:
             raise ValueError(f"policy {name}: the bytes received do not match sha256 {digest[:12]}...")
         with tempfile.TemporaryDirectory() as d:
@@ -60,7 +61,7 @@ def chunk_task(policy_name: str, policy_bytes: Optional[bytes], digest: str, sce
                record_label: Optional[str]) -> tuple[list[dict], Optional[bytes]]:
     """One chunk, on a fresh env built as the local evaluation builds it; with a label, also
     the HTML replay of its first episode (as bytes: the driver writes the file)."""
-    from .envs import BatchedEnv
+    from ..envs import BatchedEnv
     s = EvalSettings(**settings)
     policy = _policy_from_bytes(policy_name, policy_bytes, digest)
     env = BatchedEnv(scenario, n_envs, min(threads, n_envs), 0, max_episode_s=s.cap_s, push_force_n=force,
@@ -68,7 +69,7 @@ def chunk_task(policy_name: str, policy_bytes: Optional[bytes], digest: str, sce
                      push_duration_s=s.push_duration_s, physics_preset=s.physics_preset)
     make_recorder = None
     if record_label is not None:
-        from .replay import ReplayRecorder
+        from ..viz.replay import ReplayRecorder
         make_recorder = lambda: _make_recorder(ReplayRecorder, env, scenario, seed, record_label)  # noqa: E731
     episodes, recorder = run_chunk(env, policy, seed, first, count, make_recorder=make_recorder)
     html = None
@@ -80,7 +81,7 @@ def chunk_task(policy_name: str, policy_bytes: Optional[bytes], digest: str, sce
 
 def ray_evaluator(address: str):
     """`evaluate`'s drop-in for --ray; imports Ray now, so a missing Ray fails before any work."""
-    from .rl.distributed import import_ray
+    from ..rl.distributed import import_ray
     import_ray("--ray")
     return functools.partial(evaluate_on_ray, address=address)
 
@@ -88,7 +89,7 @@ def ray_evaluator(address: str):
 def evaluate_on_ray(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads: int = 1,
                     results: Optional[Path] = None, record_dir: Optional[Path] = None,
                     progress: bool = True, stream=None, address: str = "auto") -> dict:
-    from .rl.distributed import connect, import_ray
+    from ..rl.distributed import connect, import_ray
     ray = import_ray("--ray")
     Recorder, store, ranges, configs = prepare(policies, settings, num_threads, results, record_dir)
     stream = stream or sys.stderr

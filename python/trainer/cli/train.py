@@ -1,4 +1,4 @@
-"""The learning commands of the console tool: train, play and sweep."""
+"""The learning commands: train, export-policy and sweep."""
 from __future__ import annotations
 
 import argparse
@@ -6,10 +6,9 @@ import json
 import sys
 from pathlib import Path
 
-from .cli import seed_type
-from .outputs import check_output_dir, check_output_file
-
-SHIPPED_POLICY = Path(__file__).resolve().parent / "policies" / "coman_b_ppo_psl.pt"
+from ..files import check_output_dir, check_output_file
+from ..paths import SHIPPED_POLICY
+from .common import seed_type
 
 
 # Config field <- train flag (argparse dest, flag as typed).
@@ -27,7 +26,7 @@ RESUME_FLAGS = ("total_steps", "ray", "workers")
 
 
 def _config_from_args(args: argparse.Namespace):
-    from .rl.config import ConfigError, TrainConfig
+    from ..rl.config import ConfigError, TrainConfig
     cfg = TrainConfig.load(Path(args.config)) if args.config else TrainConfig()
     given = {}
     for field_name, (dest, flag) in TRAIN_FLAGS.items():
@@ -47,7 +46,7 @@ def _check_resume_flags(args: argparse.Namespace) -> None:
     """--resume continues a run with its own config: flags that would change it are an
     error, not silently dropped. --total-steps (a new budget), --ray, --workers and --quiet
     apply."""
-    from .rl.config import ConfigError
+    from ..rl.config import ConfigError
     ignored = [flag for field_name, (dest, flag) in TRAIN_FLAGS.items()
                if field_name not in RESUME_FLAGS and getattr(args, dest) is not None]
     ignored += [flag for dest, flag in (("config", "--config"), ("run_dir", "--run-dir")) if getattr(args, dest)]
@@ -59,7 +58,7 @@ def _check_resume_flags(args: argparse.Namespace) -> None:
 
 def _train(args: argparse.Namespace) -> int:
     # The local Trainer, or with --ray (or 'ray' in the config) the distributed one.
-    from .rl.distributed import make_trainer
+    from ..rl.distributed import make_trainer
     trainer = None
     try:
         if args.resume:
@@ -97,36 +96,8 @@ def _train(args: argparse.Namespace) -> int:
     return 0
 
 
-def load_policy(name: str):
-    """'baseline', 'shipped' (the default) or a policy file path."""
-    from .envs import ACTION_SIZE, OBSERVATION_SIZE, BaselinePolicy
-    if name == "baseline":
-        return BaselinePolicy(), "baseline"
-    from .rl.policy_file import LoadedPolicy
-    path = SHIPPED_POLICY if name == "shipped" else Path(name)
-    if name == "shipped" and not path.is_file():
-        raise FileNotFoundError(f"no shipped policy in this installation ({path}); pass --policy baseline or a file")
-    policy = LoadedPolicy(path)
-    if (policy.obs_size, policy.act_size) != (OBSERVATION_SIZE, ACTION_SIZE):
-        raise ValueError(f"{path}: the policy takes {policy.obs_size} observations and gives {policy.act_size} "
-                         f"actions; this environment has {OBSERVATION_SIZE} and {ACTION_SIZE}")
-    return policy, str(path)
-
-
-def _play(args: argparse.Namespace) -> int:
-    from .play import play_episode
-    if args.replay:
-        check_output_file(args.replay, "--replay")  # before the episode, not after it
-    policy, label = load_policy(args.policy)
-    summary = play_episode(policy, args.scenario, seconds=args.seconds, seed=args.seed,
-                           push_force_n=args.push, observation_noise=args.noise, replay=args.replay)
-    summary["policy"] = label
-    print(json.dumps(summary, indent=2))
-    return 0
-
-
 def _sweep(args: argparse.Namespace) -> int:
-    from .sweep import run_sweep
+    from ..rl.sweep import run_sweep
     result = run_sweep(out_dir=check_output_dir(args.out_dir, "--out-dir"), algorithms=args.algorithms, steps_per_env=args.steps_per_env,
                        seeds=args.seeds, total_steps=args.total_steps, scenario=args.scenario,
                        num_envs=args.num_envs, parallel=args.parallel, ray_address=args.ray,
@@ -136,7 +107,7 @@ def _sweep(args: argparse.Namespace) -> int:
 
 
 def _export(args: argparse.Namespace) -> int:
-    from .rl.export import export_mlp_text
+    from ..rl.export import export_mlp_text
     src = SHIPPED_POLICY if args.policy == "shipped" else Path(args.policy)
     out = export_mlp_text(src, check_output_file(args.out, "--out"))
     print(json.dumps({"policy": str(src), "exported": str(out)}))
@@ -176,16 +147,9 @@ def add_commands(sub) -> None:
     t.add_argument("--workers", type=int, help="Ray rollout workers (>= 1, must divide num_envs; default 1)")
     t.set_defaults(func=_train)
 
-    p = sub.add_parser("play", help="run a policy in a scenario, print a summary, write a replay")
-    p.add_argument("--policy", default="shipped", help="'shipped' (default), 'baseline', or a policy .pt file")
-    p.add_argument("--scenario", default="b")
-    p.add_argument("--seconds", type=float, default=30.0)
-    p.add_argument("--seed", type=seed_type, default=0)
-    p.add_argument("--push", type=float, default=0.0, help="push force (N) every 4 s for 25 ms")
-    p.add_argument("--noise", type=float, default=0.0, help="observation noise half-width (0.1 = +-10%%)")
-    p.add_argument("--replay", help="write a self-contained HTML replay of the episode here")
-    p.set_defaults(func=_play)
 
+
+def add_sweep(sub) -> None:
     s = sub.add_parser("sweep", help="PPO vs PPO+MSL vs PPO+PSL over batch sizes and seeds (the evolution figure)")
     s.add_argument("--out-dir", default="runs/sweep")
     s.add_argument("--algorithms", nargs="+", default=["ppo", "ppo+msl", "ppo+psl"])

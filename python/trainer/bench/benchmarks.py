@@ -16,7 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
-from . import DEFAULT_SOLVER_ITERATIONS, DEFAULT_TIME_STEP_S, NOMINAL_POSE_RAD, World, _core, coman_urdf
+from .. import DEFAULT_SOLVER_ITERATIONS, DEFAULT_TIME_STEP_S, NOMINAL_POSE_RAD, World, _core, coman_urdf
+from ..envs.registry import DEFAULT_PHYSICS_PRESET, PHYSICS_PRESETS, PRE_PRESET_PHYSICS, SCENARIO_LETTERS
 
 
 def physics(seconds: float) -> dict:
@@ -34,7 +35,7 @@ def physics(seconds: float) -> dict:
         }
     out["per_scenario_standing_steps_per_s"] = {
         s: _core.bench_physics(s, coman_urdf(), seconds / 2, False, 1)["steps_per_s"]
-        for s in _core.SCENARIOS
+        for s in SCENARIO_LETTERS
     }
     return out
 
@@ -57,7 +58,7 @@ def _rss_bytes() -> int:
 def memory_per_world(scenario: str, count: int = 20) -> float:
     """Resident memory (MB) added per world, measured in a fresh interpreter."""
     code = (
-        "import cpgwalk, cpgwalk.bench as b\n"
+        "import cpgwalk, cpgwalk.bench.benchmarks as b\n"
         f"w0 = cpgwalk.World({scenario!r}, 0); w0.step(10)\n"
         "r0 = b._rss_bytes()\n"
         f"ws = [cpgwalk.World({scenario!r}, i) for i in range({count})]\n"
@@ -130,9 +131,9 @@ def _recipe_samples_per_s(preset: str, updates: int, threads: int = 2) -> dict:
     import dataclasses
     import tempfile
 
-    from .rl.policy_file import LoadedPolicy
-    from .rl.trainer import Trainer
-    from .train_cli import SHIPPED_POLICY
+    from ..paths import SHIPPED_POLICY
+    from ..rl.policy_file import LoadedPolicy
+    from ..rl.trainer import Trainer
     cfg = dataclasses.replace(LoadedPolicy(SHIPPED_POLICY).config, num_threads=threads, physics_preset=preset,
                               tensorboard=False, checkpoint_every=1_000_000)
     with tempfile.TemporaryDirectory() as tmp:
@@ -154,8 +155,7 @@ def compare_presets(presets: list[str], seconds: float, train_updates: int = 3) 
     steps/s on one core, the learning env's simulated s per wall s (1 env on 1 thread;
     8 envs on 2 threads), and end-to-end training samples/s on 2 cores with the shipped
     recipe. `ratio` is each figure of the last preset over the first."""
-    from . import PHYSICS_PRESETS
-    from .envs import BatchedEnv
+    from ..envs import BatchedEnv
     for p in presets:
         if p not in PHYSICS_PRESETS:
             raise ValueError(f"unknown physics preset '{p}' (accepted: {', '.join(PHYSICS_PRESETS)})")
@@ -193,7 +193,7 @@ def env_throughput(seconds: float, num_envs: int = 8, scenario: str = "b") -> di
     simulated time per env: 1 env on 1 thread, `num_envs` envs on 1 and on 2 threads."""
     import numpy as np
 
-    from .envs import BatchedEnv
+    from ..envs import BatchedEnv
 
     def measure(n: int, threads: int) -> dict:
         env = BatchedEnv(scenario, n, threads, 0)
@@ -226,8 +226,8 @@ def _ours_samples_per_s(seconds: float, threads: int, algorithm: str) -> dict:
     around Trainer.run (rollouts, PPO updates, normalizer, logging)."""
     import tempfile
 
-    from .rl.config import TrainConfig
-    from .rl.trainer import Trainer
+    from ..rl.config import TrainConfig
+    from ..rl.trainer import Trainer
     b = TRAIN_BENCH
     batch = b["num_envs"] * b["steps_per_env"]
     with tempfile.TemporaryDirectory() as tmp:
@@ -260,7 +260,7 @@ def _sb3_samples_per_s(seconds: float, torch_threads: int) -> dict | str:
         return "stable-baselines3 not installed (pip install 'cpgwalk[test]')"
     import torch
 
-    from .envs import ENV_IDS
+    from ..envs import ENV_IDS
     b = TRAIN_BENCH
     batch = b["num_envs"] * b["steps_per_env"]
     saved = torch.get_num_threads()
@@ -345,7 +345,7 @@ def mujoco_reference(seconds: float) -> dict | str:
 def run_benchmarks(seconds: float = 20.0, with_pybullet: bool = True, train_seconds: float | None = None,
                    with_sb3: bool = True, env_bench_envs: int = 8,
                    presets: list[str] | None = None, train_updates: int = 3) -> dict:
-    presets = ["iterations20", "default"] if presets is None else presets
+    presets = [PRE_PRESET_PHYSICS, DEFAULT_PHYSICS_PRESET] if presets is None else presets
     comparison = compare_presets(presets, seconds, train_updates) if len(presets) > 1 else None
     ours = physics(seconds)
     results = {
@@ -355,7 +355,7 @@ def run_benchmarks(seconds: float = 20.0, with_pybullet: bool = True, train_seco
                      "solver_iterations": DEFAULT_SOLVER_ITERATIONS, "sim_seconds": seconds},
         "physics": ours,
         **engine_and_controller(seconds),
-        "memory_mb_per_world": {s: memory_per_world(s) for s in _core.SCENARIOS},
+        "memory_mb_per_world": {s: memory_per_world(s) for s in SCENARIO_LETTERS},
         "learning_env": env_throughput(seconds, env_bench_envs),
     }
     # A training measurement needs a warm-up update and at least one timed one (about a

@@ -5,7 +5,7 @@ from typing import Callable, Optional
 
 import numpy as np
 
-from .envs import FALL_REASONS, BatchedEnv
+from ..envs import FALL_REASONS, BatchedEnv
 
 
 def play_episode(policy: Callable[[np.ndarray], np.ndarray], scenario: str, seconds: float = 30.0,

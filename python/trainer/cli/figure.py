@@ -1,0 +1,42 @@
+"""`cpgwalk figure`: the paper's figures from this code, episodes and training curves."""
+from __future__ import annotations
+
+import argparse
+import json
+
+from ..files import check_output_file
+from ..viz.walk_trace import WARMUP_STEPS
+
+
+def _figure(args: argparse.Namespace) -> int:
+    check_output_file(args.out, "--out")
+    if args.name == "trajectories":
+        from ..viz.figures import trajectories_figure
+        summary = trajectories_figure(args.out, steps=args.steps, warmup_steps=args.warmup_steps)
+    elif args.name == "episode":
+        from ..viz.plots import episode_figure
+        if not args.csv:
+            raise ValueError("figure episode needs --csv FILE (from cpgwalk-gait --csv)")
+        summary = episode_figure(args.csv, args.out)
+    else:
+        from ..viz.plots import training_figure
+        if not args.runs:
+            raise ValueError("figure training needs --runs RUN_DIR [RUN_DIR ...]")
+        summary = training_figure(args.runs, args.out)
+    print(json.dumps(summary, indent=2))
+    return 0
+
+
+def add_commands(sub) -> None:
+    f = sub.add_parser("figure", help="draw a figure of the paper from this code")
+    f.add_argument("name", choices=["trajectories", "episode", "training"],
+                   help="trajectories: the walk engine's oscillators for a four-step walk (Fig. traj); "
+                        "episode: COM/ZMP/feet and joint tracking from a cpgwalk-gait CSV; "
+                        "training: reward and losses of training runs")
+    f.add_argument("--csv", help="episode: the CSV written by cpgwalk-gait --csv")
+    f.add_argument("--runs", nargs="+", help="training: run folders (with progress.csv)")
+    f.add_argument("--out", required=True, help="PNG file to write")
+    f.add_argument("--steps", type=int, default=4, help="steps to draw")
+    f.add_argument("--warmup-steps", type=int, default=WARMUP_STEPS,
+                   help="steps walked first so that the command filter reaches the command")
+    f.set_defaults(func=_figure)

@@ -1,0 +1,84 @@
+"""The training API of the learning environments: `BatchedEnv`, a thin layer over the C++
+BatchedEnv (physics, walk engine, task, perturbations and observations are all stepped in
+C++ with the GIL released), and the baseline policy.
+
+Layouts, scales and the symmetry maps come from the C++ side (`OBSERVATION_BLOCKS`,
+`ACTION_BLOCKS`, `SYMMETRIES`): one source of truth.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Optional
+
+import numpy as np
+
+from .. import _core
+from ..paths import coman_urdf
+
+OBSERVATION_SIZE: int = _core.OBSERVATION_SIZE
+ACTION_SIZE: int = _core.ACTION_SIZE
+OBSERVATION_BLOCKS: list[dict] = _core.OBSERVATION_BLOCKS
+ACTION_BLOCKS: list[dict] = _core.ACTION_BLOCKS
+SYMMETRIES: list[dict] = _core.SYMMETRIES
+FALL_REASONS: list[str] = _core.FALL_REASONS
+# Resource bounds of one batch (cpp/sim/include/cpgwalk/sim/batched_env.h says why).
+MAX_ENVS: int = _core.MAX_ENVS
+MAX_THREADS: int = _core.MAX_THREADS
+# The keyword options of BatchedEnv (and of the Gymnasium envs, which pass them on).
+ENV_OPTIONS = ("model_path", "max_episode_s", "observation_noise", "push_force_n", "push_interval_s",
+               "push_duration_s", "engine_updates_per_step", "residual_cutoff_hz", "physics_preset")
+
+
+def check_options(where: str, options: dict) -> None:
+    """TypeError naming a misspelled keyword and the accepted ones."""
+    unknown = sorted(set(options) - set(ENV_OPTIONS))
+    if unknown:
+        raise TypeError(f"{where}: unknown keyword(s) {', '.join(unknown)}; accepted: {', '.join(ENV_OPTIONS)}")
+
+
+@dataclass
+class StepResult:
+    observations: np.ndarray        # [N, O], after auto-reset
+    rewards: np.ndarray             # [N]
+    terminated: np.ndarray          # [N] bool: fell
+    truncated: np.ndarray           # [N] bool: time limit
+    final_observations: np.ndarray  # [N, O]: last observation of an episode that ended
+    fall_reasons: np.ndarray        # [N] int: index into FALL_REASONS
+    episode_seconds: np.ndarray     # [N]: length of the episode that ended (or so far)
+    conquered: np.ndarray           # [N]: objectives conquered in it
+
+
+class BatchedEnv:
+    """N environments stepped together in C++. Arrays returned are copies."""
+
+    def __init__(self, scenario: str = "b", num_envs: int = 1, num_threads: int = 1, seed: int = 0,
+                 **kwargs: Any):
+        check_options("BatchedEnv", kwargs)
+        kwargs.setdefault("model_path", coman_urdf())
+        self._env = _core.BatchedEnv(scenario, num_envs, num_threads, seed, **kwargs)
+        self.scenario = scenario
+        self.num_envs = num_envs
+        self.observation_size = OBSERVATION_SIZE
+        self.action_size = ACTION_SIZE
+        self.control_period_s: float = self._env.control_period_s
+
+    def reset(self, seed: Optional[int] = None) -> np.ndarray:
+        return self._env.reset(seed).copy()
+
+    def step(self, actions: np.ndarray) -> StepResult:
+        return StepResult(*(np.array(x, copy=True) for x in self._env.step(actions)))
+
+    def robot_xy_yaw(self, i: int = 0) -> np.ndarray:
+        return np.asarray(self._env.robot_xy_yaw(i))
+
+    def objective(self, i: int = 0) -> tuple[float, float, float]:
+        return self._env.objective(i)
+
+
+class BaselinePolicy:
+    """The paper's baseline: the walk engine alone with the proportional steering towards
+    the objective. In this environment that is exactly the zero residual action."""
+
+    def __call__(self, observations: np.ndarray) -> np.ndarray:
+        obs = np.asarray(observations)
+        return np.zeros(obs.shape[:-1] + (ACTION_SIZE,), dtype=np.float32)

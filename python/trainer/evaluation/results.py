@@ -1,0 +1,99 @@
+"""The results file of an evaluation (`--results`): append-only JSON lines, one header
+with the settings, then a record per finished chunk (its episodes) and per finished
+configuration (its row). Rerunning the same command reads finished chunks back."""
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+from typing import Optional
+
+from ..envs.registry import PRE_PRESET_PHYSICS
+from .settings import EvalSettings, PolicySpec, force_label
+
+RESULTS_FORMAT = "cpgwalk-evaluation-1"
+
+
+class ResultsMismatch(ValueError):
+    """The results file was written with other settings (or is not a results file)."""
+
+
+class ResultsFile:
+    """Append-only JSON lines: one header, then 'chunk' and 'config' records."""
+
+    def __init__(self, path: Path, settings: EvalSettings):
+        self.path = Path(path)
+        self.key = settings.key()
+        self.chunks: dict[tuple[str, str, float, int], list[dict]] = {}
+        self.digests: dict[str, str] = {}
+        lines = self._read_good_lines()
+        if lines:
+            header = lines[0]
+            if header.get("type") != "header" or header.get("format") != RESULTS_FORMAT:
+                raise ResultsMismatch(f"{self.path}: not a cpgwalk evaluation results file")
+            theirs = dict(header.get("settings", {}))
+            theirs.setdefault("physics_preset", PRE_PRESET_PHYSICS)  # files from before presets
+            diff = [f"{k}: file {theirs.get(k)!r}, now {v!r}" for k, v in self.key.items() if theirs.get(k) != v]
+            if diff:
+                raise ResultsMismatch(f"{self.path} was written with other settings ({'; '.join(diff)}); "
+                                      "rerun with the same settings to resume, or use another --results file")
+            for rec in lines[1:]:
+                if rec.get("type") == "chunk":
+                    k = (rec["policy"], rec["scenario"], float(rec["force_n"]), int(rec["chunk"]))
+                    self.chunks[k] = rec["episodes"]
+                    self.digests.setdefault(rec["policy"], rec["policy_sha256"])
+        else:
+            self._append({"type": "header", "format": RESULTS_FORMAT, "settings": self.key})
+
+    def _read_good_lines(self) -> list[dict]:
+        if not self.path.exists():
+            return []
+        raw = self.path.read_bytes()
+        out, pos = [], 0
+        for line in raw.splitlines(keepends=True):
+            try:
+                if not line.endswith(b"\n"):
+                    raise ValueError("unterminated")
+                record = json.loads(line)
+                if not isinstance(record, dict):
+                    raise ValueError("not an object")
+                out.append(record)
+            except ValueError:
+                if not out:
+                    # Not even a header: someone else's file, which must not be truncated.
+                    raise ResultsMismatch(f"{self.path}: not a cpgwalk evaluation results file (line 1 is not "
+                                          "its JSON header); use another --results file") from None
+                if pos + len(line) == len(raw) and not line.endswith(b"\n"):
+                    # An interrupted last write: drop it, it is redone.
+                    with open(self.path, "r+b") as fh:
+                        fh.truncate(pos)
+                    break
+                raise ResultsMismatch(f"{self.path}: line {len(out) + 1} is not valid JSON") from None
+            pos += len(line)
+        return out
+
+    def _append(self, record: dict) -> None:
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        with open(self.path, "a") as fh:
+            fh.write(json.dumps(record) + "\n")
+            fh.flush()
+            os.fsync(fh.fileno())
+
+    def check_policy(self, spec: PolicySpec) -> None:
+        seen = self.digests.get(spec.name)
+        if seen is not None and seen != spec.digest:
+            raise ResultsMismatch(f"{self.path} holds results of another policy file named '{spec.name}' "
+                                  f"(sha256 {seen[:12]}..., now {spec.digest[:12]}...); use another --results file")
+
+    def get_chunk(self, policy: str, scenario: str, force_n: float, chunk: int) -> Optional[list[dict]]:
+        return self.chunks.get((policy, scenario, float(force_n), chunk))
+
+    def add_chunk(self, spec: PolicySpec, scenario: str, force_n: float, chunk: int, seed: int,
+                  episodes: list[dict]) -> None:
+        self.chunks[(spec.name, scenario, float(force_n), chunk)] = episodes
+        self.digests.setdefault(spec.name, spec.digest)
+        self._append({"type": "chunk", "policy": spec.name, "policy_sha256": spec.digest, "scenario": scenario,
+                      "force_n": force_label(force_n), "chunk": chunk, "seed": seed, "episodes": episodes})
+
+    def add_config(self, row: dict) -> None:
+        self._append({"type": "config", "row": row})

@@ -1,0 +1,238 @@
+"""`cpgwalk evaluate`: the paper's Table I. A policy (the baseline walk engine, the shipped
+residual policy, or a policy file) walks to objectives in scenarios a-d, pushed every 4 s
+for 25 ms in a random horizontal direction, with multiplicative observation noise; each
+configuration (policy, scenario, force) runs a number of episodes, each ending at a fall
+or at the time cap. Per configuration: mean episode duration t, mean reward per second
+r/t (each episode's total reward / its duration, averaged over episodes), both with a 95 %
+confidence interval from the normal approximation 1.96 s / sqrt(n) (s: sample standard
+deviation over the n episodes), the number of capped episodes and the falls by reason.
+
+Episodes run in parallel in the envs of one BatchedEnv per configuration, in chunks.
+A chunk starts with a seeded reset (env i of chunk c gets seed(c) + i, terrain rebuilt)
+and runs a fixed range of episode indices: the first num_envs indices start at once in
+env order; whenever an env's episode ends, that env starts the next unassigned index
+(envs that end in the same step take them in env order). The envs are stepped in lock
+step, so the assignment, and every result, is a function of the settings alone, not of
+thread timing. Every index that started runs to its end, so long episodes are not cut
+short (taking "the first n episodes to end" would favour short ones). The chunk seeds
+depend on the seed, the scenario, the force and the chunk, not on the policy, so the
+baseline and a trained policy meet the same terrains and pushes.
+
+With --results FILE, every finished chunk (its episodes) and every finished
+configuration (its row) is appended to FILE (JSON lines). Run the same command again
+after an interruption: finished chunks are read back, not re-run, and the rows equal
+those of an uninterrupted run. A file written with other result-affecting settings is
+refused (exit 2).
+"""
+from __future__ import annotations
+
+import hashlib
+import math
+import sys
+import time
+from dataclasses import asdict
+from pathlib import Path
+from typing import Callable, Optional, Sequence
+
+import numpy as np
+
+from ..envs import FALL_REASONS, BatchedEnv
+from ..progress import ProgressBar
+from .results import ResultsFile, ResultsMismatch
+from .settings import EvalSettings, PolicySpec, chunk_ranges, chunk_seed, force_label
+
+Z95 = 1.96  # normal approximation of the 95 % confidence interval: Z95 * s / sqrt(n)
+
+
+def load_policies(names: Sequence[str]) -> list[PolicySpec]:
+    from ..rl.policy_file import load_policy
+    out = []
+    for name in dict.fromkeys(names):
+        if name != "baseline":
+            import torch
+            torch.set_num_threads(1)
+        policy, source = load_policy(name)
+        digest = "baseline" if name == "baseline" else hashlib.sha256(Path(source).read_bytes()).hexdigest()
+        out.append(PolicySpec(name, policy, source, digest))
+    return out
+
+
+def run_chunk(env, policy: Callable[[np.ndarray], np.ndarray], seed: int, first: int, count: int,
+              on_episode: Callable[[dict], None] = lambda e: None,
+              make_recorder: Optional[Callable[[], object]] = None) -> tuple[list[dict], object]:
+    """Episodes first .. first+count-1 in the envs of `env`, reset from `seed` (see the
+    module docstring for the assignment of indices to envs). `make_recorder()`, called
+    right after the reset, gives a recorder of env 0's first episode (index `first`)."""
+    n = env.num_envs
+    obs = env.reset(seed)
+    recorder = make_recorder() if make_recorder else None
+    slot = np.full(n, -1, dtype=np.int64)
+    started = min(n, count)
+    slot[:started] = np.arange(started)
+    ret = np.zeros(n, dtype=np.float64)
+    done_eps: dict[int, dict] = {}
+    recording = recorder is not None
+    while len(done_eps) < count:
+        actions = np.ascontiguousarray(policy(obs), dtype=np.float32)
+        r = env.step(actions)
+        ret += r.rewards
+        if recording:
+            recorder.record(r)
+        ended = np.flatnonzero(r.terminated | r.truncated)
+        for i in ended:  # ascending env index: the deterministic tie-break
+            k = int(slot[i])
+            if k >= 0:
+                duration = float(r.episode_seconds[i])
+                capped = bool(r.truncated[i]) and not bool(r.terminated[i])
+                ep = {"index": first + k, "duration_s": duration, "reward": float(ret[i]),
+                      "capped": capped, "fall_reason": None if capped else FALL_REASONS[int(r.fall_reasons[i])],
+                      "conquered": int(r.conquered[i])}
+                done_eps[k] = ep
+                on_episode(ep)
+                if i == 0 and k == 0:
+                    recording = False
+            ret[i] = 0.0
+            if started < count:
+                slot[i] = started
+                started += 1
+            else:
+                slot[i] = -1
+        obs = r.observations
+    return [done_eps[k] for k in range(count)], recorder
+
+
+def summarize(spec_name: str, scenario: str, force_n: float, settings: EvalSettings,
+              episodes: list[dict]) -> dict:
+    d = np.array([e["duration_s"] for e in episodes], dtype=np.float64)
+    rps = np.array([e["reward"] / max(e["duration_s"], 1e-9) for e in episodes], dtype=np.float64)
+    n = len(episodes)
+
+    def ci(x: np.ndarray) -> Optional[float]:
+        return float(Z95 * x.std(ddof=1) / math.sqrt(n)) if n >= 2 else None
+
+    reasons: dict[str, int] = {}
+    for e in episodes:
+        if not e["capped"]:
+            reasons[e["fall_reason"]] = reasons.get(e["fall_reason"], 0) + 1
+    return {"policy": spec_name, "scenario": scenario, "force_n": force_label(force_n), "noise": settings.noise,
+            "episodes": n, "cap_s": settings.cap_s, "seed": settings.seed,
+            "physics_preset": settings.physics_preset, "mean_duration_s": float(d.mean()), "ci95_duration_s": ci(d),
+            "min_duration_s": float(d.min()), "max_duration_s": float(d.max()),
+            "reward_per_s": float(rps.mean()), "ci95_reward_per_s": ci(rps),
+            "mean_reward": float(np.mean([e["reward"] for e in episodes])),
+            "mean_objectives_conquered": float(np.mean([e["conquered"] for e in episodes])),
+            "capped": sum(1 for e in episodes if e["capped"]),
+            "fall_reasons": dict(sorted(reasons.items()))}
+
+
+def _record_dir_check(record_dir: Optional[Path]):
+    if record_dir is None:
+        return None
+    try:
+        from ..viz.replay import ReplayRecorder
+    except ImportError as e:
+        raise ValueError(f"--record needs cpgwalk.viz.replay.ReplayRecorder, which this installation lacks ({e})") from None
+    return ReplayRecorder
+
+
+def _make_recorder(Recorder, env, scenario: str, seed: int, label: str):
+    try:
+        return Recorder(env, scenario, seed, label=label)
+    except TypeError:  # a recorder without the optional label
+        return Recorder(env, scenario, seed)
+
+
+def prepare(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads: int,
+            results: Optional[Path], record_dir: Optional[Path]):
+    """Checks shared by the local and the Ray evaluator, before any episode runs: returns
+    the replay recorder class (or None), the results file (or None), the chunk ranges and
+    the (policy, scenario, force) configurations."""
+    settings.validate()
+    if num_threads < 1:
+        raise ValueError(f"--threads must be >= 1, got {num_threads}")
+    Recorder = _record_dir_check(record_dir)
+    store = ResultsFile(results, settings) if results else None
+    if store:
+        for spec in policies:
+            store.check_policy(spec)
+    ranges = chunk_ranges(settings.episodes, settings.chunk_episodes)
+    configs = [(spec, s, f) for spec in policies for s in settings.scenarios for f in settings.forces]
+    return Recorder, store, ranges, configs
+
+
+def evaluate(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads: int = 1,
+             results: Optional[Path] = None, record_dir: Optional[Path] = None,
+             progress: bool = True, stream=None) -> dict:
+    Recorder, store, ranges, configs = prepare(policies, settings, num_threads, results, record_dir)
+    stream = stream or sys.stderr
+    total_reused = 0
+    if store:
+        for c in configs:
+            for ci_, (a, b) in enumerate(ranges):
+                got = store.get_chunk(c[0].name, c[1], c[2], ci_)
+                if got is not None:
+                    if len(got) != b - a:
+                        raise ResultsMismatch(f"{store.path}: chunk {ci_} of {c[0].name}/{c[1]}/{force_label(c[2])} N "
+                                              f"holds {len(got)} episodes, expected {b - a}")
+                    total_reused += len(got)
+    total = len(configs) * settings.episodes
+    bar = ProgressBar(total, start=total_reused, stream=stream, unit="episodes", per_minute=True) if progress else None
+    done = total_reused
+    ran = 0
+    rows, replays, notes = [], {}, []
+    t0 = time.perf_counter()
+    n_envs = min(settings.num_envs, settings.chunk_episodes, settings.episodes)
+    for spec, scenario, force in configs:
+        episodes: list[dict] = []
+        env = None
+        for ci_, (a, b) in enumerate(ranges):
+            got = store.get_chunk(spec.name, scenario, force, ci_) if store else None
+            if got is not None:
+                episodes.extend(got)
+                if ci_ == 0 and record_dir is not None:
+                    notes.append(f"no replay for {spec.name}/{scenario}/{force_label(force)} N: its first episode "
+                                 "was read from the results file, not run")
+                continue
+            if env is None:
+                env = BatchedEnv(scenario, n_envs, min(num_threads, n_envs), 0,
+                                 max_episode_s=settings.cap_s, push_force_n=force,
+                                 observation_noise=settings.noise, push_interval_s=settings.push_interval_s,
+                                 push_duration_s=settings.push_duration_s,
+                                 physics_preset=settings.physics_preset)
+            seed = chunk_seed(settings.seed, scenario, force, ci_)
+            make_recorder = ((lambda: _make_recorder(Recorder, env, scenario, seed,
+                                                     f"policy {spec.name}, pushes {force_label(force)} N, "
+                                                     f"noise ±{100 * settings.noise:g} %"))
+                             if (Recorder is not None and ci_ == 0) else None)
+
+            def on_episode(ep: dict) -> None:
+                nonlocal done, ran
+                done += 1
+                ran += 1
+                if bar:
+                    bar.update(done, **{"config": f"{spec.name}/{scenario}/{force_label(force)}N",
+                                        "t": f"{ep['duration_s']:.1f}s"})
+
+            chunk, recorder = run_chunk(env, spec.policy, seed, a, b - a, on_episode, make_recorder)
+            if recorder is not None:
+                Path(record_dir).mkdir(parents=True, exist_ok=True)
+                tag = Path(spec.name).stem if spec.name not in ("baseline", "shipped") else spec.name
+                out = Path(record_dir) / f"{tag}_{scenario}_{force_label(force)}N.html"
+                recorder.save(str(out))
+                replays[f"{spec.name}/{scenario}/{force_label(force)}"] = str(out)
+            if store:
+                store.add_chunk(spec, scenario, force, ci_, seed, chunk)
+            episodes.extend(chunk)
+        del env
+        row = summarize(spec.name, scenario, force, settings, episodes)
+        if store:
+            store.add_config(row)
+        rows.append(row)
+    if bar:
+        bar.close()
+    for n in notes:
+        print(f"cpgwalk evaluate: {n}", file=stream)
+    return {"settings": asdict(settings), "policies": {p.name: p.source for p in policies},
+            "ci95": "normal approximation: 1.96 * sample std / sqrt(episodes)",
+            "rows": rows, "episodes_run": ran, "episodes_reused": total_reused,
+            "wall_s": round(time.perf_counter() - t0, 3), "replays": replays}

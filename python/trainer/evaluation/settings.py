@@ -1,0 +1,92 @@
+"""What an evaluation runs: the policies (`PolicySpec`), the settings that decide its
+results (`EvalSettings`), and the chunks its episodes run in (each chunk's episode indices
+and its seed)."""
+from __future__ import annotations
+
+import hashlib
+import math
+from dataclasses import asdict, dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from ..envs import MAX_ENVS
+from ..envs.registry import DEFAULT_PHYSICS_PRESET, PHYSICS_PRESETS, SCENARIO_LETTERS
+
+
+@dataclass
+class EvalSettings:
+    """Everything that decides the results (threads do not: the envs are deterministic
+    whatever thread steps them)."""
+    scenarios: list[str] = field(default_factory=lambda: list(SCENARIO_LETTERS))
+    forces: list[float] = field(default_factory=lambda: [0.0, 300.0, 400.0])
+    noise: float = 0.1
+    episodes: int = 20
+    cap_s: float = 1000.0
+    seed: int = 0
+    num_envs: int = 8
+    chunk_episodes: int = 16
+    push_interval_s: float = 4.0
+    push_duration_s: float = 0.025
+    physics_preset: str = DEFAULT_PHYSICS_PRESET
+
+    def validate(self) -> "EvalSettings":
+        if not self.scenarios:
+            raise ValueError("--scenarios: give at least one scenario")
+        if self.physics_preset not in PHYSICS_PRESETS:
+            raise ValueError(f"--physics must be one of {', '.join(PHYSICS_PRESETS)}, got '{self.physics_preset}'")
+        for s in self.scenarios:
+            if s not in SCENARIO_LETTERS:
+                raise ValueError(f"unknown scenario '{s}' (choose from {', '.join(SCENARIO_LETTERS)})")
+        if not self.forces:
+            raise ValueError("--forces: give at least one force")
+        for f in self.forces:
+            if not (math.isfinite(f) and f >= 0):
+                raise ValueError(f"--forces: a push force must be finite and >= 0 N, got {f}")
+        if not (math.isfinite(self.noise) and 0 <= self.noise < 1):
+            raise ValueError(f"--noise must be in [0, 1) (0.1 = +-10 %), got {self.noise}")
+        if not isinstance(self.episodes, int) or self.episodes < 1:
+            raise ValueError(f"--episodes must be an integer >= 1, got {self.episodes}")
+        if not (math.isfinite(self.cap_s) and self.cap_s > 0):
+            raise ValueError(f"--cap must be a positive number of seconds, got {self.cap_s}")
+        if not 1 <= self.num_envs <= MAX_ENVS:
+            raise ValueError(f"--num-envs must be in [1, {MAX_ENVS}], got {self.num_envs}")
+        if self.chunk_episodes < 1:
+            raise ValueError(f"--chunk-episodes must be >= 1, got {self.chunk_episodes}")
+        if self.seed < 0:
+            raise ValueError(f"--seed must be >= 0, got {self.seed}")
+        # Order kept, duplicates dropped.
+        self.scenarios = list(dict.fromkeys(self.scenarios))
+        self.forces = list(dict.fromkeys(float(f) for f in self.forces))
+        return self
+
+    def key(self) -> dict:
+        """The settings a results file must share to be resumed."""
+        d = asdict(self)
+        del d["scenarios"], d["forces"]  # a file may hold any set of configurations
+        return d
+
+
+def force_label(f: float):
+    return int(f) if float(f).is_integer() else float(f)
+
+
+def chunk_seed(seed: int, scenario: str, force_n: float, chunk: int) -> int:
+    text = f"cpgwalk-eval|{seed}|{scenario}|{float(force_n)!r}|{chunk}".encode()
+    return int.from_bytes(hashlib.blake2b(text, digest_size=8).digest(), "little") >> 2
+
+
+def chunk_ranges(episodes: int, chunk_episodes: int) -> list[tuple[int, int]]:
+    return [(s, min(s + chunk_episodes, episodes)) for s in range(0, episodes, chunk_episodes)]
+
+
+@dataclass
+class PolicySpec:
+    name: str            # as given: 'baseline', 'shipped' or a path
+    policy: Callable[[np.ndarray], np.ndarray]
+    source: str          # the file it came from, or 'baseline'
+    digest: str          # sha256 of the file ('baseline' for the baseline)
+
+    @property
+    def is_baseline(self) -> bool:
+        return self.name == "baseline"

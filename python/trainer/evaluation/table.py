@@ -1,0 +1,68 @@
+"""Table I of the paper, in its layout: ours beside the paper's figures (Markdown)."""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+from ..envs.registry import SCENARIO_LETTERS
+from .settings import force_label
+
+# Table I (label tb:results) of the paper, "Results comparison for each simulated
+# scenarios": (t in s, r/t) per scenario, 1000 episodes per configuration, 1000 s cap,
+# pushes every 4 s for 25 ms, +-10 % observation noise. None: the paper's "-" (the
+# baseline fell at the first push, so the row was left out); the baseline's 400 N row is
+# omitted from the paper's table altogether.
+PAPER_TABLE_I: dict[tuple[str, int], dict[str, Optional[tuple[float, float]]]] = {
+    ("baseline", 0): {"a": (158, 0.46), "b": (1, -0.11), "c": (2, -0.51), "d": (2, -0.30)},
+    ("baseline", 300): {"a": (25, 0.42), "b": None, "c": None, "d": None},
+    ("ours", 0): {"a": (976, 0.94), "b": (520, 0.84), "c": (35, 0.64), "d": (55, 0.50)},
+    ("ours", 300): {"a": (332, 0.90), "b": (97, 0.79), "c": (15, 0.25), "d": (29, 0.45)},
+    ("ours", 400): {"a": (55, 0.86), "b": (29, 0.74), "c": (12, 0.28), "d": (20, 0.41)},
+}
+PAPER_EPISODES = 1000
+PAPER_CAP_S = 1000.0
+
+
+def _fmt_t(x: float) -> str:
+    return f"{x:.0f}" if abs(x) >= 10 else f"{x:.1f}"
+
+
+def _cell(value: Optional[float], ci: Optional[float], paper: Optional[float], kind: str) -> str:
+    fmt = _fmt_t if kind == "t" else (lambda v: f"{v:.2f}")
+    paper_s = "–" if paper is None else (f"{paper:g}" if kind == "t" else f"{paper:.2f}")
+    if value is None:
+        return f"– ({paper_s})"
+    ours = fmt(value) + (f" ± {fmt(ci)}" if ci is not None else "")
+    return f"{ours} ({paper_s})"
+
+
+def markdown_table(result: dict) -> str:
+    """Table I in the paper's layout: rows policy x force, per scenario t (s) and r/t;
+    each cell is ours, with the paper's figure in parentheses."""
+    st = result["settings"]
+    scen = list(SCENARIO_LETTERS)
+    by = {(r["policy"], r["scenario"], float(r["force_n"])): r for r in result["rows"]}
+    policies = list(dict.fromkeys(r["policy"] for r in result["rows"]))
+    lines = [
+        "| | Force | " + " | ".join(f"({s}) t (s) | ({s}) r/t" for s in scen) + " |",
+        "|---|---|" + "---|---|" * len(scen),
+    ]
+    for p in policies:
+        kind = "baseline" if p == "baseline" else "ours"
+        label = "Baseline" if kind == "baseline" else f"Ours ({p if p == 'shipped' else Path(p).name})"
+        forces = list(dict.fromkeys(float(r["force_n"]) for r in result["rows"] if r["policy"] == p))
+        for j, f in enumerate(forces):
+            paper = PAPER_TABLE_I.get((kind, int(f)) if float(f).is_integer() else (kind, f), {})
+            cells = []
+            for s in scen:
+                r = by.get((p, s, f))
+                pv = paper.get(s) if paper else None
+                cells.append(_cell(r and r["mean_duration_s"], r and r["ci95_duration_s"], pv and pv[0], "t"))
+                cells.append(_cell(r and r["reward_per_s"], r and r["ci95_reward_per_s"], pv and pv[1], "r"))
+            lines.append(f"| {label if j == 0 else ''} | {force_label(f)} N | " + " | ".join(cells) + " |")
+    note = (f"Each cell: ours ± 95 % CI (normal approximation, 1.96 s/√n) and, in parentheses, the paper's "
+            f"Table I ({PAPER_EPISODES} episodes, {PAPER_CAP_S:.0f} s cap). Ours: {st['episodes']} episodes per "
+            f"configuration, {st['cap_s']:g} s cap, pushes every {st['push_interval_s']:g} s for "
+            f"{1000 * st['push_duration_s']:g} ms, observation noise ±{100 * st['noise']:g} %, seed {st['seed']}. "
+            "– : not evaluated (ours) or left out of the paper's table.")
+    return "\n".join(lines) + "\n\n" + note + "\n"
