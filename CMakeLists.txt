@@ -54,8 +54,7 @@ if(CPGWALK_BUILD_TESTS)
 endif()
 
 if(DEFINED SKBUILD)
-  # The Python package `cpgwalk` is the source folder python/trainer, plus the assets.
-  install(DIRECTORY python/trainer/ DESTINATION cpgwalk
-          PATTERN "__pycache__" EXCLUDE)
+  # The Python package `cpgwalk` (the source folder python/trainer) is copied by
+  # scikit-build-core (pyproject.toml: wheel.packages); the assets go beside `_core`.
   install(DIRECTORY assets/ DESTINATION cpgwalk/assets)
 endif()

@@ -4,14 +4,19 @@
 #   ./scripts/setup.sh          what the main job needs (scripts/demo.sh)
 #   ./scripts/setup.sh --test   that plus the test tools: GoogleTest, Chromium (the replay
 #                               test), pytest and stable-baselines3 (scripts/test.sh)
+#   --editable                  (with either) install the package editable: edits to
+#                               python/trainer are live without reinstalling; a C++ change
+#                               needs this script (or `pip install -e .`) again
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 WITH_TESTS=0
+EDITABLE=()
 for arg in "$@"; do
   case "$arg" in
     --test) WITH_TESTS=1 ;;
-    *) echo "setup.sh: unknown argument '$arg' (only --test)" >&2; exit 2 ;;
+    --editable) EDITABLE=(-e) ;;
+    *) echo "setup.sh: unknown argument '$arg' (--test, --editable)" >&2; exit 2 ;;
   esac
 done
 
@@ -34,7 +39,7 @@ PYTHON=${PYTHON:-python3}
 python -m pip install -q --upgrade pip
 python -c "import torch" 2>/dev/null || python -m pip install -q torch==2.13.0
 if [ "$WITH_TESTS" = 1 ]; then
-  python -m pip install -q ".[test]"
+  python -m pip install -q "${EDITABLE[@]}" ".[test]"
 else
-  python -m pip install -q .
+  python -m pip install -q "${EDITABLE[@]}" .
 fi

@@ -13,7 +13,7 @@ import cpgwalk
 
 NAME = "cpgwalk-gait"
 SCRIPTS_DIR = Path(sysconfig.get_path("scripts"))
-PACKAGE_DIR = Path(cpgwalk.__file__).resolve().parent
+ASSETS_DIR = cpgwalk.assets_dir()  # beside the compiled module (also in an editable install)
 
 
 def gait_binary():
@@ -78,7 +78,7 @@ def test_a_short_walk_writes_a_summary_and_a_csv(tmp_path):
         [m - c for m, c in zip(s["mean_velocity"], s["commanded_velocity"])])
     assert s["steps_taken"] >= 10 and s["real_time_factor"] > 0
     # The installed binary found the installed model, not a source tree.
-    assert Path(s["settings"]["model"]).resolve() == PACKAGE_DIR / "assets" / "coman" / "coman.urdf"
+    assert Path(s["settings"]["model"]).resolve() == ASSETS_DIR / "coman" / "coman.urdf"
 
     with trace.open(newline="") as f:
         rows = list(csv.reader(f))
@@ -111,6 +111,6 @@ def test_cpgwalk_assets_overrides_the_model_search(tmp_path):
     env = dict(os.environ, CPGWALK_ASSETS=str(tmp_path))
     r = run("--seconds", "1.5", "--quiet", env=env)
     assert r.returncode == 2 and "cannot find the COMAN model" in r.stderr and str(tmp_path) in r.stderr
-    env["CPGWALK_ASSETS"] = str(PACKAGE_DIR / "assets")
+    env["CPGWALK_ASSETS"] = str(ASSETS_DIR)
     r = run("--seconds", "1.5", "--stand-seconds", "0.5", "--quiet", env=env)
     assert r.returncode == 0, r.stderr
