@@ -1,9 +1,36 @@
-"""Checks of output paths, made before any work: a result that cannot be written should
-fail in a second, not after an evaluation or an episode has run. Nothing is created."""
+"""Output files: checks of output paths, made before any work (a result that cannot be
+written should fail in a second, not after an evaluation or an episode has run; nothing is
+created), and atomic writes (a file is written beside its destination, then renamed onto
+it, so an interruption, kill -9 included, leaves the previous file intact)."""
 from __future__ import annotations
 
+import contextlib
 import os
 from pathlib import Path
+from typing import IO, Iterator, Union
+
+
+@contextlib.contextmanager
+def atomic_open(path: Union[str, os.PathLike], mode: str = "wb", **open_kwargs) -> Iterator[IO]:
+    """A file to write that replaces `path` only once it is complete and on disk."""
+    path = Path(path)
+    tmp = path.with_name(path.name + f".tmp{os.getpid()}")
+    try:
+        with open(tmp, mode, **open_kwargs) as fh:
+            yield fh
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+
+
+def write_atomic(path: Union[str, os.PathLike], data: Union[str, bytes]) -> Path:
+    """Writes text or bytes to `path` atomically (see `atomic_open`)."""
+    with atomic_open(path, "wb") as fh:
+        fh.write(data.encode() if isinstance(data, str) else data)
+    return Path(path)
 
 
 def _writable_parent(path: Path, flag: str) -> None:

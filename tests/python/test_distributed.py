@@ -133,14 +133,14 @@ def test_a_run_resumes_with_another_number_of_workers(cluster, reference, tmp_pa
     Trainer(TrainConfig(**dict(TINY, total_steps=2 * 4 * 64)), run, quiet=True).run()
     cfg = json.loads((run / "config.json").read_text())
     (run / "config.json").write_text(json.dumps(dict(cfg, total_steps=TINY["total_steps"])))
-    trainer = make_trainer(None, run, resume=True, quiet=True, ray=cluster, workers=2)
+    trainer = make_trainer(None, run, resume=True, quiet=True, changes={"ray": cluster, "workers": 2})
     assert isinstance(trainer, DistributedTrainer)
     trainer.run()
     saved = json.loads((run / "config.json").read_text())
     assert (saved["ray"], saved["workers"]) == (cluster, 2)
     assert_same_run(reference["run"], run)
     # And back to the local trainer: --ray none.
-    assert type(make_trainer(None, run, resume=True, quiet=True, ray="none")) is Trainer
+    assert type(make_trainer(None, run, resume=True, quiet=True, changes={"ray": "none"})) is Trainer
 
 
 def test_a_killed_worker_is_replaced_and_the_run_goes_on(cluster, reference, tmp_path):

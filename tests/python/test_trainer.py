@@ -100,7 +100,8 @@ def test_resume_applies_total_steps_and_rejects_what_it_would_ignore(tmp_path):
     # Flags that would change the run are refused, not dropped.
     r = _train("--resume", run, "--lr", "0.1", "--num-envs", "4", "--quiet")
     assert r.returncode == 2
-    assert "--num-envs, --lr cannot change it (only --total-steps, --ray, --workers and --quiet apply)" in r.stderr, r.stderr
+    assert ("--num-envs, --lr cannot change it (only --total-steps, --snapshot-every-steps, --tensorboard, --ray, "
+            "--workers and --quiet apply)") in r.stderr, r.stderr
     r = _train("--resume", run, "--total-steps", 100, "--quiet")
     assert r.returncode == 2 and "has already taken 256 steps; give more" in r.stderr, r.stderr
     # --total-steps raises the budget: the run continues and its config.json says so.
@@ -204,7 +205,7 @@ def test_a_run_from_before_physics_presets_resumes_under_its_own_physics(tmp_pat
     state = torch.load(run / "checkpoint.pt", weights_only=False)
     del state["config"]["physics_preset"]
     torch.save(state, run / "checkpoint.pt")
-    t = Trainer(None, run, resume=True, quiet=True, total_steps=4 * 2 * 64)
+    t = Trainer(None, run, resume=True, quiet=True, changes={"total_steps": 4 * 2 * 64})
     assert t.config.physics_preset == "iterations20"
     assert json.loads((run / "config.json").read_text())["physics_preset"] == "iterations20"
     t.run()

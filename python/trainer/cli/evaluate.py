@@ -1,4 +1,5 @@
-"""`cpgwalk evaluate`: the paper's Table I (evaluation/ does the work)."""
+"""`cpgwalk evaluate`: the paper's Table I (evaluation/ does the work); one flag per
+EvalSettings field, generated."""
 from __future__ import annotations
 
 import argparse
@@ -8,19 +9,15 @@ import sys
 from pathlib import Path
 
 from ..envs import MAX_THREADS
-from ..envs.registry import DEFAULT_PHYSICS_PRESET, PHYSICS_PRESETS, PRE_PRESET_PHYSICS, SCENARIO_LETTERS
-from ..files import check_output_dir, check_output_file
-from .common import seed_type
+from ..evaluation.settings import EvalSettings
+from ..files import check_output_dir, check_output_file, write_atomic
+from .flags import add_settings_flags, given_settings
 
 
 def _evaluate(args: argparse.Namespace) -> int:
     from ..evaluation.runner import _record_dir_check, evaluate, load_policies
-    from ..evaluation.settings import EvalSettings
     from ..evaluation.table import markdown_table
-    settings = EvalSettings(scenarios=list(args.scenarios), forces=list(args.forces), noise=args.noise,
-                            episodes=args.episodes, cap_s=args.cap, seed=args.seed, num_envs=args.num_envs,
-                            chunk_episodes=args.chunk_episodes or 2 * args.num_envs,
-                            physics_preset=args.physics).validate()
+    settings = EvalSettings(**given_settings(args, EvalSettings)).validate()
     threads = args.threads if args.threads is not None else min(2, os.cpu_count() or 1)
     if not 1 <= threads <= MAX_THREADS:
         raise ValueError(f"--threads must be in [1, {MAX_THREADS}], got {threads}")
@@ -49,7 +46,7 @@ def _evaluate(args: argparse.Namespace) -> int:
     table = markdown_table(result)
     if args.markdown:
         Path(args.markdown).parent.mkdir(parents=True, exist_ok=True)
-        Path(args.markdown).write_text("# Table I: ours against the paper\n\n" + table)
+        write_atomic(args.markdown, "# Table I: ours against the paper\n\n" + table)
         result["markdown"] = str(args.markdown)
     if args.json:
         print(json.dumps(result, indent=2))
@@ -63,20 +60,8 @@ def add_commands(sub) -> None:
                        "per policy, scenario and push force")
     e.add_argument("--policy", nargs="+", default=["shipped"],
                    help="'shipped' (default), 'baseline', or policy .pt files; several for one table")
-    e.add_argument("--scenarios", nargs="+", default=list(SCENARIO_LETTERS))
-    e.add_argument("--forces", nargs="+", type=float, default=[0.0, 300.0, 400.0],
-                   help="push forces (N), every 4 s for 25 ms in a random horizontal direction")
-    e.add_argument("--noise", type=float, default=0.1,
-                   help="multiplicative observation noise half-width (0.1 = U[0.9, 1.1])")
-    e.add_argument("--episodes", type=int, default=20, help="episodes per configuration (the paper: 1000)")
-    e.add_argument("--cap", type=float, default=1000.0, help="episode time cap (s)")
-    e.add_argument("--seed", type=seed_type, default=0)
-    e.add_argument("--physics", default=DEFAULT_PHYSICS_PRESET,
-                   help=f"physics preset: {', '.join(PHYSICS_PRESETS)} ({PRE_PRESET_PHYSICS}: the settings before presets)")
-    e.add_argument("--num-envs", type=int, default=8, help="parallel envs per configuration")
-    e.add_argument("--threads", type=int, help="C++ threads stepping them (default: min(2, cpus))")
-    e.add_argument("--chunk-episodes", type=int,
-                   help="episodes per chunk, the unit of resume (default 2 x num-envs)")
+    add_settings_flags(e, EvalSettings)
+    e.add_argument("--threads", type=int, help="C++ threads stepping the envs (default: min(2, cpus))")
     e.add_argument("--results", help="JSON-lines file of finished chunks and rows; rerun to resume")
     e.add_argument("--markdown", help="write Table I (ours beside the paper's figures) here")
     e.add_argument("--record", metavar="DIR", help="write an HTML replay of each configuration's first episode")

@@ -1,4 +1,5 @@
-"""The learning commands: train, export-policy and sweep."""
+"""The learning commands: train (one flag per TrainConfig field, generated), export-policy
+and sweep."""
 from __future__ import annotations
 
 import argparse
@@ -8,52 +9,41 @@ from pathlib import Path
 
 from ..files import check_output_dir, check_output_file
 from ..paths import SHIPPED_POLICY
+from ..rl.config import ALGORITHMS, RESUMABLE, ConfigError, TrainConfig
 from .common import seed_type
+from .flags import add_settings_flags, flag_name, given_settings, typed_flag
 
 
-# Config field <- train flag (argparse dest, flag as typed).
-TRAIN_FLAGS = {"scenario": ("scenario", "--scenario"), "algorithm": ("algorithm", "--algorithm"),
-               "symmetry_weight": ("weight", "--weight"), "seed": ("seed", "--seed"),
-               "total_steps": ("total_steps", "--total-steps"), "num_envs": ("num_envs", "--num-envs"),
-               "num_threads": ("threads", "--threads"), "steps_per_env": ("steps_per_env", "--steps-per-env"),
-               "epochs": ("epochs", "--epochs"), "minibatches": ("minibatches", "--minibatches"),
-               "learning_rate": ("lr", "--lr"), "lr_schedule": ("lr_schedule", "--lr-schedule"),
-               "checkpoint_every": ("checkpoint_every", "--checkpoint-every"),
-               "entropy_coef": ("entropy", "--entropy"), "hidden": ("hidden", "--hidden"),
-               "ray": ("ray", "--ray"), "workers": ("workers", "--workers")}
-# Where the rollouts run, not what they are: these may change when a run is resumed.
-RESUME_FLAGS = ("total_steps", "ray", "workers")
+# The flags that apply with --resume: the resumable fields' (config.RESUMABLE).
+RESUME_FLAGS = ", ".join(flag_name(f) for f in RESUMABLE) + " and --quiet"
 
 
-def _config_from_args(args: argparse.Namespace):
-    from ..rl.config import ConfigError, TrainConfig
+def _config_from_args(args: argparse.Namespace) -> TrainConfig:
+    """The config file's fields (or the defaults), overridden by the flags given."""
     cfg = TrainConfig.load(Path(args.config)) if args.config else TrainConfig()
-    given = {}
-    for field_name, (dest, flag) in TRAIN_FLAGS.items():
-        v = getattr(args, dest)
-        if v is not None:
-            setattr(cfg, field_name, v)
-            given[field_name] = flag
+    given = given_settings(args, TrainConfig)
+    for name, value in given.items():
+        setattr(cfg, name, value)
     try:
         return cfg.validate()
     except ConfigError as e:
-        if e.field in given:  # say which flag set it
-            raise ConfigError(f"{given[e.field]}: {e}", field=e.field) from None
+        if e.field in given:  # say which flag set it, as typed
+            raise ConfigError(f"{typed_flag(args, e.field)}: {e}", field=e.field) from None
         raise
 
 
-def _check_resume_flags(args: argparse.Namespace) -> None:
-    """--resume continues a run with its own config: flags that would change it are an
-    error, not silently dropped. --total-steps (a new budget), --ray, --workers and --quiet
-    apply."""
-    from ..rl.config import ConfigError
-    ignored = [flag for field_name, (dest, flag) in TRAIN_FLAGS.items()
-               if field_name not in RESUME_FLAGS and getattr(args, dest) is not None]
-    ignored += [flag for dest, flag in (("config", "--config"), ("run_dir", "--run-dir")) if getattr(args, dest)]
-    if ignored:
+def _resume_changes(args: argparse.Namespace) -> dict:
+    """--resume continues a run with its own config: the resumable fields given apply (a
+    larger --total-steps, --ray, --workers, ...); a flag that would change the run is an
+    error, not silently dropped."""
+    given = given_settings(args, TrainConfig)
+    refused = [typed_flag(args, name) for name in given if name not in RESUMABLE]
+    refused += [flag for dest, flag in (("config", "--config"), ("run_dir", "--run-dir")) if getattr(args, dest)]
+    if refused:
         raise ConfigError(f"--resume continues {args.resume} with the config it was started with; "
-                          f"{', '.join(ignored)} cannot change it (only --total-steps, --ray, --workers and --quiet apply). "
+                          f"{', '.join(refused)} cannot change it (only {RESUME_FLAGS} apply). "
                           "Start a new run (--run-dir) to train with other settings")
+    return {name: value for name, value in given.items() if name in RESUMABLE}
 
 
 def _train(args: argparse.Namespace) -> int:
@@ -62,9 +52,8 @@ def _train(args: argparse.Namespace) -> int:
     trainer = None
     try:
         if args.resume:
-            _check_resume_flags(args)
-            trainer = make_trainer(None, Path(args.resume), resume=True, quiet=args.quiet, ray=args.ray,
-                                   workers=args.workers, total_steps=args.total_steps)
+            trainer = make_trainer(None, Path(args.resume), resume=True, quiet=args.quiet,
+                                   changes=_resume_changes(args))
             print(f"cpgwalk train: resuming {trainer.run_dir} at update {trainer.updates_done} "
                   f"({trainer.steps_done} of {trainer.config.total_steps} steps)", file=sys.stderr)
         else:
@@ -122,37 +111,18 @@ def add_commands(sub) -> None:
 
     t = sub.add_parser("train", help="train a residual policy with PPO, PPO+MSL or PPO+PSL")
     t.add_argument("--config", help="JSON file with TrainConfig fields (flags override it)")
-    t.add_argument("--scenario", help="a, b (the paper's), c or d")
-    t.add_argument("--algorithm", choices=["ppo", "ppo+msl", "ppo+psl"])
-    t.add_argument("--weight", type=float, help="symmetry loss weight w")
-    t.add_argument("--seed", type=seed_type)
-    t.add_argument("--total-steps", type=int, help="environment steps over all envs")
-    t.add_argument("--num-envs", type=int, help="environments (the paper's threads)")
-    t.add_argument("--threads", type=int, help="C++ threads stepping them")
-    t.add_argument("--steps-per-env", type=int, help="batch size per env per update")
-    t.add_argument("--epochs", type=int)
-    t.add_argument("--minibatches", type=int)
-    t.add_argument("--lr", type=float)
-    t.add_argument("--lr-schedule", choices=["constant", "linear", "kl"])
-    t.add_argument("--entropy", type=float, help="entropy coefficient")
-    t.add_argument("--hidden", type=int, nargs="+", help="hidden layer sizes, e.g. 64 64")
-    t.add_argument("--checkpoint-every", type=int, help="updates between checkpoints")
+    add_settings_flags(t, TrainConfig)
     t.add_argument("--run-dir", help="where to write the run (default runs/<scenario>-<algo>-s<seed>)")
     t.add_argument("--resume", metavar="RUN", help="continue the run in this folder where it stopped, with its "
-                   "own config; only --total-steps (a larger budget), --ray, --workers and --quiet may be given with it")
+                   f"own config; only {RESUME_FLAGS} may be given with it")
     t.add_argument("--quiet", action="store_true", help="no progress bar")
-    t.add_argument("--ray", metavar="ADDRESS", help="collect rollouts on this Ray cluster: 'auto', 'local' "
-                   "(a one-machine cluster started here), HOST:PORT or ray://HOST:10001; 'none' trains "
-                   "locally (with --resume)")
-    t.add_argument("--workers", type=int, help="Ray rollout workers (>= 1, must divide num_envs; default 1)")
     t.set_defaults(func=_train)
-
 
 
 def add_sweep(sub) -> None:
     s = sub.add_parser("sweep", help="PPO vs PPO+MSL vs PPO+PSL over batch sizes and seeds (the evolution figure)")
     s.add_argument("--out-dir", default="runs/sweep")
-    s.add_argument("--algorithms", nargs="+", default=["ppo", "ppo+msl", "ppo+psl"])
+    s.add_argument("--algorithms", nargs="+", default=list(ALGORITHMS))
     s.add_argument("--steps-per-env", type=int, nargs="+", default=[256, 128, 64],
                    help="batch sizes per env (the paper: 16k 8k 4k per thread)")
     s.add_argument("--seeds", type=seed_type, nargs="+", default=[0, 1])

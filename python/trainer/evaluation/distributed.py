@@ -29,6 +29,7 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Optional, Sequence
 
+from ..files import write_atomic
 from ..progress import ProgressBar
 from .results import ResultsMismatch
 from .runner import _make_recorder, prepare, run_chunk, summarize
@@ -161,7 +162,7 @@ def evaluate_on_ray(policies: Sequence[PolicySpec], settings: EvalSettings, num_
                     Path(record_dir).mkdir(parents=True, exist_ok=True)
                     tag = Path(spec.name).stem if spec.name not in ("baseline", "shipped") else spec.name
                     out = Path(record_dir) / f"{tag}_{scenario}_{force_label(force)}N.html"
-                    out.write_bytes(html)
+                    write_atomic(out, html)
                     replays[f"{spec.name}/{scenario}/{force_label(force)}"] = str(out)
                 write_chunk(key, chunk)
                 episodes.extend(chunk)

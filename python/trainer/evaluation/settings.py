@@ -5,30 +5,34 @@ from __future__ import annotations
 
 import hashlib
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass
 from typing import Callable
 
 import numpy as np
 
 from ..envs import MAX_ENVS
-from ..envs.registry import DEFAULT_PHYSICS_PRESET, PHYSICS_PRESETS, SCENARIO_LETTERS
+from ..envs.registry import DEFAULT_PHYSICS_PRESET, PHYSICS_PRESETS, PRE_PRESET_PHYSICS, SCENARIO_HELP, SCENARIO_LETTERS
+from ..settings import setting
 
 
 @dataclass
 class EvalSettings:
     """Everything that decides the results (threads do not: the envs are deterministic
-    whatever thread steps them)."""
-    scenarios: list[str] = field(default_factory=lambda: list(SCENARIO_LETTERS))
-    forces: list[float] = field(default_factory=lambda: [0.0, 300.0, 400.0])
-    noise: float = 0.1
-    episodes: int = 20
-    cap_s: float = 1000.0
-    seed: int = 0
-    num_envs: int = 8
-    chunk_episodes: int = 16
-    push_interval_s: float = 4.0
-    push_duration_s: float = 0.025
-    physics_preset: str = DEFAULT_PHYSICS_PRESET
+    whatever thread steps them). Each field is one flag of `cpgwalk evaluate`."""
+    scenarios: list[str] = setting(help=SCENARIO_HELP, factory=lambda: list(SCENARIO_LETTERS), metavar="LETTER")
+    forces: list[float] = setting(help="push forces (N), every push_interval_s for push_duration_s in a random "
+                                  "horizontal direction", factory=lambda: [0.0, 300.0, 400.0], metavar="N")
+    noise: float = setting(0.1, help="multiplicative observation noise half-width (0.1 = U[0.9, 1.1])")
+    episodes: int = setting(20, help="episodes per configuration (the paper: 1000)")
+    cap_s: float = setting(1000.0, help="episode time cap (s)", aliases=["--cap"])
+    seed: int = setting(0, help="evaluation seed (the chunks' seeds derive from it)", kind="seed")
+    num_envs: int = setting(8, help="parallel envs per configuration")
+    chunk_episodes: int = setting(0, help="episodes per chunk, the unit of resume; 0: 2 x num-envs")
+    push_interval_s: float = setting(4.0, help="time between pushes (s)")
+    push_duration_s: float = setting(0.025, help="duration of a push (s)")
+    physics_preset: str = setting(DEFAULT_PHYSICS_PRESET, aliases=["--physics"],
+                                  help=f"physics preset: {', '.join(PHYSICS_PRESETS)} ({PRE_PRESET_PHYSICS}: the "
+                                  "settings before presets)")
 
     def validate(self) -> "EvalSettings":
         if not self.scenarios:
@@ -51,6 +55,8 @@ class EvalSettings:
             raise ValueError(f"--cap must be a positive number of seconds, got {self.cap_s}")
         if not 1 <= self.num_envs <= MAX_ENVS:
             raise ValueError(f"--num-envs must be in [1, {MAX_ENVS}], got {self.num_envs}")
+        if self.chunk_episodes == 0:
+            self.chunk_episodes = 2 * self.num_envs
         if self.chunk_episodes < 1:
             raise ValueError(f"--chunk-episodes must be >= 1, got {self.chunk_episodes}")
         if self.seed < 0:

@@ -38,18 +38,14 @@ class PpoAgent:
                                           lr=config.learning_rate, eps=1e-5)
         self.mirrors = list(mirrors)
         self.learning_rate = config.learning_rate
-        self._norm_mean = torch.zeros(obs_size)
-        self._norm_std = torch.ones(obs_size)
         self.sync_normalizer()
 
-    # The normalizer changes only between updates; its torch copy is frozen during one.
+    # The normalizer changes only between updates; what the networks see is frozen during one.
     def sync_normalizer(self) -> None:
-        self._norm_mean = torch.as_tensor(self.normalizer.mean, dtype=torch.float32)
-        self._norm_std = torch.as_tensor(np.sqrt(self.normalizer.var + self.normalizer.epsilon), dtype=torch.float32)
+        self._frozen_normalizer = self.normalizer.frozen()
 
     def normalize(self, raw: torch.Tensor) -> torch.Tensor:
-        c = self.normalizer.clip
-        return torch.clamp((raw - self._norm_mean) / self._norm_std, -c, c)
+        return self._frozen_normalizer(raw)
 
     def policy_on_raw(self, raw: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """The symmetry maps act on raw observations; normalization comes after them."""

@@ -1,13 +1,14 @@
-"""Atomic checkpoints: written to a temporary file in the run folder, then renamed, so an
-interruption (kill -9 included) leaves the previous checkpoint intact."""
+"""Checkpoints: saved atomically (an interruption, kill -9 included, leaves the previous
+checkpoint intact), the RNG states, and reading torch files with errors that name them."""
 from __future__ import annotations
 
-import os
 import random
 from pathlib import Path
 
 import numpy as np
 import torch
+
+from ..files import atomic_open
 
 CHECKPOINT = "checkpoint.pt"
 
@@ -25,13 +26,9 @@ def restore_rng(state: dict, generator: torch.Generator) -> None:
 
 
 def save_atomic(obj: dict, path: Path) -> None:
-    path = Path(path)
-    tmp = path.with_name(path.name + f".tmp{os.getpid()}")
-    with open(tmp, "wb") as fh:
+    """torch.save, atomically (files.atomic_open)."""
+    with atomic_open(path) as fh:
         torch.save(obj, fh)
-        fh.flush()
-        os.fsync(fh.fileno())
-    os.replace(tmp, path)
 
 
 def read_torch_file(path: Path, what: str, required: tuple[str, ...]) -> dict:

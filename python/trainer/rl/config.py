@@ -5,14 +5,16 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 from ..envs import MAX_ENVS, MAX_THREADS
-from ..envs.registry import DEFAULT_PHYSICS_PRESET, PHYSICS_PRESETS, SCENARIO_LETTERS
+from ..envs.registry import DEFAULT_PHYSICS_PRESET, PHYSICS_PRESETS, SCENARIO_HELP, SCENARIO_LETTERS
+from ..settings import setting
 
 ALGORITHMS = ("ppo", "ppo+msl", "ppo+psl")
 LR_SCHEDULES = ("constant", "linear", "kl")
+ACTIVATIONS = ("tanh", "elu", "relu")  # rl/networks.py builds them
 
 
 class ConfigError(ValueError):
@@ -25,44 +27,55 @@ class ConfigError(ValueError):
 
 @dataclass
 class TrainConfig:
+    """Everything a training run is, saved as its config.json. Each field is one flag of
+    `cpgwalk train` (the help text below is its documentation)."""
     # Task and environments
-    scenario: str | list = "b"          # or one scenario per env (a mixed batch)
-    algorithm: str = "ppo+psl"
-    symmetry_weight: float = 0.01      # w of MSL or PSL
-    seed: int = 0
-    total_steps: int = 200_000          # environment steps, all envs together
-    num_envs: int = 8                   # the paper's "threads"
-    num_threads: int = 1                # C++ threads stepping the envs
-    steps_per_env: int = 256            # batch size per env (the paper: 16k/8k/4k per thread)
-    max_episode_s: float = 0.0          # 0: no limit while learning (as in the paper)
-    observation_noise: float = 0.0
-    push_force_n: float | list = 0.0    # or one force per env
-    physics_preset: str = DEFAULT_PHYSICS_PRESET  # envs.registry.PHYSICS_PRESETS (solver settings)
+    scenario: str | list = setting("b", help=f"{SCENARIO_HELP}; b is the paper's; several: one per env "
+                                   "(a mixed batch)", metavar="LETTER")
+    algorithm: str = setting("ppo+psl", help="PPO alone, with the Mirror or the Proximal Symmetry Loss",
+                             choices=ALGORITHMS)
+    symmetry_weight: float = setting(0.01, help="symmetry loss weight w (of MSL or PSL)", aliases=["--weight"])
+    seed: int = setting(0, help="run seed (networks, exploration, envs)", kind="seed")
+    total_steps: int = setting(200_000, help="environment steps, all envs together; with --resume a "
+                               "larger budget continues the run", resumable=True)
+    num_envs: int = setting(8, help="environments (the paper's threads)")
+    num_threads: int = setting(1, help="C++ threads stepping the envs", aliases=["--threads"])
+    steps_per_env: int = setting(256, help="batch size per env per update (the paper: 16k, 8k, 4k per thread)")
+    max_episode_s: float = setting(0.0, help="episode time limit (s); 0: none while learning, as in the paper")
+    observation_noise: float = setting(0.0, help="multiplicative observation noise half-width (0.1 = U[0.9, 1.1])")
+    push_force_n: float | list = setting(0.0, help="push force (N) every 4 s for 25 ms; several: one per env",
+                                         metavar="N")
+    physics_preset: str = setting(DEFAULT_PHYSICS_PRESET, help="physics preset (solver settings)",
+                                  choices=PHYSICS_PRESETS)
     # PPO
-    learning_rate: float = 3e-4
-    lr_schedule: str = "constant"
-    target_kl: float = 0.01             # for the KL-adaptive schedule
-    gamma: float = 0.99
-    gae_lambda: float = 0.95
-    clip_eps: float = 0.2
-    epochs: int = 10
-    minibatches: int = 8
-    entropy_coef: float = 0.0
-    value_coef: float = 0.5
-    max_grad_norm: float = 0.5
-    hidden: list[int] = field(default_factory=lambda: [64, 64])
-    activation: str = "tanh"
-    init_log_std: float = -1.0
-    obs_clip: float = 10.0
+    learning_rate: float = setting(3e-4, help="Adam step size", aliases=["--lr"])
+    lr_schedule: str = setting("constant", help="constant, linear (to 0 at the end) or kl (KL-adaptive)",
+                               choices=LR_SCHEDULES)
+    target_kl: float = setting(0.01, help="the KL-adaptive schedule's target")
+    gamma: float = setting(0.99, help="discount factor")
+    gae_lambda: float = setting(0.95, help="GAE lambda")
+    clip_eps: float = setting(0.2, help="PPO clip range epsilon (PSL's cap is 1 + epsilon)")
+    epochs: int = setting(10, help="epochs per update")
+    minibatches: int = setting(8, help="minibatches per epoch (must divide num_envs x steps_per_env)")
+    entropy_coef: float = setting(0.0, help="entropy coefficient", aliases=["--entropy"])
+    value_coef: float = setting(0.5, help="value loss coefficient")
+    max_grad_norm: float = setting(0.5, help="gradient clipping norm")
+    hidden: list[int] = setting(help="hidden layer sizes, e.g. 64 64", factory=lambda: [64, 64])
+    activation: str = setting("tanh", help="hidden layers' activation", choices=ACTIVATIONS)
+    init_log_std: float = setting(-1.0, help="initial log standard deviation of the policy")
+    obs_clip: float = setting(10.0, help="normalized observations are clipped to +-this")
     # Run management
-    checkpoint_every: int = 5           # updates; envs are reset at every checkpoint
-    # > 0: the first checkpoint past every multiple of this many steps also saves the
-    # policy as snapshots/policy_<steps>.pt (validation curves); 0: none.
-    snapshot_every_steps: int = 0
-    tensorboard: bool = True
+    checkpoint_every: int = setting(5, help="updates between checkpoints; the envs are reset at every checkpoint")
+    snapshot_every_steps: int = setting(0, help="> 0: the first checkpoint past every multiple of this many "
+                                        "steps also saves the policy as snapshots/policy_<steps>.pt (validation "
+                                        "curves); 0: none", resumable=True)
+    tensorboard: bool = setting(True, help="write TensorBoard logs (run folder/tensorboard)", resumable=True)
     # Distributed rollouts (rl/distributed.py); they do not change the results.
-    ray: str = ""                       # "": local; "auto", "local" or a Ray cluster address
-    workers: int = 1                    # Ray actors, each owning num_envs / workers envs
+    ray: str = setting("", help="collect rollouts on this Ray cluster: 'auto', 'local' (a one-machine "
+                       "cluster started here), HOST:PORT or ray://HOST:10001; '' or 'none': locally",
+                       resumable=True, metavar="ADDRESS")
+    workers: int = setting(1, help="Ray rollout workers, each owning num_envs / workers envs (must divide "
+                           "num_envs)", resumable=True)
 
     def validate(self) -> "TrainConfig":
         def bad(name: str, why: str) -> None:
@@ -109,7 +122,7 @@ class TrainConfig:
         choice("physics_preset", PHYSICS_PRESETS)
         choice("algorithm", ALGORITHMS)
         choice("lr_schedule", LR_SCHEDULES)
-        choice("activation", ("tanh", "elu", "relu"))
+        choice("activation", ACTIVATIONS)
         integer("seed", 0, 2 ** 64 - 1)
         integer("num_threads", 1, MAX_THREADS)
         for name in ("total_steps", "steps_per_env", "epochs", "minibatches", "checkpoint_every"):
@@ -184,3 +197,10 @@ class TrainConfig:
         if not isinstance(d, dict):
             raise ConfigError(f"{path}: expected a JSON object")
         return TrainConfig.from_dict(d)
+
+
+# The fields a resumed run may change (`setting(resumable=True)`): its results do not depend
+# on them. Any other change (num_envs, the seed, the learning rate, ...) would not resume
+# exactly: `cpgwalk train --resume` refuses those flags and the trainer refuses a
+# config.json that differs from the checkpoint in them.
+RESUMABLE: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(TrainConfig) if f.metadata.get("resumable"))

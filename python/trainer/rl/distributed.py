@@ -65,8 +65,8 @@ import torch
 
 from .agent import PpoAgent
 from .config import ConfigError, TrainConfig
-from .trainer import (Rollout, Trainer, append_csv_row, collect_rollout, count_episodes, make_env,
-                      rollout_batch)
+from .trainer import (CONFIG_JSON, Rollout, Trainer, append_csv_row, apply_resume_changes, collect_rollout,
+                      count_episodes, make_env, rollout_batch)
 
 WORKERS_LOG = "workers.log"
 DISTRIBUTED_CSV = "distributed.csv"
@@ -135,9 +135,7 @@ class RolloutWorker:
 
     def _set_weights(self, weights: dict) -> None:
         self.agent.policy.load_state_dict({k: torch.from_numpy(np.array(v)) for k, v in weights["policy"].items()})
-        n = self.agent.normalizer
-        n.mean, n.var = np.array(weights["mean"]), np.array(weights["var"])
-        n.count, n.clip, n.epsilon = weights["count"], weights["clip"], weights["epsilon"]
+        self.agent.normalizer.restore(weights["normalizer"])
         self.agent.sync_normalizer()
 
     def _act(self, obs: np.ndarray, noise: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -339,7 +337,7 @@ class DistributedTrainer(Trainer):
     """The local Trainer, its rollouts collected by a WorkerPool."""
 
     def __init__(self, config: Optional[TrainConfig], run_dir: Path, resume: bool = False, quiet: bool = False,
-                 total_steps: Optional[int] = None):
+                 changes: Optional[dict] = None):
         self.pool: Optional[WorkerPool] = None
         self._run_dir_for_log = Path(run_dir)
 
@@ -348,7 +346,7 @@ class DistributedTrainer(Trainer):
             return self.pool
 
         try:
-            super().__init__(config, run_dir, resume=resume, env_factory=factory, quiet=quiet, total_steps=total_steps)
+            super().__init__(config, run_dir, resume=resume, env_factory=factory, quiet=quiet, changes=changes)
         except BaseException:
             if self.pool is not None:
                 self.pool.close()
@@ -360,10 +358,8 @@ class DistributedTrainer(Trainer):
             fh.write(time.strftime("%Y-%m-%d %H:%M:%S ") + msg + "\n")
 
     def _weights(self) -> dict:
-        n = self.agent.normalizer
         return {"policy": {k: v.detach().numpy().copy() for k, v in self.agent.policy.state_dict().items()},
-                "mean": n.mean.copy(), "var": n.var.copy(), "count": n.count, "clip": n.clip,
-                "epsilon": n.epsilon}
+                "normalizer": self.agent.normalizer.snapshot()}
 
     def _collect(self, obs, ep_ret: np.ndarray, ep_len: np.ndarray):
         cfg, pool = self.config, self.pool
@@ -407,37 +403,19 @@ class DistributedTrainer(Trainer):
 
 
 def make_trainer(config: Optional[TrainConfig], run_dir: Path, resume: bool = False, quiet: bool = False,
-                 ray: Optional[str] = None, workers: Optional[int] = None,
-                 total_steps: Optional[int] = None) -> Trainer:
+                 changes: Optional[dict] = None) -> Trainer:
     """The local Trainer or the DistributedTrainer, as the config's 'ray' says. On resume,
-    `ray` and `workers` (the flags) override the run's saved fields ('none' trains locally),
-    and the run's config.json records the new ones: they do not change the results."""
+    `changes` (the resumable fields given: total_steps, ray, workers, ...) apply to the
+    run's saved config, and decide where it trains ('ray': 'none' trains locally)."""
     run_dir = Path(run_dir)
     if resume:
-        path = run_dir / "config.json"
+        path = run_dir / CONFIG_JSON
         if not path.is_file():
             raise ConfigError(f"{run_dir}: not a run folder (no config.json) to resume")
-        config = TrainConfig.load(path)
-        before = (config.ray, config.workers)
-        if ray is not None:
-            config.ray = ray
-            if workers is None and ray.strip().lower() in ("", "none"):
-                config.workers = 1
-        if workers is not None:
-            config.workers = workers
-        config.validate()
-        if config.ray:
-            import_ray()
-        if (config.ray, config.workers) != before:
-            tmp = path.with_name(path.name + f".tmp{os.getpid()}")
-            tmp.write_text(config.to_json())
-            os.replace(tmp, path)
+        where = apply_resume_changes(TrainConfig.load(path), dict(changes or {})).validate()
     else:
-        config.validate()
-        if config.ray:
-            import_ray()  # before any file is written
-    if not config.ray:
-        return Trainer(config if not resume else None, run_dir, resume=resume, quiet=quiet,  # type: ignore[arg-type]
-                       total_steps=total_steps)
-    return DistributedTrainer(config if not resume else None, run_dir, resume=resume, quiet=quiet,
-                              total_steps=total_steps)
+        where = config.validate()
+    if where.ray:
+        import_ray()  # before any file is written
+    cls = DistributedTrainer if where.ray else Trainer
+    return cls(None if resume else config, run_dir, resume=resume, quiet=quiet, changes=changes)

@@ -2,12 +2,12 @@
 (cpp/sim/include/cpgwalk/sim/mlp_policy.h documents it)."""
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import numpy as np
 from torch import nn
 
+from ..files import write_atomic
 from .policy_file import LoadedPolicy
 
 
@@ -25,8 +25,4 @@ def export_mlp_text(policy_path: Path, out_path: Path) -> Path:
     for lin in linears:
         w = lin.weight.detach().numpy()
         lines += [f"layer {w.shape[1]} {w.shape[0]}", _numbers(w), _numbers(lin.bias.detach().numpy())]
-    out_path = Path(out_path)
-    tmp = out_path.with_name(out_path.name + f".tmp{os.getpid()}")
-    tmp.write_text("\n".join(lines) + "\n")
-    os.replace(tmp, out_path)
-    return out_path
+    return write_atomic(out_path, "\n".join(lines) + "\n")

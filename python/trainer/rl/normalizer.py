@@ -1,8 +1,21 @@
-"""Running mean and variance of observations (Chan et al. parallel update), saved with
-the model and restored on load and resume."""
+"""Observation normalization, written once: the running mean and variance of the raw
+observations (Chan et al. parallel update), saved with the model and restored on load and
+resume, and the two ways they are applied, z = clip((obs - mean) / sqrt(var + eps), +-clip):
+
+- `normalize`, in float64 numpy, for a saved policy (`policy_file.LoadedPolicy`): the same
+  arithmetic as the C++ MlpPolicy (cpp/sim/include/cpgwalk/sim/mlp_policy.h), which is
+  why the two agree to 1e-5;
+- `frozen()`, float32 torch tensors fixed between updates, for the learner
+  (`agent.PpoAgent`): its networks run in float32 and the statistics must not move within
+  a rollout and its update.
+
+The two differ in the last bits (float32 against float64 rounding) and are kept so: each
+is what its users were trained and tested with.
+"""
 from __future__ import annotations
 
 import numpy as np
+import torch
 
 
 class ObservationNormalizer:
@@ -27,6 +40,20 @@ class ObservationNormalizer:
         z = (np.asarray(obs, dtype=np.float64) - self.mean) / np.sqrt(self.var + self.epsilon)
         return np.clip(z, -self.clip, self.clip).astype(np.float32)
 
+    def frozen(self) -> "FrozenNormalizer":
+        """The current statistics, as the learner applies them until the next update."""
+        return FrozenNormalizer(self.mean, self.var, self.epsilon, self.clip)
+
+    def snapshot(self) -> dict:
+        """The statistics as arrays (copies): what a Ray worker receives each update."""
+        return {"mean": self.mean.copy(), "var": self.var.copy(), "count": self.count, "clip": self.clip,
+                "epsilon": self.epsilon}
+
+    def restore(self, d: dict) -> None:
+        """Takes the statistics of a `snapshot`."""
+        self.mean, self.var = np.array(d["mean"]), np.array(d["var"])
+        self.count, self.clip, self.epsilon = d["count"], d["clip"], d["epsilon"]
+
     def state_dict(self) -> dict:
         return {"mean": self.mean.tolist(), "var": self.var.tolist(), "count": self.count,
                 "clip": self.clip, "epsilon": self.epsilon}
@@ -40,3 +67,15 @@ class ObservationNormalizer:
         self.count = float(d["count"])
         self.clip = float(d["clip"])
         self.epsilon = float(d["epsilon"])
+
+
+class FrozenNormalizer:
+    """Normalization with fixed statistics, on float32 torch tensors."""
+
+    def __init__(self, mean: np.ndarray, var: np.ndarray, epsilon: float, clip: float):
+        self.mean = torch.as_tensor(mean, dtype=torch.float32)
+        self.std = torch.as_tensor(np.sqrt(var + epsilon), dtype=torch.float32)
+        self.clip = clip
+
+    def __call__(self, raw: torch.Tensor) -> torch.Tensor:
+        return torch.clamp((raw - self.mean) / self.std, -self.clip, self.clip)

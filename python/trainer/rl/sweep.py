@@ -10,6 +10,8 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Optional, Sequence
 
+from ..files import write_atomic
+
 
 
 def _run_one(spec: dict) -> dict:
@@ -41,7 +43,7 @@ def run_sweep(out_dir: Path, algorithms: Sequence[str], steps_per_env: Sequence[
                           symmetry_weight={"ppo": 0.0, "ppo+msl": weight_msl, "ppo+psl": weight_psl}[algo],
                           checkpoint_every=10, tensorboard=False).validate()
         specs.append({"run_dir": str(out_dir / f"{algo}-b{batch}-s{seed}"), "config": json.loads(cfg.to_json())})
-    (out_dir / "sweep.json").write_text(json.dumps(specs, indent=2))
+    write_atomic(out_dir / "sweep.json", json.dumps(specs, indent=2))
     if ray_address:
         import ray  # noqa: PLC0415  (only for cluster runs)
         ray.init(address=ray_address)

@@ -24,12 +24,14 @@ import torch
 from . import checkpoint as ckpt
 from .agent import Batch, PpoAgent, gae
 from ..envs.registry import PRE_PRESET_PHYSICS
-from .config import ConfigError, TrainConfig
+from ..files import atomic_open, write_atomic
+from .config import RESUMABLE, ConfigError, TrainConfig
 from .mirror import env_mirrors
 from .policy_file import export_policy
 from ..progress import ProgressBar
 
 PROGRESS_CSV = "progress.csv"
+CONFIG_JSON = "config.json"
 CSV_FIELDS = ["update", "steps", "wall_s", "samples_per_s", "episodes", "reward_per_episode",
               "episode_s", "policy_loss", "value_loss", "symmetry_loss", "entropy", "approx_kl",
               "clip_fraction", "learning_rate", "std", "psl_z_below_1", "psl_z_1_to_cap", "psl_z_above_cap",
@@ -58,22 +60,30 @@ def make_env(config: TrainConfig):
                       physics_preset=config.physics_preset)
 
 
-# Fields that may differ between a run's config.json and its checkpoint: raising the
-# step budget continues the same run; tensorboard only decides whether logs are written.
-# Any other change (num_envs, the seed, the learning rate, ...) would not resume exactly.
-# None of these changes the results.
-RESUMABLE_CHANGES = ("total_steps", "tensorboard", "ray", "workers", "snapshot_every_steps")
-
-
 def check_resumable(run_dir: Path, config: TrainConfig, checkpoint_config: dict) -> None:
     """ConfigError naming every field of config.json that differs from the checkpoint's."""
     ours = json.loads(config.to_json())
     diff = [f"{k} (config.json {ours.get(k)!r}, checkpoint {v!r})" for k, v in sorted(checkpoint_config.items())
-            if k not in RESUMABLE_CHANGES and ours.get(k) != v]
+            if k not in RESUMABLE and ours.get(k) != v]
     if diff:
         raise ConfigError(f"{run_dir}: config.json differs from the run's checkpoint in {', '.join(diff)}; "
                           f"a run resumes with the settings it was started with (only "
-                          f"{', '.join(RESUMABLE_CHANGES)} may change): restore config.json, or start a new run")
+                          f"{', '.join(RESUMABLE)} may change): restore config.json, or start a new run")
+
+
+def apply_resume_changes(config: TrainConfig, changes: dict) -> TrainConfig:
+    """The resumable fields given when a run is resumed (`config.RESUMABLE`), set on its
+    config. 'ray': 'none' (or '') trains locally, with one worker unless workers is given."""
+    unknown = sorted(set(changes) - set(RESUMABLE))
+    if unknown:
+        raise ConfigError(f"{', '.join(unknown)}: a resumed run keeps its settings (only {', '.join(RESUMABLE)} "
+                          "may change)", field=unknown[0])
+    for name, value in changes.items():
+        setattr(config, name, value)
+    ray = changes.get("ray")
+    if ray is not None and "workers" not in changes and ray.strip().lower() in ("", "none"):
+        config.workers = 1
+    return config
 
 
 @dataclass
@@ -140,37 +150,40 @@ def rollout_batch(agent: PpoAgent, rollout: Rollout, cfg: TrainConfig) -> tuple[
 
 
 class Trainer:
-    def __init__(self, config: TrainConfig, run_dir: Path, resume: bool = False,
+    def __init__(self, config: TrainConfig | None, run_dir: Path, resume: bool = False,
                  env_factory: Callable[[TrainConfig], object] = make_env, quiet: bool = False,
-                 total_steps: int | None = None):
-        """`total_steps`, with resume: the run's new step budget, written to its config.json."""
+                 changes: dict | None = None):
+        """With resume, `config` is None (the run folder's config.json is the config) and
+        `changes` the resumable fields to change (`apply_resume_changes`), e.g. a larger
+        total_steps; the run's config.json records them."""
         self.run_dir = Path(run_dir)
+        config_path = self.run_dir / CONFIG_JSON
         state = None
         if resume:
-            if not (self.run_dir / "config.json").is_file():
+            if not config_path.is_file():
                 raise ConfigError(f"{self.run_dir}: not a run folder (no config.json) to resume")
-            config = TrainConfig.load(self.run_dir / "config.json")
-            if "physics_preset" not in json.loads((self.run_dir / "config.json").read_text()):
+            config = TrainConfig.load(config_path)
+            if "physics_preset" not in json.loads(config_path.read_text()):
                 # A run started before presets existed keeps the physics it was trained in.
                 config.physics_preset = PRE_PRESET_PHYSICS
-                (self.run_dir / "config.json").write_text(config.to_json())
+                write_atomic(config_path, config.to_json())
             if (self.run_dir / ckpt.CHECKPOINT).exists():
                 state = ckpt.load(self.run_dir / ckpt.CHECKPOINT)
                 check_resumable(self.run_dir, config, state["config"])
-            if total_steps is not None:
+            if changes:
+                total_steps = changes.get("total_steps")
                 done = state["steps_done"] if state else 0
-                if total_steps <= done:
+                if total_steps is not None and total_steps <= done:
                     raise ConfigError(f"--total-steps {total_steps}: the run in {self.run_dir} has already taken "
                                       f"{done} steps; give more to continue it")
-                config.total_steps = total_steps
-                config.validate()
-                (self.run_dir / "config.json").write_text(config.to_json())
+                apply_resume_changes(config, changes).validate()
+                write_atomic(config_path, config.to_json())
         else:
             config.validate()
             if (self.run_dir / ckpt.CHECKPOINT).exists():
                 raise ConfigError(f"{self.run_dir}: already holds a run; use --resume to continue it")
             self.run_dir.mkdir(parents=True, exist_ok=True)
-            (self.run_dir / "config.json").write_text(config.to_json())
+            write_atomic(config_path, config.to_json())
         self.config = config
         self.quiet = quiet
         torch.set_num_threads(1)
@@ -247,7 +260,7 @@ class Trainer:
             return
         with open(path, newline="") as fh:
             rows = [r for r in csv.DictReader(fh) if int(r["update"]) <= self.updates_done]
-        with open(path, "w", newline="") as fh:
+        with atomic_open(path, "w", newline="") as fh:
             w = csv.DictWriter(fh, fieldnames=CSV_FIELDS)
             w.writeheader()
             w.writerows(rows)

@@ -23,6 +23,8 @@ from typing import Any, Optional, Union
 
 import numpy as np
 
+from ..files import write_atomic
+
 # three.js InterpolateDiscrete: the value holds until the next key.
 _DISCRETE = 2300
 # Arrow length (m) for a push of f newtons: 0.25 m + f / 400 N, at most 1.2 m.
@@ -311,10 +313,7 @@ class ReplayRecorder:
         page = _PAGE.format(title=html.escape(title), info=info, viewer_js=js, meta=json.dumps(meta),
                             commands=",\n".join(f'"{c}"' for c in commands))
         path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(path.name + ".tmp")
-        tmp.write_text(page, encoding="utf-8")
-        tmp.replace(path)
-        return path
+        return write_atomic(path, page)
 
     def _commands(self) -> tuple[list[str], dict]:
         """meshcat commands (msgpack, base64) for the scene, then one set_animation."""
