@@ -45,9 +45,8 @@ PRE_PRESET_PHYSICS = "iterations20"
 
 
 def register_gymnasium_ids() -> None:
-    """Registers one Gymnasium id per scenario, with string entry points (as Gymnasium's
-    third-party packages do): `gymnasium.make` imports the env classes only when an env
-    is made."""
+    """Registers one Gymnasium id per scenario (`ENV_IDS`), with string entry points into
+    `cpgwalk.envs`, as Gymnasium's third-party packages do. Runs on `import cpgwalk`."""
     try:
         import gymnasium
     except ImportError:  # gymnasium is optional for the C++ API

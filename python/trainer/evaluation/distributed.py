@@ -32,7 +32,8 @@ from typing import Optional, Sequence
 from ..files import write_atomic
 from ..progress import ProgressBar
 from .results import ResultsMismatch
-from .runner import _make_recorder, prepare, run_chunk, summarize
+from .runner import (_make_recorder, make_env, no_replay_note, prepare, replay_file, replay_label, result,
+                     reused_chunks, run_chunk, summarize)
 from .settings import EvalSettings, PolicySpec, chunk_seed, force_label
 
 TASK_RETRIES = 3
@@ -58,16 +59,13 @@ def _policy_from_bytes(name: str, data: Optional[bytes], digest: str):
 
 
 def chunk_task(policy_name: str, policy_bytes: Optional[bytes], digest: str, scenario: str, force: float,
-               settings: dict, n_envs: int, threads: int, seed: int, first: int, count: int,
+               settings: dict, threads: int, seed: int, first: int, count: int,
                record_label: Optional[str]) -> tuple[list[dict], Optional[bytes]]:
-    """One chunk, on a fresh env built as the local evaluation builds it; with a label, also
-    the HTML replay of its first episode (as bytes: the driver writes the file)."""
-    from ..envs import BatchedEnv
-    s = EvalSettings(**settings)
+    """One chunk, on a fresh env built as the local evaluation builds it (runner.make_env);
+    with a label, also the HTML replay of its first episode (as bytes: the driver writes
+    the file)."""
     policy = _policy_from_bytes(policy_name, policy_bytes, digest)
-    env = BatchedEnv(scenario, n_envs, min(threads, n_envs), 0, max_episode_s=s.cap_s, push_force_n=force,
-                     observation_noise=s.noise, push_interval_s=s.push_interval_s,
-                     push_duration_s=s.push_duration_s, physics_preset=s.physics_preset)
+    env = make_env(EvalSettings(**settings), scenario, force, threads)
     make_recorder = None
     if record_label is not None:
         from ..viz.replay import ReplayRecorder
@@ -94,19 +92,8 @@ def evaluate_on_ray(policies: Sequence[PolicySpec], settings: EvalSettings, num_
     ray = import_ray("--ray")
     Recorder, store, ranges, configs = prepare(policies, settings, num_threads, results, record_dir)
     stream = stream or sys.stderr
-    n_envs = min(settings.num_envs, settings.chunk_episodes, settings.episodes)
-    threads = min(num_threads, n_envs)
-
-    # What is in the results file already, checked as the local evaluation checks it.
-    reused: dict[tuple[int, int], list[dict]] = {}
-    for c_i, (spec, scenario, force) in enumerate(configs):
-        for ci_, (a, b) in enumerate(ranges):
-            got = store.get_chunk(spec.name, scenario, force, ci_) if store else None
-            if got is not None:
-                if len(got) != b - a:
-                    raise ResultsMismatch(f"{store.path}: chunk {ci_} of {spec.name}/{scenario}/{force_label(force)} N "
-                                          f"holds {len(got)} episodes, expected {b - a}")
-                reused[(c_i, ci_)] = got
+    threads = min(num_threads, settings.envs_per_chunk)
+    reused = reused_chunks(store, configs, ranges)  # what is in the results file already
     total_reused = sum(len(v) for v in reused.values())
 
     owns_ray = connect(ray, address)
@@ -127,10 +114,9 @@ def evaluate_on_ray(policies: Sequence[PolicySpec], settings: EvalSettings, num_
         for ci_, (a, b) in enumerate(ranges):
             if (c_i, ci_) in reused:
                 continue
-            label = (f"policy {spec.name}, pushes {force_label(force)} N, noise ±{100 * settings.noise:g} %"
-                     if (Recorder is not None and ci_ == 0) else None)
+            label = replay_label(spec, force, settings) if (Recorder is not None and ci_ == 0) else None
             futures[(c_i, ci_)] = task.remote(spec.name, payload[spec.name], spec.digest, scenario, force,
-                                              settings_dict, n_envs, threads,
+                                              settings_dict, threads,
                                               chunk_seed(settings.seed, scenario, force, ci_), a, b - a, label)
 
     total = len(configs) * settings.episodes
@@ -154,16 +140,13 @@ def evaluate_on_ray(policies: Sequence[PolicySpec], settings: EvalSettings, num_
                 if key in reused:
                     episodes.extend(reused[key])
                     if ci_ == 0 and record_dir is not None:
-                        notes.append(f"no replay for {spec.name}/{scenario}/{force_label(force)} N: its first "
-                                     "episode was read from the results file, not run")
+                        notes.append(no_replay_note(spec, scenario, force))
                     continue
                 chunk, html = ray.get(futures[key])
                 if html is not None:
-                    Path(record_dir).mkdir(parents=True, exist_ok=True)
-                    tag = Path(spec.name).stem if spec.name not in ("baseline", "shipped") else spec.name
-                    out = Path(record_dir) / f"{tag}_{scenario}_{force_label(force)}N.html"
+                    replay_key, out = replay_file(record_dir, spec, scenario, force)
                     write_atomic(out, html)
-                    replays[f"{spec.name}/{scenario}/{force_label(force)}"] = str(out)
+                    replays[replay_key] = str(out)
                 write_chunk(key, chunk)
                 episodes.extend(chunk)
                 done += len(chunk)
@@ -196,8 +179,5 @@ def evaluate_on_ray(policies: Sequence[PolicySpec], settings: EvalSettings, num_
             ray.shutdown()
     for n in notes:
         print(f"cpgwalk evaluate: {n}", file=stream)
-    return {"settings": asdict(settings), "policies": {p.name: p.source for p in policies},
-            "ci95": "normal approximation: 1.96 * sample std / sqrt(episodes)",
-            "rows": rows, "episodes_run": ran, "episodes_reused": total_reused,
-            "wall_s": round(time.perf_counter() - t0, 3), "replays": replays,
-            "ray": {"address": address, "tasks": len(futures), "cpus_per_task": threads}}
+    return result(settings, policies, rows, ran, total_reused, t0, replays) | {
+        "ray": {"address": address, "tasks": len(futures), "cpus_per_task": threads}}

@@ -160,49 +160,84 @@ def prepare(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads:
     return Recorder, store, ranges, configs
 
 
+def make_env(settings: EvalSettings, scenario: str, force_n: float, num_threads: int) -> BatchedEnv:
+    """The envs of one configuration's chunks, built alike by the local and the Ray evaluator
+    (the construction seed does not matter: every chunk starts with a seeded reset)."""
+    n = settings.envs_per_chunk
+    return BatchedEnv(scenario, n, min(num_threads, n), 0, max_episode_s=settings.cap_s, push_force_n=force_n,
+                      observation_noise=settings.noise, push_interval_s=settings.push_interval_s,
+                      push_duration_s=settings.push_duration_s, physics_preset=settings.physics_preset)
+
+
+def reused_chunks(store: Optional[ResultsFile], configs: list, ranges: list) -> dict[tuple[int, int], list[dict]]:
+    """The chunks already in the results file, by (configuration, chunk) index; a chunk of
+    the wrong size is an error."""
+    reused: dict[tuple[int, int], list[dict]] = {}
+    for c_i, (spec, scenario, force) in enumerate(configs if store else []):
+        for ci_, (a, b) in enumerate(ranges):
+            got = store.get_chunk(spec.name, scenario, force, ci_)
+            if got is not None:
+                if len(got) != b - a:
+                    raise ResultsMismatch(f"{store.path}: chunk {ci_} of {spec.name}/{scenario}/{force_label(force)} N "
+                                          f"holds {len(got)} episodes, expected {b - a}")
+                reused[(c_i, ci_)] = got
+    return reused
+
+
+def replay_label(spec: PolicySpec, force_n: float, settings: EvalSettings) -> str:
+    return f"policy {spec.name}, pushes {force_label(force_n)} N, noise ±{100 * settings.noise:g} %"
+
+
+def replay_file(record_dir: Path, spec: PolicySpec, scenario: str, force_n: float) -> tuple[str, Path]:
+    """(key in the result's "replays", the HTML file) of a configuration's replay."""
+    Path(record_dir).mkdir(parents=True, exist_ok=True)
+    tag = Path(spec.name).stem if spec.name not in ("baseline", "shipped") else spec.name
+    return (f"{spec.name}/{scenario}/{force_label(force_n)}",
+            Path(record_dir) / f"{tag}_{scenario}_{force_label(force_n)}N.html")
+
+
+def no_replay_note(spec: PolicySpec, scenario: str, force_n: float) -> str:
+    return (f"no replay for {spec.name}/{scenario}/{force_label(force_n)} N: its first episode was read from the "
+            "results file, not run")
+
+
+def result(settings: EvalSettings, policies: Sequence[PolicySpec], rows: list, ran: int, reused: int,
+           t0: float, replays: dict) -> dict:
+    """What an evaluation returns (and `--json` prints)."""
+    return {"settings": asdict(settings), "policies": {p.name: p.source for p in policies},
+            "ci95": "normal approximation: 1.96 * sample std / sqrt(episodes)",
+            "rows": rows, "episodes_run": ran, "episodes_reused": reused,
+            "wall_s": round(time.perf_counter() - t0, 3), "replays": replays}
+
+
 def evaluate(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads: int = 1,
              results: Optional[Path] = None, record_dir: Optional[Path] = None,
              progress: bool = True, stream=None) -> dict:
     Recorder, store, ranges, configs = prepare(policies, settings, num_threads, results, record_dir)
     stream = stream or sys.stderr
-    total_reused = 0
-    if store:
-        for c in configs:
-            for ci_, (a, b) in enumerate(ranges):
-                got = store.get_chunk(c[0].name, c[1], c[2], ci_)
-                if got is not None:
-                    if len(got) != b - a:
-                        raise ResultsMismatch(f"{store.path}: chunk {ci_} of {c[0].name}/{c[1]}/{force_label(c[2])} N "
-                                              f"holds {len(got)} episodes, expected {b - a}")
-                    total_reused += len(got)
+    reused = reused_chunks(store, configs, ranges)
+    total_reused = sum(len(v) for v in reused.values())
     total = len(configs) * settings.episodes
     bar = ProgressBar(total, start=total_reused, stream=stream, unit="episodes", per_minute=True) if progress else None
     done = total_reused
     ran = 0
     rows, replays, notes = [], {}, []
     t0 = time.perf_counter()
-    n_envs = min(settings.num_envs, settings.chunk_episodes, settings.episodes)
-    for spec, scenario, force in configs:
+    for c_i, (spec, scenario, force) in enumerate(configs):
         episodes: list[dict] = []
         env = None
         for ci_, (a, b) in enumerate(ranges):
-            got = store.get_chunk(spec.name, scenario, force, ci_) if store else None
+            got = reused.get((c_i, ci_))
             if got is not None:
                 episodes.extend(got)
                 if ci_ == 0 and record_dir is not None:
-                    notes.append(f"no replay for {spec.name}/{scenario}/{force_label(force)} N: its first episode "
-                                 "was read from the results file, not run")
+                    notes.append(no_replay_note(spec, scenario, force))
                 continue
             if env is None:
-                env = BatchedEnv(scenario, n_envs, min(num_threads, n_envs), 0,
-                                 max_episode_s=settings.cap_s, push_force_n=force,
-                                 observation_noise=settings.noise, push_interval_s=settings.push_interval_s,
-                                 push_duration_s=settings.push_duration_s,
-                                 physics_preset=settings.physics_preset)
+                env = make_env(settings, scenario, force, num_threads)
             seed = chunk_seed(settings.seed, scenario, force, ci_)
             make_recorder = ((lambda: _make_recorder(Recorder, env, scenario, seed,
-                                                     f"policy {spec.name}, pushes {force_label(force)} N, "
-                                                     f"noise ±{100 * settings.noise:g} %"))
+                                                     replay_label(spec, force, settings)))
                              if (Recorder is not None and ci_ == 0) else None)
 
             def on_episode(ep: dict) -> None:
@@ -215,11 +250,9 @@ def evaluate(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads
 
             chunk, recorder = run_chunk(env, spec.policy, seed, a, b - a, on_episode, make_recorder)
             if recorder is not None:
-                Path(record_dir).mkdir(parents=True, exist_ok=True)
-                tag = Path(spec.name).stem if spec.name not in ("baseline", "shipped") else spec.name
-                out = Path(record_dir) / f"{tag}_{scenario}_{force_label(force)}N.html"
+                key, out = replay_file(record_dir, spec, scenario, force)
                 recorder.save(str(out))
-                replays[f"{spec.name}/{scenario}/{force_label(force)}"] = str(out)
+                replays[key] = str(out)
             if store:
                 store.add_chunk(spec, scenario, force, ci_, seed, chunk)
             episodes.extend(chunk)
@@ -232,7 +265,4 @@ def evaluate(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads
         bar.close()
     for n in notes:
         print(f"cpgwalk evaluate: {n}", file=stream)
-    return {"settings": asdict(settings), "policies": {p.name: p.source for p in policies},
-            "ci95": "normal approximation: 1.96 * sample std / sqrt(episodes)",
-            "rows": rows, "episodes_run": ran, "episodes_reused": total_reused,
-            "wall_s": round(time.perf_counter() - t0, 3), "replays": replays}
+    return result(settings, policies, rows, ran, total_reused, t0, replays)

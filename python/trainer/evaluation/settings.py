@@ -66,6 +66,11 @@ class EvalSettings:
         self.forces = list(dict.fromkeys(float(f) for f in self.forces))
         return self
 
+    @property
+    def envs_per_chunk(self) -> int:
+        """Envs stepped together: no more than a chunk's (or the whole evaluation's) episodes."""
+        return min(self.num_envs, self.chunk_episodes, self.episodes)
+
     def key(self) -> dict:
         """The settings a results file must share to be resumed."""
         d = asdict(self)

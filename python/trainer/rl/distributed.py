@@ -46,7 +46,7 @@ Checkpoints are the local trainer's (the workers hold no state the learner does 
 besides the envs, which are reset after every checkpoint), so `--resume` works as before,
 also with another number of workers or none.
 
-Ray is imported only here, and this module only with --ray.
+Ray is imported only by `import_ray`, which runs only for a run that uses Ray ('ray' set).
 """
 from __future__ import annotations
 
