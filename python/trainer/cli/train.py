@@ -1,0 +1,136 @@
+"""The learning commands: train (one flag per TrainConfig field, generated), export-policy
+and sweep."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from ..files import check_output_dir, check_output_file
+from ..paths import SHIPPED_POLICY
+from ..rl.config import ALGORITHMS, RESUMABLE, ConfigError, TrainConfig
+from .common import seed_type
+from .flags import add_settings_flags, flag_name, given_settings, typed_flag
+
+
+# The flags that apply with --resume: the resumable fields' (config.RESUMABLE).
+RESUME_FLAGS = ", ".join(flag_name(f) for f in RESUMABLE) + " and --quiet"
+
+
+def _config_from_args(args: argparse.Namespace) -> TrainConfig:
+    """The config file's fields (or the defaults), overridden by the flags given."""
+    cfg = TrainConfig.load(Path(args.config)) if args.config else TrainConfig()
+    given = given_settings(args, TrainConfig)
+    for name, value in given.items():
+        setattr(cfg, name, value)
+    try:
+        return cfg.validate()
+    except ConfigError as e:
+        if e.field in given:  # say which flag set it, as typed
+            raise ConfigError(f"{typed_flag(args, e.field)}: {e}", field=e.field) from None
+        raise
+
+
+def _resume_changes(args: argparse.Namespace) -> dict:
+    """--resume continues a run with its own config: the resumable fields given apply (a
+    larger --total-steps, --ray, --workers, ...); a flag that would change the run is an
+    error, not silently dropped."""
+    given = given_settings(args, TrainConfig)
+    refused = [typed_flag(args, name) for name in given if name not in RESUMABLE]
+    refused += [flag for dest, flag in (("config", "--config"), ("run_dir", "--run-dir")) if getattr(args, dest)]
+    if refused:
+        raise ConfigError(f"--resume continues {args.resume} with the config it was started with; "
+                          f"{', '.join(refused)} cannot change it (only {RESUME_FLAGS} apply). "
+                          "Start a new run (--run-dir) to train with other settings")
+    return {name: value for name, value in given.items() if name in RESUMABLE}
+
+
+def _train(args: argparse.Namespace) -> int:
+    # The local Trainer, or with --ray (or 'ray' in the config) the distributed one.
+    from ..rl.distributed import make_trainer
+    trainer = None
+    try:
+        if args.resume:
+            trainer = make_trainer(None, Path(args.resume), resume=True, quiet=args.quiet,
+                                   changes=_resume_changes(args))
+            print(f"cpgwalk train: resuming {trainer.run_dir} at update {trainer.updates_done} "
+                  f"({trainer.steps_done} of {trainer.config.total_steps} steps)", file=sys.stderr)
+        else:
+            cfg = _config_from_args(args)
+            run = Path(args.run_dir) if args.run_dir else Path("runs") / f"{cfg.scenario_label}-{cfg.algorithm}-s{cfg.seed}"
+            trainer = make_trainer(cfg, check_output_dir(run, "--run-dir"), quiet=args.quiet)
+        row = trainer.run()
+    except KeyboardInterrupt:
+        # Checkpoints are atomic and the envs are reset right after each one, so resuming
+        # from the last checkpoint is exact whatever the moment of the interruption.
+        msg = "\ncpgwalk train: interrupted"
+        if trainer is not None:
+            msg += f" at update {trainer.updates_done}"
+            if trainer.checkpoint_update is not None:
+                msg += (f"; the checkpoint of update {trainer.checkpoint_update} is in {trainer.run_dir}: "
+                        f"`cpgwalk train --resume {trainer.run_dir}` continues exactly from it")
+            else:
+                msg += (f"; no checkpoint yet: `cpgwalk train --resume {trainer.run_dir}` starts the run "
+                        "again from the beginning")
+        print(msg, file=sys.stderr)
+        return 130
+    summary = {"run_dir": str(trainer.run_dir), "steps": trainer.steps_done,
+               "updates": trainer.updates_done, "wall_s": round(trainer.wall_s, 1),
+               "best_reward_per_episode": trainer.best_reward,
+               "last": {k: row.get(k) for k in ("reward_per_episode", "episode_s", "samples_per_s")}}
+    if hasattr(trainer, "transfer_summary"):
+        summary["distributed"] = trainer.transfer_summary()
+    print(json.dumps(summary, indent=2))
+    return 0
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from ..rl.sweep import run_sweep
+    result = run_sweep(out_dir=check_output_dir(args.out_dir, "--out-dir"), algorithms=args.algorithms, steps_per_env=args.steps_per_env,
+                       seeds=args.seeds, total_steps=args.total_steps, scenario=args.scenario,
+                       num_envs=args.num_envs, parallel=args.parallel, ray_address=args.ray,
+                       weight_msl=args.weight_msl, weight_psl=args.weight_psl)
+    print(json.dumps(result, indent=2))
+    return 0
+
+
+def _export(args: argparse.Namespace) -> int:
+    from ..rl.export import export_mlp_text
+    src = SHIPPED_POLICY if args.policy == "shipped" else Path(args.policy)
+    out = export_mlp_text(src, check_output_file(args.out, "--out"))
+    print(json.dumps({"policy": str(src), "exported": str(out)}))
+    return 0
+
+
+def add_commands(sub) -> None:
+    x = sub.add_parser("export-policy", help="write a policy as plain text for the C++ binary (cpgwalk-gait --policy)")
+    x.add_argument("policy", help="policy .pt file, or 'shipped'")
+    x.add_argument("--out", required=True, help="text file to write")
+    x.set_defaults(func=_export)
+
+    t = sub.add_parser("train", help="train a residual policy with PPO, PPO+MSL or PPO+PSL")
+    t.add_argument("--config", help="JSON file with TrainConfig fields (flags override it)")
+    add_settings_flags(t, TrainConfig)
+    t.add_argument("--run-dir", help="where to write the run (default runs/<scenario>-<algo>-s<seed>)")
+    t.add_argument("--resume", metavar="RUN", help="continue the run in this folder where it stopped, with its "
+                   f"own config; only {RESUME_FLAGS} may be given with it")
+    t.add_argument("--quiet", action="store_true", help="no progress bar")
+    t.set_defaults(func=_train)
+
+
+def add_sweep(sub) -> None:
+    s = sub.add_parser("sweep", help="PPO vs PPO+MSL vs PPO+PSL over batch sizes and seeds (the evolution figure)")
+    s.add_argument("--out-dir", default="runs/sweep")
+    s.add_argument("--algorithms", nargs="+", default=list(ALGORITHMS))
+    s.add_argument("--steps-per-env", type=int, nargs="+", default=[256, 128, 64],
+                   help="batch sizes per env (the paper: 16k 8k 4k per thread)")
+    s.add_argument("--seeds", type=seed_type, nargs="+", default=[0, 1])
+    s.add_argument("--total-steps", type=int, default=100_000)
+    s.add_argument("--scenario", default="b")
+    s.add_argument("--num-envs", type=int, default=8)
+    s.add_argument("--parallel", type=int, default=1, help="local worker processes")
+    s.add_argument("--ray", metavar="ADDRESS", help="distribute the runs over this Ray cluster")
+    s.add_argument("--weight-msl", type=float, default=0.1)
+    s.add_argument("--weight-psl", type=float, default=0.01)
+    s.set_defaults(func=_sweep)
