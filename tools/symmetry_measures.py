@@ -26,6 +26,7 @@ import numpy as np
 import torch
 
 from cpgwalk.envs import ACTION_SIZE, OBSERVATION_BLOCKS, BatchedEnv
+from cpgwalk.rl.mirror import env_mirrors
 from cpgwalk.rl.policy_file import LoadedPolicy
 
 NUM_ENVS = 8
@@ -109,7 +110,7 @@ def main() -> None:
     for p in args.policies:
         if not p.is_file():
             raise SystemExit(f"{p}: no such policy file")
-    mirrors = BatchedEnv("b", 1).mirrors()
+    mirrors = env_mirrors()
     zero = lambda o: np.zeros((o.shape[0], ACTION_SIZE), np.float32)  # noqa: E731  (the baseline)
     baseline_states = collect_states(zero, args.seconds, args.seed)
     rows = []

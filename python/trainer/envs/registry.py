@@ -1,11 +1,8 @@
 """What the simulator offers, as Python names it: the scenarios (letter, name, Gymnasium id,
 terrain) and the physics presets. Every other module (the Gymnasium registration, the
-trainer's config, evaluate, bench, the console command) reads them from here.
-
-The letters and the preset names are the C++ core's (`_core.SCENARIOS`,
-`_core.PHYSICS_PRESETS`); the Gymnasium names are Python's. A test checks that this table
-covers `_core.SCENARIOS` exactly. When the C++ side exports its own scenario registry,
-only this module changes.
+trainer's config, evaluate, bench, the console command) reads them from here, and this
+module reads them from the C++ core (`_core.SCENARIO_REGISTRY`, `_core.PHYSICS_PRESETS`),
+where each is declared once.
 """
 from __future__ import annotations
 
@@ -17,20 +14,17 @@ from .. import _core
 @dataclass(frozen=True)
 class Scenario:
     letter: str   # the paper's (a)-(d); the C++ core's name
-    name: str     # in the Gymnasium id
-    terrain: str  # a few words for help texts
+    name: str     # the C++ registry's one-word name: flat, uneven, tilting, islands
+    env_id: str   # the Gymnasium id, e.g. cpgwalk/Coman-Flat-v0
+    doc: str      # a few words for help texts
 
     @property
-    def env_id(self) -> str:
-        return f"cpgwalk/Coman-{self.name}-v0"
+    def terrain(self) -> str:
+        return self.name
 
 
-SCENARIO_TABLE: tuple[Scenario, ...] = (
-    Scenario("a", "Flat", "flat"),
-    Scenario("b", "Uneven", "uneven"),
-    Scenario("c", "Tilting", "tilting"),
-    Scenario("d", "Islands", "islands"),
-)
+SCENARIO_TABLE: tuple[Scenario, ...] = tuple(
+    Scenario(row["letter"], row["name"], row["gym_id"], row["doc"]) for row in _core.SCENARIO_REGISTRY)
 SCENARIO_LETTERS: tuple[str, ...] = tuple(s.letter for s in SCENARIO_TABLE)
 # Gymnasium ids, one per scenario of the paper.
 ENV_IDS: dict[str, str] = {s.letter: s.env_id for s in SCENARIO_TABLE}
