@@ -129,7 +129,9 @@ def _policy_state(run):
 def test_a_killed_run_resumes_to_the_same_result(tmp_path, sig):
     """SIGKILL: nothing runs after it; SIGINT (Ctrl-C): a tidy message, exit 130. Either
     way the resumed run ends bit for bit where an uninterrupted one ends."""
-    cfg = json.dumps(dict(TINY, algorithm="ppo+psl", symmetry_weight=0.05, total_steps=30 * 2 * 64))
+    # 300 updates of 128 steps: long enough that a quiet machine cannot finish the run
+    # between its first checkpoint and the signal (30 could, in under 0.3 s).
+    cfg = json.dumps(dict(TINY, algorithm="ppo+psl", symmetry_weight=0.05, total_steps=300 * 2 * 64))
     (tmp_path / "cfg.json").write_text(cfg)
     cmd = [sys.executable, "-m", "cpgwalk", "train", "--config", str(tmp_path / "cfg.json"), "--quiet"]
     subprocess.run(cmd + ["--run-dir", str(tmp_path / "whole")], check=True, capture_output=True)
@@ -141,7 +143,7 @@ def test_a_killed_run_resumes_to_the_same_result(tmp_path, sig):
     # Let it pass its first checkpoint and get into the next updates, then SIGKILL it.
     while time.time() < deadline and not (killed / "checkpoint.pt").exists():
         time.sleep(0.05)
-    time.sleep(0.3)
+    time.sleep(0.2)
     proc.send_signal(sig)
     _, err = proc.communicate()
     if sig == signal.SIGINT:
@@ -157,7 +159,7 @@ def test_a_killed_run_resumes_to_the_same_result(tmp_path, sig):
         assert torch.equal(a[k], b[k]), k
     rows_a = (tmp_path / "whole" / "progress.csv").read_text().splitlines()
     rows_b = (killed / "progress.csv").read_text().splitlines()
-    assert len(rows_a) == len(rows_b) == 31
+    assert len(rows_a) == len(rows_b) == 301
     # Same learning figures (wall-clock columns differ).
     strip = lambda rows: [r.split(",")[:2] + r.split(",")[4:] for r in rows]  # noqa: E731
     assert strip(rows_a) == strip(rows_b)
