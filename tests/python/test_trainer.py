@@ -129,16 +129,18 @@ def _policy_state(run):
 def test_a_killed_run_resumes_to_the_same_result(tmp_path, sig):
     """SIGKILL: nothing runs after it; SIGINT (Ctrl-C): a tidy message, exit 130. Either
     way the resumed run ends bit for bit where an uninterrupted one ends."""
-    # 300 updates of 128 steps: long enough that a quiet machine cannot finish the run
-    # between its first checkpoint and the signal (30 could, in under 0.3 s).
+    # 300 updates of 128 steps: long enough that no machine finishes the run between its
+    # first checkpoint and the signal.
     cfg = json.dumps(dict(TINY, algorithm="ppo+psl", symmetry_weight=0.05, total_steps=300 * 2 * 64))
     (tmp_path / "cfg.json").write_text(cfg)
     cmd = [sys.executable, "-m", "cpgwalk", "train", "--config", str(tmp_path / "cfg.json"), "--quiet"]
     subprocess.run(cmd + ["--run-dir", str(tmp_path / "whole")], check=True, capture_output=True)
 
     killed = tmp_path / "killed"
+    # SIGINT back to its default in the child: a suite started from a background job (nohup,
+    # `cmd &`) inherits SIGINT ignored, and Python then never raises KeyboardInterrupt.
     proc = subprocess.Popen(cmd + ["--run-dir", str(killed)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                            text=True)
+                            text=True, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.time() + 120
     # Let it pass its first checkpoint and get into the next updates, then SIGKILL it.
     while time.time() < deadline and not (killed / "checkpoint.pt").exists():
