@@ -74,12 +74,10 @@ def _show(v: Any) -> str:
     return repr(v) if v == "" else str(v)
 
 
-def add_settings_flags(parser, cls, exclude: tuple[str, ...] = ()) -> None:
-    """One flag per documented field of the dataclass `cls` (but those in `exclude`)."""
+def add_settings_flags(parser, cls) -> None:
+    """One flag per documented field of the dataclass `cls`."""
     hints = typing.get_type_hints(cls)
     for f in documented_fields(cls):
-        if f.name in exclude:
-            continue
         md = f.metadata
         names = [flag_name(f.name), *md["aliases"]]
         help_text = f"{md['help']} (default: {_show(default_of(f))})"
