@@ -54,6 +54,10 @@ pybind11::dict physics_dict(const sim::PhysicsSettings& p) {
   d["ground_friction"] = p.ground_friction;
   d["body_friction"] = p.body_friction;
   d["collision_margin_m"] = p.collision_margin_m;
+  d["friction_anchor"] = p.friction_anchor;
+  d["articulated_warmstarting_factor"] = p.articulated_warmstarting_factor;
+  d["global_cfm"] = p.global_cfm;
+  d["servo_rows_on_legs"] = p.servo_rows_on_legs;
   d["servo"] = gains(p.servo);
   d["ankle_servo"] = gains(p.ankle_servo);
   return d;

@@ -29,6 +29,18 @@ if(CPGWALK_WITH_SIM)
     CPGWALK_ASSETS_DIR="${CPGWALK_SOURCE_ASSETS_DIR}"
     CPGWALK_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   gtest_discover_tests(cpgwalk_tests DISCOVERY_TIMEOUT 60)
+
+  # The physical proofs again under each preset besides the defaults: standing on every
+  # scenario, the time-step halvings, the IMU at rest, the mirror test, the anchors' stand
+  # and the zero action as the baseline (test_util.h reads CPGWALK_TEST_PHYSICS).
+  set(CPGWALK_PHYSICS_PROOFS
+      "*/StandingTest.*:TimeStep.*:WalkingTimeStep.*:Imu.*:Symmetry.Mirrored*:FrictionAnchors.Hold*:LocomotionEnv.TheZeroAction*")
+  foreach(preset iterations20 anchor dt200_rows)
+    add_test(NAME PhysicsProofs.${preset}
+             COMMAND cpgwalk_tests --gtest_filter=${CPGWALK_PHYSICS_PROOFS} --gtest_brief=1)
+    set_tests_properties(PhysicsProofs.${preset} PROPERTIES ENVIRONMENT CPGWALK_TEST_PHYSICS=${preset}
+                         LABELS physics TIMEOUT 900)
+  endforeach()
 endif()
 
 # The engine alone, configured as a machine without Bullet sees it (engine_only_build.cmake).

@@ -116,6 +116,14 @@ TEST(PhysicsPresets, NamedSettingsAndAClearErrorForOthers) {
   EXPECT_EQ(physics_preset("default").solver_iterations, PhysicsSettings{}.solver_iterations);
   EXPECT_EQ(physics_preset("iterations20").solver_iterations, 20);
   EXPECT_EQ(physics_preset("iterations20").time_step_s, PhysicsSettings{}.time_step_s);
+  EXPECT_FALSE(physics_preset("default").friction_anchor);
+  EXPECT_FALSE(physics_preset("iterations20").friction_anchor);
+  EXPECT_TRUE(physics_preset("anchor").friction_anchor);
+  EXPECT_EQ(physics_preset("anchor").solver_iterations, PhysicsSettings{}.solver_iterations);
+  const PhysicsSettings dt200 = physics_preset("dt200_rows");
+  EXPECT_EQ(dt200.time_step_s, 1.0 / 200.0);
+  EXPECT_TRUE(dt200.servo_rows_on_legs && dt200.friction_anchor);
+  EXPECT_EQ(dt200.solver_iterations, 12);
   try {
     physics_preset("fast");
     FAIL() << "no error for an unknown preset";

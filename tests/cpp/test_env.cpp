@@ -19,6 +19,7 @@ EnvConfig env_config(const std::string& scenario) {
   EnvConfig c;
   c.scenario = scenario;
   c.model_path = test::coman_urdf();
+  c.physics = test::test_physics();
   return c;
 }
 
@@ -158,6 +159,7 @@ TEST(LocomotionEnv, TheZeroActionIsTheBaseline) {
     w.scenario = "a";
     w.seed = 4;
     w.model_path = cfg.model_path;
+    w.physics = cfg.physics;
     return w;
   }());
   WalkControllerConfig cc;

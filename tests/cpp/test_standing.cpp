@@ -1,6 +1,9 @@
 // COMAN stands at its nominal pose under position control on every scenario's start.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "test_util.h"
 
 namespace cpgwalk::sim {
@@ -49,6 +52,44 @@ TEST_P(StandingTest, Stands30SecondsWithoutDrifting) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllScenarios, StandingTest, ::testing::Values("a", "b", "c", "d"));
+
+// Without friction anchors Bullet's friction acts on velocities only, and the unconverged
+// solve lets the standing feet creep in yaw until they slip (default: about 5e-6 rad per
+// step, a 0.06 rad/s slip at 16.7 s; docs/physics_anchor.md). Anchors hold each contact
+// point where it touched down.
+TEST(FrictionAnchors, HoldTheStandingFeetStill) {
+  WorldConfig c = test::coman_config("a", 2);
+  c.physics.friction_anchor = true;
+  World w(c);
+  const auto& m = w.robot().model();
+  const NamedFrame right = m.frame("r_sole"), left = m.frame("l_sole");
+  w.step(static_cast<int>(std::lround(3.5 / w.time_step_s())));
+  const Eigen::Isometry3d r0 = w.robot().frame_pose(right), l0 = w.robot().frame_pose(left);
+  const int every = static_cast<int>(std::lround(0.01 / w.time_step_s()));
+  double max_gyro_rad_s = 0.0;
+  for (int i = 0; i < 2650; ++i) {  // 26.5 s, read every 10 ms
+    w.step(every);
+    max_gyro_rad_s = std::max(max_gyro_rad_s, w.sensors().imu_angular_velocity_rad_s.norm());
+  }
+  const auto turned_rad = [](const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+    return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();
+  };
+  EXPECT_LT(max_gyro_rad_s, 0.005);
+  EXPECT_LT(turned_rad(r0, w.robot().frame_pose(right)), 1e-4);
+  EXPECT_LT(turned_rad(l0, w.robot().frame_pose(left)), 1e-4);
+}
+
+// The same stand without anchors creeps: the test above measures what they change.
+TEST(FrictionAnchors, WithoutThemTheDefaultFeetCreep) {
+  WorldConfig c = test::coman_config("a", 2);
+  c.physics = PhysicsSettings{};
+  World w(c);
+  const NamedFrame right = w.robot().model().frame("r_sole");
+  w.step(static_cast<int>(std::lround(3.5 / w.time_step_s())));
+  const Eigen::Isometry3d r0 = w.robot().frame_pose(right);
+  w.step(static_cast<int>(std::lround(10.0 / w.time_step_s())));
+  EXPECT_GT(Eigen::AngleAxisd(r0.linear().transpose() * w.robot().frame_pose(right).linear()).angle(), 1e-3);
+}
 
 TEST(TimeStep, HalvingTheStepDoesNotChangeStanding) {
   WorldConfig fine = test::coman_config("b", 3);

@@ -1,6 +1,7 @@
 // Shared helpers for the C++ tests.
 #pragma once
 
+#include <cstdlib>
 #include <string>
 
 #include "cpgwalk/sim/world/world.h"
@@ -12,8 +13,17 @@ inline std::string test_data(const std::string& name) {
   return std::string(CPGWALK_TEST_DATA_DIR) + "/" + name;
 }
 
+/// The physics of COMAN in these tests: the defaults, or the preset CPGWALK_TEST_PHYSICS
+/// names. ctest runs the physical proofs once more under each non-default preset
+/// (tests/cpp/CMakeLists.txt); an unknown name fails every test with the accepted list.
+inline sim::PhysicsSettings test_physics() {
+  const char* preset = std::getenv("CPGWALK_TEST_PHYSICS");
+  return preset && *preset ? sim::physics_preset(preset) : sim::PhysicsSettings{};
+}
+
 inline sim::WorldConfig coman_config(const std::string& scenario, std::uint64_t seed = 1) {
   sim::WorldConfig c;
+  c.physics = test_physics();
   c.scenario = scenario;
   c.seed = seed;
   c.model_path = coman_urdf();

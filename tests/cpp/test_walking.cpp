@@ -95,10 +95,11 @@ TEST(WalkingTimeStep, HalvingThePhysicsStepDoesNotChangeTheOutcome) {
   WorldConfig coarse = test::coman_config("a", 2), fine = coarse;
   fine.physics.time_step_s /= 2.0;
   const WalkRun a = walk(coarse, cmd, 15.0);
-  // Same engine rate (200 Hz): the controller derives 4 physics steps per update at 1/800 s.
+  // Same engine rate (200 Hz): the controller derives twice the physics steps per update
+  // (4 at 1/800 s).
   World world(fine);
   WalkController controller(world);
-  ASSERT_EQ(controller.config().physics_steps_per_update, 4);
+  ASSERT_EQ(controller.config().physics_steps_per_update, 2 * physics_steps_per_update(coarse.physics.time_step_s));
   const int stand = static_cast<int>(1.0 / controller.update_period_s());
   for (int i = 0; i < stand; ++i) controller.step();
   controller.engine().set_command(cmd);

@@ -24,8 +24,10 @@ def test_a_world_accepts_letter_and_name(entry):
 
 
 def test_physics_presets_carry_every_setting():
-    assert list(_core.PHYSICS_PRESETS) == ["default", "iterations20"]
+    assert list(_core.PHYSICS_PRESETS) == ["default", "iterations20", "anchor", "dt200_rows"]
     d = _core.physics_settings()
+    assert not d["friction_anchor"] and not d["servo_rows_on_legs"]
+    assert d["articulated_warmstarting_factor"] == 0.0 and d["global_cfm"] == 0.0
     assert d["time_step_s"] == _core.DEFAULT_TIME_STEP_S
     assert d["solver_iterations"] == _core.DEFAULT_SOLVER_ITERATIONS
     assert d["servo"] == {"kp_nm_per_rad": 1000.0, "kd_nms_per_rad": 20.0}
@@ -34,7 +36,14 @@ def test_physics_presets_carry_every_setting():
     assert it20["solver_iterations"] == 20
     assert {k: v for k, v in it20.items() if k != "solver_iterations"} == \
         {k: v for k, v in d.items() if k != "solver_iterations"}
-    with pytest.raises(ValueError, match="accepted: default, iterations20"):
+    # Each other preset differs from its parent in the fields it names, and only there.
+    def differs(preset, parent):
+        a, b = _core.physics_settings(preset), _core.physics_settings(parent)
+        return {k for k in a if a[k] != b[k]}
+    assert differs("anchor", "default") == {"friction_anchor"}
+    assert differs("dt200_rows", "anchor") == {"time_step_s", "solver_iterations", "servo_rows_on_legs",
+                                               "articulated_warmstarting_factor", "global_cfm"}
+    with pytest.raises(ValueError, match="accepted: default, iterations20, anchor"):
         _core.physics_settings("moon")
 
 

@@ -164,3 +164,17 @@ def test_record_writes_a_replay_or_says_why_not(tmp_path, capsys):
     assert [f.name for f in files] == ["baseline_a_0N.html"]
     assert files[0].stat().st_size > 0
     assert json.loads(out)["replays"] == {"baseline/a/0": str(files[0])}
+
+
+def test_policy_files_sharing_a_name_are_labelled_by_the_shortest_distinguishing_path():
+    from cpgwalk.evaluation.table import policy_labels
+    labels = policy_labels(["baseline", "runs/recipe/control/policy.pt", "runs/recipe/gamma0995/policy.pt",
+                            "other/b_psl/snapshots/step_10M.pt", "shipped"])
+    assert labels == {"baseline": "Baseline", "shipped": "Ours (shipped)",
+                      "runs/recipe/control/policy.pt": "Ours (control/policy.pt)",
+                      "runs/recipe/gamma0995/policy.pt": "Ours (gamma0995/policy.pt)",
+                      "other/b_psl/snapshots/step_10M.pt": "Ours (step_10M.pt)"}
+    # The same file twice (an absolute and a relative spelling are different rows) and a
+    # path that is a suffix of another still get distinct labels.
+    labels = policy_labels(["a/policy.pt", "x/a/policy.pt"])
+    assert len(set(labels.values())) == 2

@@ -109,7 +109,6 @@ std::string velocity_violation(double vx, double vy, double vtheta, double step_
 GaitOptions parse_gait_options(const std::vector<std::string>& args) {
   GaitOptions o;
   o.step_duration_s = engine::WalkCommand{}.duration_s;
-  o.physics_dt_s = sim::PhysicsSettings{}.time_step_s;
   bool velocity_given = false;
 
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -173,6 +172,15 @@ GaitOptions parse_gait_options(const std::vector<std::string>& args) {
       o.physics_dt_s = parse_double(flag, next());
       require(o.physics_dt_s > 0 && o.physics_dt_s <= sim::kMaxTimeStep_s, flag, o.physics_dt_s,
               "must be in (0, " + fmt(sim::kMaxTimeStep_s) + "] s");
+    } else if (flag == "--physics") {
+      o.physics_preset = next();
+      try {
+        sim::physics_preset(o.physics_preset);
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("--physics: ") + e.what());
+      }
+    } else if (flag == "--iterations") {
+      o.solver_iterations = static_cast<int>(parse_integer(flag, next(), 1, 1000));
     } else if (flag == "--stand-seconds") {
       o.stand_seconds = parse_double(flag, next());
       require(o.stand_seconds >= 0, flag, o.stand_seconds, "must be >= 0 s");
@@ -221,6 +229,9 @@ GaitOptions parse_gait_options(const std::vector<std::string>& args) {
   }
 
   // Cross-flag checks, once every flag is known.
+  const sim::PhysicsSettings preset = sim::physics_preset(o.physics_preset);
+  if (o.physics_dt_s == 0.0) o.physics_dt_s = preset.time_step_s;
+  if (o.solver_iterations == 0) o.solver_iterations = preset.solver_iterations;
   const engine::CommandLimits limits = engine::EngineConfig{}.limits;
   if (!(o.step_duration_s >= limits.lower.duration_s && o.step_duration_s <= limits.upper.duration_s)) {
     throw UsageError("--step-duration: " + fmt(o.step_duration_s) + " s is outside the engine's range [" +
@@ -244,6 +255,13 @@ GaitOptions parse_gait_options(const std::vector<std::string>& args) {
                      fmt(o.seconds) + " s");
   }
   return o;
+}
+
+sim::PhysicsSettings gait_physics(const GaitOptions& o) {
+  sim::PhysicsSettings p = sim::physics_preset(o.physics_preset);
+  if (o.physics_dt_s > 0.0) p.time_step_s = o.physics_dt_s;
+  if (o.solver_iterations > 0) p.solver_iterations = o.solver_iterations;
+  return p;
 }
 
 std::string gait_usage() {
@@ -274,9 +292,15 @@ std::string gait_usage() {
     << t << ", in [" << limits.lower.duration_s << ", " << limits.upper.duration_s << "]\n"
     << "  --seconds S            total simulated time, standing included, default 10\n"
        "  --stand-seconds S      standing (engine Idle) before walking starts, default 1\n"
-       "  --physics-dt S         physics step, default "
-    << sim::PhysicsSettings{}.time_step_s
-    << " s; the engine runs every round(" << engine::kUpdatePeriod_s << " / dt) steps\n"
+       "  --physics-dt S         physics step, default the preset's ("
+    << sim::PhysicsSettings{}.time_step_s << " s for '" << sim::kDefaultPhysicsPreset
+    << "'); the engine runs every round(" << engine::kUpdatePeriod_s << " / dt) steps\n"
+       "  --physics PRESET       physics settings by name, default '" << sim::kDefaultPhysicsPreset << "' (";
+  for (std::size_t i = 0; i < sim::physics_preset_names().size(); ++i) {
+    s << (i ? ", " : "") << sim::physics_preset_names()[i];
+  }
+  s << ")\n"
+       "  --iterations N         solver iterations, default the preset's\n"
        "  --noise F              observation noise half-width (0.1 = +-10 %), default 0\n"
        "  --param NAME=VALUE     set a walk-engine parameter (repeatable), e.g. com_height=0.5\n"
        "  --schedule FILE        a command schedule instead of --vx/--vy/--vtheta (below)\n"

@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "cpgwalk/sim/physics/physics_settings.h"
+
 namespace cpgwalk::apps {
 
 /// A bad command line or input file: the message is for the user, the exit code is 2.
@@ -25,7 +27,9 @@ struct GaitOptions {
   /// Total simulated time (s), standing phase included (like `cpgwalk demo --seconds`).
   double seconds = 10.0;
   double step_duration_s = 0.0;   // set to WalkCommand{}.duration_s by the parser
-  double physics_dt_s = 0.0;      // set to PhysicsSettings{}.time_step_s by the parser
+  double physics_dt_s = 0.0;      // set to the preset's time step by the parser
+  std::string physics_preset = sim::kDefaultPhysicsPreset;  // --physics: a named PhysicsSettings
+  int solver_iterations = 0;      // set to the preset's by the parser
   double stand_seconds = 1.0;     // standing (engine Idle) before walking starts
   double noise = 0.0;             // observation-noise half-width, fraction
   std::vector<std::pair<std::string, double>> params;  // --param name=value, in order
@@ -48,6 +52,9 @@ GaitOptions parse_gait_options(const std::vector<std::string>& args);
 
 /// The --help text (flags, schedule format, fall rule, outputs, exit codes).
 std::string gait_usage();
+
+/// The physics the options select: the preset with --physics-dt and --iterations applied.
+sim::PhysicsSettings gait_physics(const GaitOptions& o);
 
 /// Empty if (vx, vy, vtheta) is a command the engine accepts at `step_duration_s`;
 /// otherwise a message naming the component (as `vx`, `vy` or `vtheta`) and its allowed

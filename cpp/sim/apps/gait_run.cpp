@@ -172,7 +172,7 @@ GaitSummary run_gait(const GaitOptions& o, const std::vector<ScheduleEntry>& sch
   wc.scenario = o.scenario;
   wc.seed = o.seed;
   wc.model_path = model_path;
-  wc.physics.time_step_s = o.physics_dt_s;
+  wc.physics = gait_physics(o);
   wc.observation_noise = o.noise;
   sim::World world(wc);
 

@@ -69,7 +69,8 @@ std::string gait_summary_json(const GaitSummary& s, const GaitOptions& o, const 
   j.key("step_duration_s").value(o.step_duration_s);
   j.key("physics_dt_s").value(o.physics_dt_s);
   j.key("physics_steps_per_update").value(s.physics_steps_per_update);
-  j.key("solver_iterations").value(sim::PhysicsSettings{}.solver_iterations);
+  j.key("physics_preset").value(o.physics_preset);
+  j.key("solver_iterations").value(o.solver_iterations);
   j.key("engine_period_s").value(s.engine_period_s);
   j.key("noise").value(o.noise);
   j.key("schedule");

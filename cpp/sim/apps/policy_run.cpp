@@ -25,7 +25,7 @@ PolicySummary run_policy(const GaitOptions& o, const std::string& model_path, st
   sim::EnvConfig cfg;
   cfg.scenario = o.scenario;
   cfg.model_path = model_path;
-  cfg.physics.time_step_s = o.physics_dt_s;
+  cfg.physics = gait_physics(o);
   cfg.max_episode_s = o.seconds;
   cfg.push_force_n = o.push_force_n;
   cfg.observation_noise = o.noise;

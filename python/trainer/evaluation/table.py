@@ -36,6 +36,25 @@ def _cell(value: Optional[float], ci: Optional[float], paper: Optional[float], k
     return f"{ours} ({paper_s})"
 
 
+def policy_labels(policies: list[str]) -> dict[str, str]:
+    """Row labels: "Baseline", "Ours (shipped)", else "Ours (<path>)" with the shortest
+    trailing part of each policy file's path that tells it from the other files
+    (runs/a/policy.pt and runs/b/policy.pt become a/policy.pt and b/policy.pt)."""
+    files = [p for p in policies if p not in ("baseline", "shipped")]
+    parts = {p: Path(p).parts for p in files}
+
+    def tail(p: str, k: int) -> tuple[str, ...]:
+        return parts[p][-k:]
+
+    labels = {"baseline": "Baseline", "shipped": "Ours (shipped)"}
+    for p in files:
+        k = 1
+        while k < len(parts[p]) and any(q != p and tail(q, k) == tail(p, k) for q in files):
+            k += 1
+        labels[p] = f"Ours ({Path(*tail(p, k))})"
+    return labels
+
+
 def markdown_table(result: dict) -> str:
     """Table I in the paper's layout: rows policy x force, per scenario t (s) and r/t;
     each cell is ours, with the paper's figure in parentheses."""
@@ -43,13 +62,14 @@ def markdown_table(result: dict) -> str:
     scen = list(SCENARIO_LETTERS)
     by = {(r["policy"], r["scenario"], float(r["force_n"])): r for r in result["rows"]}
     policies = list(dict.fromkeys(r["policy"] for r in result["rows"]))
+    labels = policy_labels(policies)
     lines = [
         "| | Force | " + " | ".join(f"({s}) t (s) | ({s}) r/t" for s in scen) + " |",
         "|---|---|" + "---|---|" * len(scen),
     ]
     for p in policies:
         kind = "baseline" if p == "baseline" else "ours"
-        label = "Baseline" if kind == "baseline" else f"Ours ({p if p == 'shipped' else Path(p).name})"
+        label = labels[p]
         forces = list(dict.fromkeys(float(r["force_n"]) for r in result["rows"] if r["policy"] == p))
         for j, f in enumerate(forces):
             paper = PAPER_TABLE_I.get((kind, int(f)) if float(f).is_integer() else (kind, f), {})

@@ -34,6 +34,9 @@ gait_expect_usage_error(flag.param_out_of_range "--param: walk parameter 'com_he
   --param com_height=0.9)
 gait_expect_usage_error(flag.schedule_and_velocity "--schedule and --vx/--vy/--vtheta are exclusive"
   --vx 0.1 --schedule ${_gait_data_dir}/gait_schedule_ok.txt)
+gait_expect_usage_error(flag.unknown_physics
+  "--physics: unknown physics preset 'moon' \\(accepted: default, iterations20, anchor, dt200_rows\\)" --physics moon)
+gait_expect_usage_error(flag.iterations_out_of_range "--iterations" --iterations 0)
 gait_expect_usage_error(flag.model_missing "--model: cannot read" --model ${_gait_out_dir}/no_such.urdf)
 
 gait_expect_usage_error(schedule.unreadable "no_such_schedule.txt: cannot read the schedule file"
@@ -82,6 +85,16 @@ add_test(NAME gait.walk_forward_10s
                  -P ${_gait_tests_dir}/check_summary.cmake
                  -- --scenario a --vx 0.2 --vy 0 --vtheta 0 --seconds 10 --quiet)
 set_tests_properties(gait.walk_forward_10s PROPERTIES LABELS "gait" TIMEOUT 300)
+
+# The same walk under the 1/200 s preset (its engine still at 200 Hz: one physics step
+# per update); the summary names the physics it ran.
+add_test(NAME gait.walk_forward_10s_dt200_rows
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:cpgwalk-gait>
+                 -DSUMMARY=${_gait_out_dir}/walk_forward_10s_dt200_rows.json
+                 "-DCHECKS=fell=OFF|physics_preset=dt200_rows|solver_iterations=12..12|physics_dt_s=0.005..0.005|mean_velocity/0=0.16..0.20|mean_velocity/1=-0.02..0.02|steps_taken=28..32"
+                 -P ${_gait_tests_dir}/check_summary.cmake
+                 -- --scenario a --vx 0.2 --vy 0 --vtheta 0 --seconds 10 --physics dt200_rows --quiet)
+set_tests_properties(gait.walk_forward_10s_dt200_rows PROPERTIES LABELS "gait" TIMEOUT 300)
 
 # The sample schedule: three segments (forward, forward + turn, in place), no fall, and
 # the commanded velocity is the time average of the schedule over the 5 s of walking:

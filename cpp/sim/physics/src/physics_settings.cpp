@@ -11,8 +11,21 @@ const std::vector<std::pair<std::string, PhysicsSettings>>& presets() {
   static const std::vector<std::pair<std::string, PhysicsSettings>> table = [] {
     PhysicsSettings iterations20;
     iterations20.solver_iterations = 20;
+    PhysicsSettings anchor;
+    anchor.friction_anchor = true;
+    // 1/200 s needs the leg servos inside the solver (an explicit PD at this step rings),
+    // and of the iteration counts measured only 12 passes every proof with it.
+    PhysicsSettings dt200_rows;
+    dt200_rows.time_step_s = 1.0 / 200.0;
+    dt200_rows.solver_iterations = 12;
+    dt200_rows.servo_rows_on_legs = true;
+    dt200_rows.articulated_warmstarting_factor = 0.85;
+    dt200_rows.global_cfm = 1e-4;
+    dt200_rows.friction_anchor = true;
     return std::vector<std::pair<std::string, PhysicsSettings>>{{kDefaultPhysicsPreset, PhysicsSettings{}},
-                                                                {"iterations20", iterations20}};
+                                                                {"iterations20", iterations20},
+                                                                {"anchor", anchor},
+                                                                {"dt200_rows", dt200_rows}};
   }();
   return table;
 }

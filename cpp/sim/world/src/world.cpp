@@ -36,6 +36,13 @@ void validate(const PhysicsSettings& p) {
     throw std::invalid_argument("physics.gravity_mps2 must be in [0, 30] m/s^2, got " +
                                 std::to_string(p.gravity_mps2));
   }
+  if (!(p.articulated_warmstarting_factor >= 0.0 && p.articulated_warmstarting_factor <= 1.0)) {
+    throw std::invalid_argument("physics.articulated_warmstarting_factor must be in [0, 1], got " +
+                                std::to_string(p.articulated_warmstarting_factor));
+  }
+  if (!(p.global_cfm >= 0.0 && p.global_cfm <= 1.0)) {
+    throw std::invalid_argument("physics.global_cfm must be in [0, 1], got " + std::to_string(p.global_cfm));
+  }
 }
 
 MultiBodyRobot::Options robot_options(const WorldConfig& c) {
@@ -85,6 +92,11 @@ World::World(const WorldConfig& config) : config_(config), rng_(config.seed) {
   info.m_frictionERP = config_.physics.friction_erp;
   info.m_linearSlop = config_.physics.linear_slop_m;
   info.m_warmstartingFactor = config_.physics.warmstarting_factor;
+  if (config_.physics.articulated_warmstarting_factor > 0.0) {
+    info.m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
+    info.m_articulatedWarmstartingFactor = config_.physics.articulated_warmstarting_factor;
+  }
+  info.m_globalCfm = config_.physics.global_cfm;
   info.m_leastSquaresResidualThreshold = config_.physics.residual_threshold;
   info.m_minimumSolverBatchSize = config_.physics.minimum_solver_batch_size;
   if (config_.physics.pyramid_friction) info.m_solverMode |= SOLVER_DISABLE_IMPLICIT_CONE_FRICTION;
@@ -104,9 +116,19 @@ World::World(const WorldConfig& config) : config_(config), rng_(config.seed) {
     for (int b : {right_foot_body_, left_foot_body_}) {
       auto* col = robot_->multibody()->getLink(b - 1).m_collider;
       col->setFriction(config_.physics.foot_friction);
+      if (config_.physics.friction_anchor) {
+        col->setCollisionFlags(col->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
+      }
     }
     robot_->set_gains(servo_gains(config_.physics, &ServoGains::kp_nm_per_rad),
                       servo_gains(config_.physics, &ServoGains::kd_nms_per_rad));
+    if (config_.physics.servo_rows_on_legs) {
+      std::vector<int> legs;
+      for (int j = 0; j < kNumJoints; ++j) {
+        if (is_leg_joint(j)) legs.push_back(j);
+      }
+      robot_->set_solver_servo_joints(legs);
+    }
   } else {
     imu_frame_ = model.frames.front();
     torso_frame_ = model.frames.front();

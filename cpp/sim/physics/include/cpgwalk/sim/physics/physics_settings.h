@@ -52,16 +52,37 @@ struct PhysicsSettings {
   double body_friction = 0.5;
   double collision_margin_m = 0.001;
 
+  /// Friction anchors on the two foot colliders (CF_HAS_FRICTION_ANCHOR; Bullet marks a
+  /// contact point when either collider has the flag). An anchored point keeps where it
+  /// touched while its friction impulse is inside the cone, and each friction row also
+  /// corrects the tangential gap by friction_erp per step. Without them friction acts on
+  /// velocities only and an unconverged solve lets a loaded standing foot creep in yaw
+  /// (docs/physics_anchor.md).
+  bool friction_anchor = false;
+  /// Share of last step's impulses a multibody contact starts from
+  /// (SOLVER_USE_ARTICULATED_WARMSTARTING; `warmstarting_factor` is for rigid bodies only);
+  /// 0: off.
+  double articulated_warmstarting_factor = 0.0;
+  /// Bullet's global constraint-force mixing (m_globalCfm): softens contacts and limits.
+  double global_cfm = 0.0;
+  /// The twelve leg servos also as soft rows of Bullet's solver (MultiBodyRobot's servo
+  /// rows), so that the servo law holds under the contacts the solver finds, not only the
+  /// predicted ones: what lets the servos run at 1/200 s.
+  bool servo_rows_on_legs = false;
+
   /// COMAN's servo gains, tuned together with `time_step_s`: stiff everywhere, the four
   /// ankle joints softer (an ankle torque beyond what the sole carries tips the foot).
   ServoGains servo{1000.0, 20.0};
   ServoGains ankle_servo{500.0, 5.0};
 };
 
-/// Named settings: "default" (the defaults above) and "iterations20" (the same with 20
-/// solver iterations, the previous default: policies trained under it are evaluated and
-/// resumed with it, and the benchmark compares the two). Throws std::invalid_argument
-/// naming the accepted presets.
+/// Named settings: "default" (the defaults above); "iterations20" (the same with 20 solver
+/// iterations, the previous default: policies trained under it are evaluated and resumed
+/// with it); "anchor" (the defaults with friction anchors on the feet); "dt200_rows"
+/// (1/200 s, the leg servos as solver rows, articulated warm starting 0.85, global CFM
+/// 1e-4, anchors, 12 iterations). A run records its preset by name, so a preset's settings
+/// never change once runs use it. Measured in docs/physics_anchor.md.
+/// Throws std::invalid_argument naming the accepted presets.
 PhysicsSettings physics_preset(const std::string& name);
 /// The preset of the defaults, what every run takes unless told otherwise.
 inline constexpr const char* kDefaultPhysicsPreset = "default";
