@@ -17,7 +17,7 @@ WalkController::WalkController(World& world, WalkControllerConfig config)
     throw std::invalid_argument("residual_cutoff_hz must be >= 0");
   }
   if (config_.physics_steps_per_update < 0) {
-    throw std::invalid_argument("physics_steps_per_update must be >= 1 (0: derived from the time step), got " +
+    throw std::invalid_argument("physics_steps_per_update must be >= 0 (0: derived from the time step), got " +
                                 std::to_string(config_.physics_steps_per_update));
   }
   if (config_.physics_steps_per_update == 0) {

@@ -20,7 +20,7 @@ void require(bool ok, const std::string& what) {
 
 LocomotionEnv::LocomotionEnv(const EnvConfig& config, std::uint64_t seed) : config_(config) {
   require(config_.engine_updates_per_step >= 1, "engine_updates_per_step must be >= 1");
-  require(config_.physics_steps_per_update >= 0, "physics_steps_per_update must be >= 1 (0: derived)");
+  require(config_.physics_steps_per_update >= 0, "physics_steps_per_update must be >= 0 (0: derived from the time step)");
   require(config_.max_episode_s >= 0.0, "max_episode_s must be >= 0 (0: no limit)");
   require(config_.push_force_n >= 0.0 && std::isfinite(config_.push_force_n), "push_force_n must be >= 0");
   require(config_.push_interval_s > 0.0, "push_interval_s must be > 0");
