@@ -5,8 +5,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh --test
 . .venv/bin/activate
+# CPGWALK_WITH_SIM=ON: a machine without Bullet/tinyxml2 fails the configure instead of
+# silently running only the engine tests.
 cmake -S . -B build/ctest -G Ninja -DCMAKE_BUILD_TYPE=Release -DCPGWALK_BUILD_PYTHON=OFF \
-      ${CPGWALK_CMAKE_ARGS:-}
+      -DCPGWALK_WITH_SIM=ON ${CPGWALK_CMAKE_ARGS:-}
 cmake --build build/ctest
 ctest --test-dir build/ctest --output-on-failure -j2
 python -m pytest -q tests/python
@@ -17,7 +19,7 @@ python -m pytest -q tests/python
 # CPGWALK_SKIP_SANITIZE=1 to skip this part locally.
 if [ "${CPGWALK_SKIP_SANITIZE:-0}" != "1" ]; then
   cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCPGWALK_BUILD_PYTHON=OFF \
-        -DCPGWALK_SANITIZE=ON
+        -DCPGWALK_WITH_SIM=ON -DCPGWALK_SANITIZE=ON
   cmake --build build/asan
   ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
     ctest --test-dir build/asan --output-on-failure -j2 -E 'CommandGrid|Gait'
