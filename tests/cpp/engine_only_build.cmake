@@ -11,8 +11,16 @@ function(run)
 endfunction()
 
 file(REMOVE_RECURSE "${BIN}")
+# PKG_CONFIG_LIBDIR (an empty folder) replaces pkg-config's default search path, but
+# pkg-config still searches PKG_CONFIG_PATH first, and pkg_check_modules adds
+# <prefix>/lib/pkgconfig for every CMAKE_PREFIX_PATH (variable or environment),
+# CMAKE_FRAMEWORK_PATH and CMAKE_APPBUNDLE_PATH: drop the first from the environment
+# and turn the second off, so neither can lead the nested configure to a Bullet. The
+# prefix paths themselves stay, for find_package(Eigen3).
+unset(ENV{PKG_CONFIG_PATH})
 run(${CMAKE_COMMAND} -E env PKG_CONFIG_LIBDIR=${BIN}/no-pkgconfig
-    ${CMAKE_COMMAND} -S "${SRC}" -B "${BIN}" -G "${GENERATOR}" -DCMAKE_BUILD_TYPE=Release)
+    ${CMAKE_COMMAND} -S "${SRC}" -B "${BIN}" -G "${GENERATOR}" -DCMAKE_BUILD_TYPE=Release
+    -DPKG_CONFIG_USE_CMAKE_PREFIX_PATH=OFF)
 if(NOT out MATCHES "no simulator")
   message(FATAL_ERROR "the configure step found a simulator where none should be:\n${out}")
 endif()
