@@ -39,7 +39,7 @@ PYTHON=${PYTHON:-python3}
 python -m pip install -q --upgrade pip
 python -c "import torch" 2>/dev/null || python -m pip install -q torch==2.13.0
 if [ "$WITH_TESTS" = 1 ]; then
-  python -m pip install -q "${EDITABLE[@]}" ".[test]"
+  python -m pip install -q ${EDITABLE[@]+"${EDITABLE[@]}"} ".[test]"
 else
-  python -m pip install -q "${EDITABLE[@]}" .
+  python -m pip install -q ${EDITABLE[@]+"${EDITABLE[@]}"} .
 fi
