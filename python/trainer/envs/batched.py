@@ -21,7 +21,7 @@ OBSERVATION_BLOCKS: list[dict] = _core.OBSERVATION_BLOCKS
 ACTION_BLOCKS: list[dict] = _core.ACTION_BLOCKS
 SYMMETRIES: list[dict] = _core.SYMMETRIES
 FALL_REASONS: list[str] = _core.FALL_REASONS
-# Resource bounds of one batch (cpp/sim/include/cpgwalk/sim/batched_env.h says why).
+# Resource bounds of one batch (cpp/sim/env/include/cpgwalk/sim/env/batched_env.h says why).
 MAX_ENVS: int = _core.MAX_ENVS
 MAX_THREADS: int = _core.MAX_THREADS
 # The keyword options of BatchedEnv (and of the Gymnasium envs, which pass them on).

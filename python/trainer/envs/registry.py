@@ -31,7 +31,7 @@ ENV_IDS: dict[str, str] = {s.letter: s.env_id for s in SCENARIO_TABLE}
 # "a (flat), b (uneven), c (tilting), d (islands)"
 SCENARIO_HELP = ", ".join(f"{s.letter} ({s.terrain})" for s in SCENARIO_TABLE)
 
-# Physics presets (solver settings): cpp/sim/src/physics_settings.cpp declares them.
+# Physics presets (solver settings): cpp/sim/physics/src/physics_settings.cpp declares them.
 PHYSICS_PRESETS: tuple[str, ...] = tuple(_core.PHYSICS_PRESETS)
 DEFAULT_PHYSICS_PRESET = "default"
 # Runs and results written before physics presets existed ran under these settings.

@@ -1,5 +1,5 @@
 """Export a policy file to the plain-text MLP format the C++ side reads
-(cpp/sim/include/cpgwalk/sim/mlp_policy.h documents it)."""
+(cpp/sim/env/include/cpgwalk/sim/env/mlp_policy.h documents it)."""
 from __future__ import annotations
 
 from pathlib import Path

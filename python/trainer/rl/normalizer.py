@@ -3,7 +3,7 @@ observations (Chan et al. parallel update), saved with the model and restored on
 resume, and the two ways they are applied, z = clip((obs - mean) / sqrt(var + eps), +-clip):
 
 - `normalize`, in float64 numpy, for a saved policy (`policy_file.LoadedPolicy`): the same
-  arithmetic as the C++ MlpPolicy (cpp/sim/include/cpgwalk/sim/mlp_policy.h), which is
+  arithmetic as the C++ MlpPolicy (cpp/sim/env/include/cpgwalk/sim/env/mlp_policy.h), which is
   why the two agree to 1e-5;
 - `frozen()`, float32 torch tensors fixed between updates, for the learner
   (`agent.PpoAgent`): its networks run in float32 and the statistics must not move within
