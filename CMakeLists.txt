@@ -79,6 +79,6 @@ endif()
 
 if(DEFINED SKBUILD)
   # The Python package `cpgwalk` (the source folder python/trainer) is copied by
-  # scikit-build-core (pyproject.toml: wheel.packages); the assets go beside `_core`.
+  # scikit-build-core (pyproject.toml: wheel.force-include); the assets go beside `_core`.
   install(DIRECTORY assets/ DESTINATION cpgwalk/assets)
 endif()
