@@ -12,7 +12,7 @@
 #            LocomotionEnv, BatchedEnv, thread pool, MlpPolicy   (control)
 #   replay   scene snapshots                                     (env)
 #   bench    physics and engine benchmarks                       (env); linked only by
-#            the bindings and the apps, never by a wing.
+#            the bindings (_core), never by a wing, the apps or the tests.
 
 # cpgwalk_wing(<wing> DEPS <targets...> [PRIVATE_DEPS <targets...>]): the library
 # cpgwalk_sim_<wing> from <wing>/src/*.cpp, headers in <wing>/include.
