@@ -72,7 +72,7 @@ std::vector<ObservationTerm> make_terms() {
       // The phase is that of the current step; which foot supports is the separate support
       // term, which flips (so Idle, phase 0 and no support, mirrors onto itself).
       {ObsTerm::kPhase, "phase", "1", same(ObsTerm::kPhase, 1.0), false, identity_mirror(ObsTerm::kPhase),
-       "sin and cos of 2 pi x the phase of the current step, 0 in Idle and at a step start",
+       "sin and cos of 2 pi x the phase of the current step: 0 and 1 in Idle and at a step start",
        [](const ObservationInputs& in, double* raw) {
          raw[0] = std::sin(2 * M_PI * in.engine->phase);
          raw[1] = std::cos(2 * M_PI * in.engine->phase);
