@@ -7,7 +7,6 @@ resident memory (VmRSS) at the start, after the first round and at the end, the 
 (VmHWM), and the wall time."""
 from __future__ import annotations
 
-import json
 import math
 import sys
 import time
@@ -155,10 +154,3 @@ def format_soak(r: dict) -> str:
     ]
     lines += [f"  error: {m}" for m in r["error_messages"]]
     return "\n".join(lines)
-
-
-def run_command(args) -> int:
-    r = soak(steps=args.soak_steps, num_envs=args.soak_envs, threads=args.soak_threads, force_n=args.soak_force,
-             noise=args.soak_noise, seed=args.soak_seed)
-    print(json.dumps(r, indent=2) if args.json else format_soak(r))
-    return 0
