@@ -131,7 +131,7 @@ def plot_trajectories(trace: WalkTrace, out: str | Path, title: str | None = Non
 
 
 def trajectories_figure(out: str | Path, steps: int = 4, warmup_steps: int = WARMUP_STEPS,
-                        dt_s: float = 0.005) -> dict:
+                        dt_s: float = _core.ENGINE_UPDATE_PERIOD_S) -> dict:
     """The paper's example walk, written to `out`; returns a summary of what was drawn."""
     vx, vy, vtheta = PAPER_VELOCITY
     trace = trace_walk(vx, vy, vtheta, steps=steps, warmup_steps=warmup_steps, dt_s=dt_s)

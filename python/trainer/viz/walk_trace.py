@@ -64,7 +64,7 @@ def _foot_row(ref: _core.FootReference) -> list[float]:
 
 
 def trace_walk(vx_mps: float, vy_mps: float, vtheta_rad_s: float, steps: int = 4,
-               warmup_steps: int = WARMUP_STEPS, dt_s: float = 0.005,
+               warmup_steps: int = WARMUP_STEPS, dt_s: float = _core.ENGINE_UPDATE_PERIOD_S,
                duration_s: float | None = None) -> WalkTrace:
     """Walks `warmup_steps` steps to let the command filter settle, then records `steps`
     steps. `duration_s` is the step duration (default: the engine's, 0.3 s)."""
