@@ -28,9 +28,10 @@ using JointTargets = std::array<double, kJointCount>;
 /// The engine's control period (s): 200 Hz. Controllers run it every
 /// round(kUpdatePeriod_s / physics step) physics steps (sim::physics_steps_per_update).
 constexpr double kUpdatePeriod_s = 0.005;
-/// Longest control step update() accepts (s), ten nominal periods: a step of 50 ms is already a quarter of the shortest walking step, and beyond it the state
-/// machine would skip whole phases (and a huge dt would loop over its timer for ever).
-constexpr double kMaxUpdatePeriod_s = 0.05;
+/// Longest control step update() accepts (s), ten nominal periods (50 ms): a step of 50 ms
+/// is already a quarter of the shortest walking step, and beyond it the state machine would
+/// skip whole phases (and a huge dt would loop over its timer for ever).
+constexpr double kMaxUpdatePeriod_s = 10 * kUpdatePeriod_s;
 /// Largest torso roll or pitch update() accepts (rad): Euler angles lie within it, so
 /// anything larger is not an attitude.
 constexpr double kMaxAttitude_rad = 3.141592653589793;
