@@ -5,7 +5,9 @@
 # this script resumes every unfinished run from its checkpoint. PPO+PSL seed 1 is not here:
 # it is the first 5M steps of the long run (docs/results/long_run/), the same config and
 # seed with a larger budget (constant learning rate: the budget changes nothing before it).
-# Stop with `pkill -TERM -f "cpgwalk train"`; each run resumes exactly.
+# Stop them with (extended regex: a fresh start and a resume, not the long run b_psl)
+#   pkill -TERM -f "cpgwalk train (--resume|--config) (ppo|msl|psl)_seed[0-9]"
+# each run resumes exactly.
 set -euo pipefail
 cd "$(dirname "$0")"
 for config in *_seed*.json; do
