@@ -177,4 +177,4 @@ def test_policy_files_sharing_a_name_are_labelled_by_the_shortest_distinguishing
     # The same file twice (an absolute and a relative spelling are different rows) and a
     # path that is a suffix of another still get distinct labels.
     labels = policy_labels(["a/policy.pt", "x/a/policy.pt"])
-    assert len(set(labels.values())) == 2
+    assert labels["a/policy.pt"] == "Ours (a/policy.pt)" and labels["x/a/policy.pt"] == "Ours (x/a/policy.pt)"

@@ -91,7 +91,7 @@ set_tests_properties(gait.walk_forward_10s PROPERTIES LABELS "gait" TIMEOUT 300)
 add_test(NAME gait.walk_forward_10s_dt200_rows
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:cpgwalk-gait>
                  -DSUMMARY=${_gait_out_dir}/walk_forward_10s_dt200_rows.json
-                 "-DCHECKS=fell=OFF|physics_preset=dt200_rows|solver_iterations=12..12|physics_dt_s=0.005..0.005|mean_velocity/0=0.16..0.20|mean_velocity/1=-0.02..0.02|steps_taken=28..32"
+                 "-DCHECKS=fell=OFF|settings/physics_preset=dt200_rows|settings/solver_iterations=12..12|settings/physics_dt_s=0.005..0.005|settings/physics_steps_per_update=1..1|mean_velocity/0=0.16..0.20|mean_velocity/1=-0.02..0.02|steps_taken=28..32"
                  -P ${_gait_tests_dir}/check_summary.cmake
                  -- --scenario a --vx 0.2 --vy 0 --vtheta 0 --seconds 10 --physics dt200_rows --quiet)
 set_tests_properties(gait.walk_forward_10s_dt200_rows PROPERTIES LABELS "gait" TIMEOUT 300)
