@@ -215,6 +215,16 @@ def test_ray_evaluation_equals_the_local_one_row_for_row(cluster, reference, tmp
     assert local[0]["physics_preset"] == "iterations20" and local[0] != remote["rows"][3]
 
 
+def test_ray_tops_up_short_configurations_as_the_local_evaluator_does(cluster, tmp_path, capsys):
+    """The paper protocol's top-up on Ray: (b) is short for the baseline and gets the extra
+    episodes, (a) is not; the same rows and the same results file as locally."""
+    args = ["--policy", "baseline", "--forces", "0", "--cap", "12", "--episodes-short", "5", "--short-s", "11"]
+    local = _evaluate(capsys, *args, "--results", str(tmp_path / "local.jsonl"))
+    remote = _evaluate(capsys, *args, "--results", str(tmp_path / "ray.jsonl"), "--ray", cluster)
+    assert [r["episodes"] for r in local["rows"]] == [3, 5] and remote["rows"] == local["rows"]
+    assert (tmp_path / "ray.jsonl").read_bytes() == (tmp_path / "local.jsonl").read_bytes()
+
+
 def test_ray_and_local_evaluations_resume_each_other(cluster, tmp_path, capsys):
     """A results file begun on Ray is completed locally, and the other way round."""
     whole = _evaluate(capsys, "--policy", "baseline")["rows"]

@@ -178,3 +178,40 @@ def test_policy_files_sharing_a_name_are_labelled_by_the_shortest_distinguishing
     # path that is a suffix of another still get distinct labels.
     labels = policy_labels(["a/policy.pt", "x/a/policy.pt"])
     assert labels["a/policy.pt"] == "Ours (a/policy.pt)" and labels["x/a/policy.pt"] == "Ours (x/a/policy.pt)"
+
+
+def test_the_paper_protocol_tops_up_short_configurations_and_keeps_the_first_episodes(tmp_path, capsys):
+    """--episodes-short: a configuration whose first --episodes average under --short-s
+    runs on to --episodes-short episodes; the first ones are those of the plain run, and a
+    results file of the plain run is resumed and topped up without re-running them."""
+    base = ["evaluate", "--policy", "baseline", "--scenarios", "b", "--forces", "0", "--cap", "20",
+            "--num-envs", "2", "--chunk-episodes", "2", "--quiet", "--json", "--seed", "3"]
+    res = tmp_path / "results.jsonl"
+    rc, out, err = run(capsys, *base, "--episodes", "3", "--results", str(res))
+    assert rc == 0, err
+    plain = json.loads(out)["rows"][0]
+    assert plain["episodes"] == 3 and plain["mean_duration_s"] < 20
+    # Short (the baseline falls on (b) within seconds): topped up to 5, reading the 3 back.
+    rc, out, err = run(capsys, *base, "--episodes", "3", "--episodes-short", "5", "--short-s", "20",
+                       "--results", str(res), "--markdown", str(tmp_path / "t.md"))
+    assert rc == 0, err
+    got = json.loads(out)
+    row = got["rows"][0]
+    assert row["episodes"] == 5 and got["episodes_reused"] == 3 and got["episodes_run"] == 2
+    assert "5 where the mean duration of the first 3 was under 20 s" in (tmp_path / "t.md").read_text()
+    # The same from scratch, without a file: the same row.
+    rc, out, err = run(capsys, *base, "--episodes", "3", "--episodes-short", "5", "--short-s", "20")
+    assert json.loads(out)["rows"][0] == row
+    # Not short under a lower threshold: no top-up, the plain row.
+    rc, out, err = run(capsys, *base, "--episodes", "3", "--episodes-short", "5", "--short-s", "0.5")
+    assert json.loads(out)["rows"][0] == plain
+
+
+@pytest.mark.parametrize("flags, message", [
+    (["--episodes", "20", "--episodes-short", "10"], "--episodes-short must be 0 .* >= --episodes \\(20\\)"),
+    (["--episodes-short", "100", "--short-s", "0"], "--short-s must be a positive number"),
+])
+def test_bad_top_up_settings_are_refused(capsys, flags, message):
+    rc, out, err = run(capsys, *TINY, *flags)
+    assert rc == 2
+    assert __import__("re").search(message, err), err

@@ -34,7 +34,7 @@ from ..progress import ProgressBar
 from .results import ResultsMismatch
 from .runner import (_make_recorder, make_env, no_replay_note, prepare, replay_file, replay_label, result,
                      reused_chunks, run_chunk, summarize)
-from .settings import EvalSettings, PolicySpec, chunk_seed, force_label
+from .settings import EvalSettings, PolicySpec, chunk_ranges, chunk_seed, force_label
 
 TASK_RETRIES = 3
 
@@ -110,16 +110,24 @@ def evaluate_on_ray(policies: Sequence[PolicySpec], settings: EvalSettings, num_
             payload[spec.name] = ray.put(data)
     settings_dict = asdict(settings)
     futures: dict[tuple[int, int], object] = {}
-    for c_i, (spec, scenario, force) in enumerate(configs):
-        for ci_, (a, b) in enumerate(ranges):
+    first_chunks = len(chunk_ranges(settings.episodes, settings.chunk_episodes))
+
+    def submit(c_i: int, chunks: range) -> None:
+        spec, scenario, force = configs[c_i]
+        for ci_ in chunks:
             if (c_i, ci_) in reused:
                 continue
+            a, b = ranges[ci_]
             label = replay_label(spec, force, settings) if (Recorder is not None and ci_ == 0) else None
             futures[(c_i, ci_)] = task.remote(spec.name, payload[spec.name], spec.digest, scenario, force,
                                               settings_dict, threads,
                                               chunk_seed(settings.seed, scenario, force, ci_), a, b - a, label)
 
-    total = len(configs) * settings.episodes
+    # Every configuration's first chunks at once; a top-up's once its first chunks are known.
+    for c_i in range(len(configs)):
+        submit(c_i, range(first_chunks))
+
+    total = len(configs) * settings.episodes + sum(len(v) for (_, ci_), v in reused.items() if ci_ >= first_chunks)
     bar = ProgressBar(total, start=total_reused, stream=stream, unit="episodes", per_minute=True) if progress else None
     done, ran = total_reused, 0
     rows, replays, notes = [], {}, []
@@ -136,6 +144,13 @@ def evaluate_on_ray(policies: Sequence[PolicySpec], settings: EvalSettings, num_
         for c_i, (spec, scenario, force) in enumerate(configs):
             episodes: list[dict] = []
             for ci_ in range(len(ranges)):
+                if ci_ == first_chunks:  # the first chunks are done: top up, or not
+                    if not settings.needs_top_up(episodes):
+                        break
+                    submit(c_i, range(first_chunks, len(ranges)))
+                    if bar:
+                        bar.total += sum(ranges[k][1] - ranges[k][0] for k in range(first_chunks, len(ranges))
+                                         if (c_i, k) not in reused)
                 key = (c_i, ci_)
                 if key in reused:
                     episodes.extend(reused[key])

@@ -155,7 +155,7 @@ def prepare(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads:
     if store:
         for spec in policies:
             store.check_policy(spec)
-    ranges = chunk_ranges(settings.episodes, settings.chunk_episodes)
+    ranges = chunk_ranges(settings.episodes, settings.chunk_episodes) + settings.top_up_ranges()
     configs = [(spec, s, f) for spec in policies for s in settings.scenarios for f in settings.forces]
     return Recorder, store, ranges, configs
 
@@ -170,6 +170,7 @@ def make_env(settings: EvalSettings, scenario: str, force_n: float, num_threads:
 
 
 def reused_chunks(store: Optional[ResultsFile], configs: list, ranges: list) -> dict[tuple[int, int], list[dict]]:
+    # `ranges`: the first chunks and the top-up's; a top-up chunk is in the file only if it ran.
     """The chunks already in the results file, by (configuration, chunk) index; a chunk of
     the wrong size is an error."""
     reused: dict[tuple[int, int], list[dict]] = {}
@@ -217,7 +218,10 @@ def evaluate(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads
     stream = stream or sys.stderr
     reused = reused_chunks(store, configs, ranges)
     total_reused = sum(len(v) for v in reused.values())
-    total = len(configs) * settings.episodes
+    first_chunks = len(chunk_ranges(settings.episodes, settings.chunk_episodes))
+    # The bar counts the first episodes of every configuration and the top-up episodes as
+    # they become known: read back from the file, or added when a configuration needs them.
+    total = len(configs) * settings.episodes + sum(len(v) for (_, ci_), v in reused.items() if ci_ >= first_chunks)
     bar = ProgressBar(total, start=total_reused, stream=stream, unit="episodes", per_minute=True) if progress else None
     done = total_reused
     ran = 0
@@ -227,6 +231,12 @@ def evaluate(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads
         episodes: list[dict] = []
         env = None
         for ci_, (a, b) in enumerate(ranges):
+            if ci_ == first_chunks:  # the first chunks are done: top up, or not
+                if not settings.needs_top_up(episodes):
+                    break
+                if bar:
+                    bar.total += sum(b2 - a2 for k, (a2, b2) in enumerate(ranges)
+                                     if k >= first_chunks and (c_i, k) not in reused)
             got = reused.get((c_i, ci_))
             if got is not None:
                 episodes.extend(got)

@@ -24,6 +24,9 @@ class EvalSettings:
                                   "horizontal direction", factory=lambda: [0.0, 300.0, 400.0], metavar="N")
     noise: float = setting(0.1, help="multiplicative observation noise half-width (0.1 = U[0.9, 1.1])")
     episodes: int = setting(20, help="episodes per configuration (the paper: 1000)")
+    episodes_short: int = setting(0, help="the paper-protocol top-up: a configuration whose mean duration over its "
+                                  "first --episodes is under --short-s runs this many episodes in all (0: off)")
+    short_s: float = setting(100.0, help="mean duration (s) under which --episodes-short applies")
     cap_s: float = setting(1000.0, help="episode time cap (s)", aliases=["--cap"])
     seed: int = setting(0, help="evaluation seed (the chunks' seeds derive from it)", kind="seed")
     num_envs: int = setting(8, help="parallel envs per configuration")
@@ -51,6 +54,12 @@ class EvalSettings:
             raise ValueError(f"--noise must be in [0, 1) (0.1 = +-10 %), got {self.noise}")
         if not isinstance(self.episodes, int) or self.episodes < 1:
             raise ValueError(f"--episodes must be an integer >= 1, got {self.episodes}")
+        if not isinstance(self.episodes_short, int) or not (self.episodes_short == 0
+                                                            or self.episodes_short >= self.episodes):
+            raise ValueError(f"--episodes-short must be 0 (off) or an integer >= --episodes ({self.episodes}), "
+                             f"got {self.episodes_short}")
+        if not (math.isfinite(self.short_s) and self.short_s > 0):
+            raise ValueError(f"--short-s must be a positive number of seconds, got {self.short_s}")
         if not (math.isfinite(self.cap_s) and self.cap_s > 0):
             raise ValueError(f"--cap must be a positive number of seconds, got {self.cap_s}")
         if not 1 <= self.num_envs <= MAX_ENVS:
@@ -71,10 +80,23 @@ class EvalSettings:
         """Envs stepped together: no more than a chunk's (or the whole evaluation's) episodes."""
         return min(self.num_envs, self.chunk_episodes, self.episodes)
 
+    def needs_top_up(self, episodes: list[dict]) -> bool:
+        """Whether a configuration with these first `episodes` runs on to `episodes_short`."""
+        return (self.episodes_short > self.episodes
+                and sum(e["duration_s"] for e in episodes) / len(episodes) < self.short_s)
+
+    def top_up_ranges(self) -> list[tuple[int, int]]:
+        """The top-up's chunks (episode index ranges): they continue the first chunks, whose
+        indices, seeds and episodes stay those of a run without top-up."""
+        return [(a, min(a + self.chunk_episodes, self.episodes_short))
+                for a in range(self.episodes, self.episodes_short, self.chunk_episodes)]
+
     def key(self) -> dict:
-        """The settings a results file must share to be resumed."""
+        """The settings a results file must share to be resumed. The top-up's are not among
+        them: it only adds chunks after the first ones, so a file of the plain protocol is
+        resumed, and topped up, by the paper's."""
         d = asdict(self)
-        del d["scenarios"], d["forces"]  # a file may hold any set of configurations
+        del d["scenarios"], d["forces"], d["episodes_short"], d["short_s"]  # any configurations, any top-up
         return d
 
 

@@ -36,6 +36,14 @@ def _cell(value: Optional[float], ci: Optional[float], paper: Optional[float], k
     return f"{ours} ({paper_s})"
 
 
+def episodes_text(st: dict) -> str:
+    text = f"{st['episodes']} episodes per configuration"
+    if st.get("episodes_short", 0) > st["episodes"]:
+        text += (f", {st['episodes_short']} where the mean duration of the first {st['episodes']} was under "
+                 f"{st['short_s']:g} s (the row's n)")
+    return text
+
+
 def policy_labels(policies: list[str]) -> dict[str, str]:
     """Row labels: "Baseline", "Ours (shipped)", else "Ours (<path>)" with the shortest
     trailing part of each policy file's path that tells it from the other files
@@ -81,8 +89,8 @@ def markdown_table(result: dict) -> str:
                 cells.append(_cell(r and r["reward_per_s"], r and r["ci95_reward_per_s"], pv and pv[1], "r"))
             lines.append(f"| {label if j == 0 else ''} | {force_label(f)} N | " + " | ".join(cells) + " |")
     note = (f"Each cell: ours ± 95 % CI (normal approximation, 1.96 s/√n) and, in parentheses, the paper's "
-            f"Table I ({PAPER_EPISODES} episodes, {PAPER_CAP_S:.0f} s cap). Ours: {st['episodes']} episodes per "
-            f"configuration, {st['cap_s']:g} s cap, pushes every {st['push_interval_s']:g} s for "
+            f"Table I ({PAPER_EPISODES} episodes, {PAPER_CAP_S:.0f} s cap). Ours: {episodes_text(st)}, "
+            f"{st['cap_s']:g} s cap, pushes every {st['push_interval_s']:g} s for "
             f"{1000 * st['push_duration_s']:g} ms, observation noise ±{100 * st['noise']:g} %, seed {st['seed']}. "
             "– : not evaluated (ours) or left out of the paper's table.")
     return "\n".join(lines) + "\n\n" + note + "\n"
