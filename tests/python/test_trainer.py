@@ -125,43 +125,61 @@ def _policy_state(run):
     return torch.load(run / "policy.pt", weights_only=False)["policy"]
 
 
-@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGINT])
-def test_a_killed_run_resumes_to_the_same_result(tmp_path, sig):
-    """SIGKILL: nothing runs after it; SIGINT (Ctrl-C): a tidy message, exit 130. Either
-    way the resumed run ends bit for bit where an uninterrupted one ends."""
-    # 300 updates of 128 steps: long enough that no machine finishes the run between its
-    # first checkpoint and the signal.
-    cfg = json.dumps(dict(TINY, algorithm="ppo+psl", symmetry_weight=0.05, total_steps=300 * 2 * 64))
-    (tmp_path / "cfg.json").write_text(cfg)
-    cmd = [sys.executable, "-m", "cpgwalk", "train", "--config", str(tmp_path / "cfg.json"), "--quiet"]
-    subprocess.run(cmd + ["--run-dir", str(tmp_path / "whole")], check=True, capture_output=True)
+KILL_UPDATES = 300  # long enough that no machine finishes the run between its first checkpoint and the signal
 
+
+@pytest.fixture(scope="module")
+def whole_run(tmp_path_factory):
+    """An uninterrupted run of the killed-run tests' config: their reference."""
+    tmp = tmp_path_factory.mktemp("whole")
+    cfg = json.dumps(dict(TINY, algorithm="ppo+psl", symmetry_weight=0.05, checkpoint_every=10,
+                          total_steps=KILL_UPDATES * 2 * 64))
+    (tmp / "cfg.json").write_text(cfg)
+    cmd = [sys.executable, "-m", "cpgwalk", "train", "--config", str(tmp / "cfg.json"), "--quiet"]
+    subprocess.run(cmd + ["--run-dir", str(tmp / "whole")], check=True, capture_output=True)
+    return cmd, tmp / "whole"
+
+
+@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGINT, signal.SIGUSR1])
+def test_a_killed_run_resumes_to_the_same_result(tmp_path, whole_run, sig):
+    """SIGKILL: nothing runs after it; SIGINT (Ctrl-C): a tidy message, exit 130; SIGUSR1:
+    the run goes on to its next checkpoint and stops there, exit 0. Either way the resumed
+    run ends bit for bit where an uninterrupted one ends."""
+    cmd, whole = whole_run
     killed = tmp_path / "killed"
     # SIGINT back to its default in the child: a suite started from a background job (nohup,
     # `cmd &`) inherits SIGINT ignored, and Python then never raises KeyboardInterrupt.
-    proc = subprocess.Popen(cmd + ["--run-dir", str(killed)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+    proc = subprocess.Popen(cmd + ["--run-dir", str(killed)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.time() + 120
-    # Let it pass its first checkpoint and get into the next updates, then SIGKILL it.
+    # Let it pass its first checkpoint and get into the next updates, then signal it.
     while time.time() < deadline and not (killed / "checkpoint.pt").exists():
         time.sleep(0.05)
     time.sleep(0.2)
     proc.send_signal(sig)
-    _, err = proc.communicate()
+    out, err = proc.communicate()
     if sig == signal.SIGINT:
         assert proc.returncode == 130, err
         assert "cpgwalk train: interrupted at update" in err and "--resume" in err, err
         assert "Traceback" not in err and "KeyboardInterrupt" not in err, err
+    if sig == signal.SIGUSR1:
+        assert proc.returncode == 0, err
+        summary = json.loads(out)
+        # It stopped at a checkpoint: the progress log ends there, nothing to redo.
+        assert not summary["finished"] and summary["updates"] % 10 == 0 and summary["updates"] >= 20, summary
+        assert "stopping after the checkpoint of update" in err and "stopped at the checkpoint" in err, err
+        rows = (killed / "progress.csv").read_text().splitlines()
+        assert len(rows) == 1 + summary["updates"]
     assert (killed / "checkpoint.pt").exists()
     assert not (killed / "policy.pt").exists(), "the run finished before it was killed: make it longer"
     subprocess.run([sys.executable, "-m", "cpgwalk", "train", "--resume", str(killed), "--quiet"],
                    check=True, capture_output=True)
-    a, b = _policy_state(tmp_path / "whole"), _policy_state(killed)
+    a, b = _policy_state(whole), _policy_state(killed)
     for k in a:
         assert torch.equal(a[k], b[k]), k
-    rows_a = (tmp_path / "whole" / "progress.csv").read_text().splitlines()
+    rows_a = (whole / "progress.csv").read_text().splitlines()
     rows_b = (killed / "progress.csv").read_text().splitlines()
-    assert len(rows_a) == len(rows_b) == 301
+    assert len(rows_a) == len(rows_b) == KILL_UPDATES + 1
     # Same learning figures (wall-clock columns differ).
     strip = lambda rows: [r.split(",")[:2] + r.split(",")[4:] for r in rows]  # noqa: E731
     assert strip(rows_a) == strip(rows_b)

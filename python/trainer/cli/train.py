@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import signal
 import sys
 from pathlib import Path
 
@@ -46,6 +47,17 @@ def _resume_changes(args: argparse.Namespace) -> dict:
     return {name: value for name, value in given.items() if name in RESUMABLE}
 
 
+def _stop_at_checkpoint_on_sigusr1(trainer) -> None:
+    """SIGUSR1: finish the updates up to the next checkpoint, then stop (exit 0) with
+    nothing lost, where SIGINT/SIGTERM lose the updates since the last one."""
+    def handler(signum, frame):
+        trainer.stop_at_checkpoint = True
+        every = trainer.config.checkpoint_every
+        print(f"cpgwalk train: SIGUSR1: stopping after the checkpoint of update "
+              f"{min((trainer.updates_done // every + 1) * every, trainer.n_updates)}", file=sys.stderr)
+    signal.signal(signal.SIGUSR1, handler)
+
+
 def _train(args: argparse.Namespace) -> int:
     # The local Trainer, or with --ray (or 'ray' in the config) the distributed one.
     from ..rl.distributed import make_trainer
@@ -60,7 +72,12 @@ def _train(args: argparse.Namespace) -> int:
             cfg = _config_from_args(args)
             run = Path(args.run_dir) if args.run_dir else Path("runs") / f"{cfg.scenario_label}-{cfg.algorithm}-s{cfg.seed}"
             trainer = make_trainer(cfg, check_output_dir(run, "--run-dir"), quiet=args.quiet)
+        _stop_at_checkpoint_on_sigusr1(trainer)
         row = trainer.run()
+        if trainer.updates_done < trainer.n_updates:
+            print(f"cpgwalk train: stopped at the checkpoint of update {trainer.updates_done} "
+                  f"({trainer.steps_done} of {trainer.config.total_steps} steps), as SIGUSR1 asked: "
+                  f"`cpgwalk train --resume {trainer.run_dir}` continues exactly from it", file=sys.stderr)
     except KeyboardInterrupt:
         # Checkpoints are atomic and the envs are reset right after each one, so resuming
         # from the last checkpoint is exact whatever the moment of the interruption.
@@ -76,7 +93,8 @@ def _train(args: argparse.Namespace) -> int:
         print(msg, file=sys.stderr)
         return 130
     summary = {"run_dir": str(trainer.run_dir), "steps": trainer.steps_done,
-               "updates": trainer.updates_done, "wall_s": round(trainer.wall_s, 1),
+               "updates": trainer.updates_done, "finished": trainer.updates_done >= trainer.n_updates,
+               "wall_s": round(trainer.wall_s, 1),
                "best_reward_per_episode": trainer.best_reward,
                "last": {k: row.get(k) for k in ("reward_per_episode", "episode_s", "samples_per_s")}}
     if hasattr(trainer, "transfer_summary"):

@@ -195,6 +195,9 @@ class Trainer:
         self.agent = PpoAgent(config, self.env.observation_size, self.env.action_size, env_mirrors())
         self.updates_done = 0
         self.steps_done = 0
+        # Set (by `cpgwalk train` on SIGUSR1) to end run() at the next checkpoint, where
+        # nothing is lost: the run resumes from it exactly.
+        self.stop_at_checkpoint = False
         self.wall_s = 0.0
         self.best_reward = -math.inf
         self.recent = collections.deque(maxlen=100)  # (episode reward, episode seconds)
@@ -304,6 +307,14 @@ class Trainer:
                 obs = self.env.reset(env_seed(cfg.seed, self.updates_done))
                 ep_ret[:] = 0.0
                 ep_len[:] = 0
+                if self.stop_at_checkpoint and self.updates_done < self.n_updates:
+                    break  # asked to stop (SIGUSR1): here a resume continues exactly
+        if self.updates_done < self.n_updates:
+            if bar:
+                bar.close()
+            if self.writer is not None:
+                self.writer.close()
+            return row
         export_policy(self.agent, cfg, self.run_dir / "policy.pt", note=f"final, update {self.updates_done}")
         if bar:
             bar.close()
