@@ -5,9 +5,11 @@
 # this script resumes every unfinished run from its checkpoint. PPO+PSL seed 1 is not here:
 # it is the first 5M steps of the long run (docs/results/long_run/), the same config and
 # seed with a larger budget (constant learning rate: the budget changes nothing before it).
-# Stop them with (extended regex: a fresh start and a resume, not the long run b_psl)
-#   pkill -TERM -f "cpgwalk train (--resume|--config) (ppo|msl|psl)_seed[0-9]"
-# each run resumes exactly.
+# Stop them at their next checkpoint, losing nothing (extended regex: a fresh start and a
+# resume, not the long run b_psl):
+#   pkill -USR1 -f "cpgwalk train (--resume|--config) (ppo|msl|psl)_seed[0-9]"
+# -TERM instead stops them at once; each resumes exactly from its last checkpoint either
+# way, -TERM losing the updates since it (up to checkpoint_every).
 set -euo pipefail
 cd "$(dirname "$0")"
 for config in *_seed*.json; do
