@@ -121,6 +121,18 @@ TEST(Errors, GravityOutsideItsRange) {
   }
 }
 
+TEST(Errors, SolverSoftnessOutsideItsRange) {
+  for (double v : {std::nan(""), -0.1, 1.5}) {
+    WorldConfig c = test::coman_config("a");
+    c.physics.articulated_warmstarting_factor = v;
+    expect_contains(message_of<std::invalid_argument>([&] { World w(c); }),
+                    "physics.articulated_warmstarting_factor must be in [0, 1]");
+    c = test::coman_config("a");
+    c.physics.global_cfm = v;
+    expect_contains(message_of<std::invalid_argument>([&] { World w(c); }), "physics.global_cfm must be in [0, 1]");
+  }
+}
+
 // The bounds are checked before any thread starts or world is built: these return at once.
 TEST(Errors, BatchedEnvResourceBounds) {
   EnvConfig c;
