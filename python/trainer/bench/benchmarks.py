@@ -185,6 +185,12 @@ def compare_presets(presets: list[str], seconds: float, train_updates: int = 3) 
         out[name]["ratio"] = out[name][presets[-1]] / out[name][presets[0]]
     out["learning_env_sim_s_per_wall_s_per_core_8_envs"] = {
         p: out["learning_env_sim_s_per_wall_s_8_envs_2_threads"][p] / 2 for p in presets}
+    # Steps of different time steps are not comparable: the standing figure in simulated time.
+    out["physics_standing_sim_s_per_wall_s_1_core"] = {
+        p: out["physics_standing_steps_per_s_1_core"][p] * _core.physics_settings(p)["time_step_s"] for p in presets}
+    out["physics_standing_sim_s_per_wall_s_1_core"]["ratio"] = (
+        out["physics_standing_sim_s_per_wall_s_1_core"][presets[-1]]
+        / out["physics_standing_sim_s_per_wall_s_1_core"][presets[0]])
     return out
 
 
