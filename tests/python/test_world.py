@@ -129,3 +129,16 @@ def test_the_presets_simulate_differently_and_each_reproducibly():
     np.testing.assert_array_equal(a, walk("default"))
     assert not np.array_equal(a, b)
     assert np.abs(a - b).max() < 0.05  # the same walk, 1 s of it
+
+
+def test_contact_counts_tell_the_solver_rows_apart():
+    """Standing, each flat sole is one manifold of four points; pushed over, the points
+    move to other bodies, as the fall detector's non-foot contact says."""
+    w = cpgwalk.World("a", 1)
+    w.step(800)
+    assert w.contact_counts() == {"manifolds": 2, "foot_points": 8, "other_robot_points": 0, "self_points": 0,
+                                  "environment_points": 0}
+    w.push(np.array([300.0, 0.0, 0.0]), 0.3, np.zeros(3))
+    w.step(1600)
+    c = w.contact_counts()
+    assert w.non_foot_contact() and c["other_robot_points"] > 0

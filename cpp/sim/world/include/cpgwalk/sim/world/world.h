@@ -42,6 +42,17 @@ struct FootContact {
   Eigen::Vector3d cop_world_m = Eigen::Vector3d::Zero();    // centre of pressure
 };
 
+/// What Bullet's solver was given in the last step, for physics studies: each contact
+/// point becomes three solver rows (normal and two friction directions), each with its own
+/// articulated pass when the rows are set up.
+struct ContactCounts {
+  int manifolds = 0;          // persistent manifolds holding at least one point
+  int foot_points = 0;        // robot foot vs environment
+  int other_robot_points = 0; // any other robot body vs environment (water excluded)
+  int self_points = 0;        // robot vs robot (the legs' self-collision)
+  int environment_points = 0; // environment vs environment (the seesaws on the ground)
+};
+
 /// Everything a controller may read, in one snapshot.
 struct SensorReadings {
   double time_s = 0.0;
@@ -100,6 +111,9 @@ class World {
   bool touching_water();
   /// A robot body other than the feet touches the terrain.
   bool non_foot_contact();
+  /// The contact points of the last step's manifolds, by kind (a diagnostic: not part of
+  /// any observation).
+  ContactCounts contact_counts() const;
 
   /// Ground height (m) below a point, by a downward ray; NaN if there is none.
   double terrain_height(double x, double y) const;
