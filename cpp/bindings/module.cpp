@@ -41,6 +41,7 @@ PYBIND11_MODULE(_core, m) {
   m.attr("MAX_TIME_STEP_S") = kMaxTimeStep_s;
   m.attr("ENGINE_UPDATE_PERIOD_S") = engine::kUpdatePeriod_s;
   m.attr("PHYSICS_PRESETS") = physics_preset_names();
+  m.attr("DEFAULT_PHYSICS_PRESET") = kDefaultPhysicsPreset;
   m.def("physics_settings", [](const std::string& preset) { return bindings::physics_dict(physics_preset(preset)); },
         py::arg("preset") = kDefaultPhysicsPreset,
         "Every field of a physics preset (PHYSICS_PRESETS) as a dict; ValueError for an unknown name.");

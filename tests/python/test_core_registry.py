@@ -48,6 +48,10 @@ def test_physics_presets_carry_every_setting():
 
 
 def test_physics_steps_per_update_are_derived_from_the_two_time_steps():
+    assert _core.DEFAULT_PHYSICS_PRESET == "default" == _core.PHYSICS_PRESETS[0]
+    for bad in (0.0, -0.001, float("nan"), 0.02):
+        with pytest.raises(ValueError, match=r"physics time step must be in \(0, 0.01"):
+            _core.physics_steps_per_update(bad)
     assert _core.ENGINE_UPDATE_PERIOD_S == 0.005
     assert _core.physics_steps_per_update(_core.DEFAULT_TIME_STEP_S) == 2
     assert _core.physics_steps_per_update(1 / 800) == 4

@@ -33,7 +33,7 @@ SCENARIO_HELP = ", ".join(f"{s.letter} ({s.terrain})" for s in SCENARIO_TABLE)
 
 # Physics presets (solver settings): cpp/sim/physics/src/physics_settings.cpp declares them.
 PHYSICS_PRESETS: tuple[str, ...] = tuple(_core.PHYSICS_PRESETS)
-DEFAULT_PHYSICS_PRESET = "default"
+DEFAULT_PHYSICS_PRESET: str = _core.DEFAULT_PHYSICS_PRESET
 # Runs and results written before physics presets existed ran under these settings.
 PRE_PRESET_PHYSICS = "iterations20"
 

@@ -2,11 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 namespace cpgwalk::sim {
 
 int physics_steps_per_update(double physics_dt_s) {
+  if (!(physics_dt_s > 0.0 && physics_dt_s <= kMaxTimeStep_s)) {
+    std::ostringstream msg;
+    msg << "physics time step must be in (0, " << kMaxTimeStep_s << "] s, got " << physics_dt_s;
+    throw std::invalid_argument(msg.str());
+  }
   return std::max(1, static_cast<int>(std::lround(engine::kUpdatePeriod_s / physics_dt_s)));
 }
 
