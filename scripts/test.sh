@@ -22,5 +22,5 @@ if [ "${CPGWALK_SKIP_SANITIZE:-0}" != "1" ]; then
         -DCPGWALK_WITH_SIM=ON -DCPGWALK_SANITIZE=ON
   cmake --build build/asan
   ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-    ctest --test-dir build/asan --output-on-failure -j2 -E 'CommandGrid|Gait|PhysicsProofs'
+    ctest --test-dir build/asan --output-on-failure -j2 -E 'CommandGrid|^gait\.walk|^gait\.schedule_walk|PhysicsProofs'
 fi

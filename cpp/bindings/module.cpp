@@ -47,7 +47,7 @@ PYBIND11_MODULE(_core, m) {
         "Every field of a physics preset (PHYSICS_PRESETS) as a dict; ValueError for an unknown name.");
   m.def("physics_steps_per_update", &physics_steps_per_update, py::arg("time_step_s"),
         "Physics steps per walk-engine update at this physics step: round(ENGINE_UPDATE_PERIOD_S / time_step_s), "
-        "at least 1.");
+        "at least 1; ValueError for a time step outside (0, MAX_TIME_STEP_S].");
   m.attr("NOMINAL_POSE_RAD") = Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(
       coman_spec().nominal_pose_rad.data(), kJointCount));
 

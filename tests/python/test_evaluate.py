@@ -198,7 +198,8 @@ def test_the_paper_protocol_tops_up_short_configurations_and_keeps_the_first_epi
     got = json.loads(out)
     row = got["rows"][0]
     assert row["episodes"] == 5 and got["episodes_reused"] == 3 and got["episodes_run"] == 2
-    assert "5 where the mean duration of the first 3 was under 20 s" in (tmp_path / "t.md").read_text()
+    table = (tmp_path / "t.md").read_text()
+    assert "5 where the mean duration of the first 3 was under 20 s" in table and "[n=5]" in table
     # The same from scratch, without a file: the same row.
     rc, out, err = run(capsys, *base, "--episodes", "3", "--episodes-short", "5", "--short-s", "20")
     assert json.loads(out)["rows"][0] == row

@@ -166,8 +166,8 @@ def test_a_killed_run_resumes_to_the_same_result(tmp_path, whole_run, sig):
         assert proc.returncode == 0, err
         summary = json.loads(out)
         # It stopped at a checkpoint: the progress log ends there, nothing to redo.
-        assert not summary["finished"] and summary["updates"] % 10 == 0 and summary["updates"] >= 20, summary
-        assert "stopping after the checkpoint of update" in err and "stopped at the checkpoint" in err, err
+        assert not summary["finished"] and summary["updates"] % 10 == 0 and summary["updates"] >= 10, summary
+        assert f"stopped at the checkpoint of update {summary['updates']}" in err, err
         rows = (killed / "progress.csv").read_text().splitlines()
         assert len(rows) == 1 + summary["updates"]
     assert (killed / "checkpoint.pt").exists()

@@ -47,19 +47,30 @@ def _resume_changes(args: argparse.Namespace) -> dict:
     return {name: value for name, value in given.items() if name in RESUMABLE}
 
 
-def _stop_at_checkpoint_on_sigusr1(trainer) -> None:
+class _StopRequest:
     """SIGUSR1: finish the updates up to the next checkpoint, then stop (exit 0) with
-    nothing lost, where SIGINT/SIGTERM lose the updates since the last one."""
-    def handler(signum, frame):
-        trainer.stop_at_checkpoint = True
-        every = trainer.config.checkpoint_every
-        print(f"cpgwalk train: SIGUSR1: stopping after the checkpoint of update "
-              f"{min((trainer.updates_done // every + 1) * every, trainer.n_updates)}", file=sys.stderr)
-    signal.signal(signal.SIGUSR1, handler)
+    nothing lost, where SIGINT/SIGTERM lose the updates since the last one. Installed
+    before anything slow starts (imports, loading a checkpoint, Ray), so that an early
+    signal is kept, not fatal; the handler only sets flags (no I/O inside a handler)."""
+
+    def __init__(self):
+        self.requested = False
+        self.trainer = None
+        signal.signal(signal.SIGUSR1, self._handler)
+
+    def _handler(self, signum, frame) -> None:
+        self.requested = True
+        if self.trainer is not None:
+            self.trainer.stop_at_checkpoint = True
+
+    def attach(self, trainer) -> None:
+        self.trainer = trainer
+        trainer.stop_at_checkpoint = self.requested
 
 
 def _train(args: argparse.Namespace) -> int:
     # The local Trainer, or with --ray (or 'ray' in the config) the distributed one.
+    stop = _StopRequest()
     from ..rl.distributed import make_trainer
     trainer = None
     try:
@@ -72,7 +83,7 @@ def _train(args: argparse.Namespace) -> int:
             cfg = _config_from_args(args)
             run = Path(args.run_dir) if args.run_dir else Path("runs") / f"{cfg.scenario_label}-{cfg.algorithm}-s{cfg.seed}"
             trainer = make_trainer(cfg, check_output_dir(run, "--run-dir"), quiet=args.quiet)
-        _stop_at_checkpoint_on_sigusr1(trainer)
+        stop.attach(trainer)
         row = trainer.run()
         if trainer.updates_done < trainer.n_updates:
             print(f"cpgwalk train: stopped at the checkpoint of update {trainer.updates_done} "

@@ -93,7 +93,8 @@ def evaluate_on_ray(policies: Sequence[PolicySpec], settings: EvalSettings, num_
     Recorder, store, ranges, configs = prepare(policies, settings, num_threads, results, record_dir)
     stream = stream or sys.stderr
     threads = min(num_threads, settings.envs_per_chunk)
-    reused = reused_chunks(store, configs, ranges)  # what is in the results file already
+    first_chunks = len(chunk_ranges(settings.episodes, settings.chunk_episodes))
+    reused = reused_chunks(store, configs, ranges, first_chunks)  # what is in the results file already
     total_reused = sum(len(v) for v in reused.values())
 
     owns_ray = connect(ray, address)
@@ -110,7 +111,6 @@ def evaluate_on_ray(policies: Sequence[PolicySpec], settings: EvalSettings, num_
             payload[spec.name] = ray.put(data)
     settings_dict = asdict(settings)
     futures: dict[tuple[int, int], object] = {}
-    first_chunks = len(chunk_ranges(settings.episodes, settings.chunk_episodes))
 
     def submit(c_i: int, chunks: range) -> None:
         spec, scenario, force = configs[c_i]

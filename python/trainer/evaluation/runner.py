@@ -169,8 +169,10 @@ def make_env(settings: EvalSettings, scenario: str, force_n: float, num_threads:
                       push_duration_s=settings.push_duration_s, physics_preset=settings.physics_preset)
 
 
-def reused_chunks(store: Optional[ResultsFile], configs: list, ranges: list) -> dict[tuple[int, int], list[dict]]:
-    # `ranges`: the first chunks and the top-up's; a top-up chunk is in the file only if it ran.
+def reused_chunks(store: Optional[ResultsFile], configs: list, ranges: list,
+                  first_chunks: Optional[int] = None) -> dict[tuple[int, int], list[dict]]:
+    # `ranges`: the first chunks and, from index `first_chunks` on, the top-up's; a top-up
+    # chunk is in the file only if it ran.
     """The chunks already in the results file, by (configuration, chunk) index; a chunk of
     the wrong size is an error."""
     reused: dict[tuple[int, int], list[dict]] = {}
@@ -179,8 +181,11 @@ def reused_chunks(store: Optional[ResultsFile], configs: list, ranges: list) -> 
             got = store.get_chunk(spec.name, scenario, force, ci_)
             if got is not None:
                 if len(got) != b - a:
+                    top_up = first_chunks is not None and ci_ >= first_chunks
                     raise ResultsMismatch(f"{store.path}: chunk {ci_} of {spec.name}/{scenario}/{force_label(force)} N "
-                                          f"holds {len(got)} episodes, expected {b - a}")
+                                          f"holds {len(got)} episodes, expected {b - a}"
+                                          + (" (a top-up chunk: it was written with another --episodes-short)"
+                                             if top_up else ""))
                 reused[(c_i, ci_)] = got
     return reused
 
@@ -216,9 +221,9 @@ def evaluate(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads
              progress: bool = True, stream=None) -> dict:
     Recorder, store, ranges, configs = prepare(policies, settings, num_threads, results, record_dir)
     stream = stream or sys.stderr
-    reused = reused_chunks(store, configs, ranges)
-    total_reused = sum(len(v) for v in reused.values())
     first_chunks = len(chunk_ranges(settings.episodes, settings.chunk_episodes))
+    reused = reused_chunks(store, configs, ranges, first_chunks)
+    total_reused = sum(len(v) for v in reused.values())
     # The bar counts the first episodes of every configuration and the top-up episodes as
     # they become known: read back from the file, or added when a configuration needs them.
     total = len(configs) * settings.episodes + sum(len(v) for (_, ci_), v in reused.items() if ci_ >= first_chunks)

@@ -94,7 +94,8 @@ class EvalSettings:
     def key(self) -> dict:
         """The settings a results file must share to be resumed. The top-up's are not among
         them: it only adds chunks after the first ones, so a file of the plain protocol is
-        resumed, and topped up, by the paper's."""
+        resumed, and topped up, by the paper's (a file topped up to one --episodes-short
+        and read with another is refused at the chunk whose size differs)."""
         d = asdict(self)
         del d["scenarios"], d["forces"], d["episodes_short"], d["short_s"]  # any configurations, any top-up
         return d

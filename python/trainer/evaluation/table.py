@@ -40,7 +40,7 @@ def episodes_text(st: dict) -> str:
     text = f"{st['episodes']} episodes per configuration"
     if st.get("episodes_short", 0) > st["episodes"]:
         text += (f", {st['episodes_short']} where the mean duration of the first {st['episodes']} was under "
-                 f"{st['short_s']:g} s (the row's n)")
+                 f"{st['short_s']:g} s (those cells say [n={st['episodes_short']}])")
     return text
 
 
@@ -85,7 +85,10 @@ def markdown_table(result: dict) -> str:
             for s in scen:
                 r = by.get((p, s, f))
                 pv = paper.get(s) if paper else None
-                cells.append(_cell(r and r["mean_duration_s"], r and r["ci95_duration_s"], pv and pv[0], "t"))
+                t_cell = _cell(r and r["mean_duration_s"], r and r["ci95_duration_s"], pv and pv[0], "t")
+                if r and r["episodes"] != st["episodes"]:
+                    t_cell += f" [n={r['episodes']}]"  # topped up (--episodes-short)
+                cells.append(t_cell)
                 cells.append(_cell(r and r["reward_per_s"], r and r["ci95_reward_per_s"], pv and pv[1], "r"))
             lines.append(f"| {label if j == 0 else ''} | {force_label(f)} N | " + " | ".join(cells) + " |")
     note = (f"Each cell: ours ± 95 % CI (normal approximation, 1.96 s/√n) and, in parentheses, the paper's "

@@ -309,15 +309,17 @@ ContactCounts World::contact_counts() const {
     const btPersistentManifold* man = dispatcher_->getManifoldByIndexInternal(m);
     const int n = man->getNumContacts();
     if (n == 0) continue;
-    ++c.manifolds;
     const int body_a = robot_->body_of(man->getBody0()), body_b = robot_->body_of(man->getBody1());
+    if ((body_a >= 0) != (body_b >= 0) && scenario_->is_water(body_a >= 0 ? man->getBody1() : man->getBody0())) {
+      continue;  // water is a trigger, not a contact: no solver rows
+    }
+    ++c.manifolds;
     if (body_a >= 0 && body_b >= 0) {
       c.self_points += n;
     } else if (body_a < 0 && body_b < 0) {
       c.environment_points += n;
     } else {
       const int body = body_a >= 0 ? body_a : body_b;
-      if (scenario_->is_water(body_a >= 0 ? man->getBody1() : man->getBody0())) continue;
       (body == right_foot_body_ || body == left_foot_body_ ? c.foot_points : c.other_robot_points) += n;
     }
   }

@@ -12,7 +12,8 @@
 namespace cpgwalk::sim {
 
 /// Physics steps per engine update for a physics step of `physics_dt_s`: the engine's
-/// period over the physics step, rounded, at least 1 (2 at the default 1/400 s).
+/// period over the physics step, rounded, at least 1 (2 at the default 1/400 s). Throws
+/// std::invalid_argument for a step outside (0, kMaxTimeStep_s].
 int physics_steps_per_update(double physics_dt_s);
 
 struct WalkControllerConfig {

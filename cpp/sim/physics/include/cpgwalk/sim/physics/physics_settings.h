@@ -28,7 +28,8 @@ struct PhysicsSettings {
   double time_step_s = 1.0 / 400.0;
 
   // Bullet's sequential-impulse solver. It sees only foot contacts and joint limits (the
-  // servos are our own stable PD, applied as joint torques).
+  // servos are our own stable PD, applied as joint torques), and with servo_rows_on_legs
+  // the leg servos' rows as well.
   /// Iterations per step: 8 hold every standing, mirror and walking test that 20 did, and
   /// fewer let the tilting platform (c) creep the feet by more than 1 cm.
   int solver_iterations = 8;
