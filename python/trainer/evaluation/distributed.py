@@ -32,9 +32,9 @@ from typing import Optional, Sequence
 from ..files import write_atomic
 from ..progress import ProgressBar
 from .results import ResultsMismatch
-from .runner import (_make_recorder, make_env, no_replay_note, prepare, replay_file, replay_label, result,
-                     reused_chunks, run_chunk, summarize)
-from .settings import EvalSettings, PolicySpec, chunk_ranges, chunk_seed, force_label
+from .runner import (_make_recorder, bar_total, make_env, no_replay_note, prepare, replay_file, replay_label,
+                     result, reused_chunks, run_chunk, summarize, top_up_to_run)
+from .settings import EvalSettings, PolicySpec, chunk_seed, force_label
 
 TASK_RETRIES = 3
 
@@ -93,7 +93,7 @@ def evaluate_on_ray(policies: Sequence[PolicySpec], settings: EvalSettings, num_
     Recorder, store, ranges, configs = prepare(policies, settings, num_threads, results, record_dir)
     stream = stream or sys.stderr
     threads = min(num_threads, settings.envs_per_chunk)
-    first_chunks = len(chunk_ranges(settings.episodes, settings.chunk_episodes))
+    first_chunks = settings.first_chunks
     reused = reused_chunks(store, configs, ranges, first_chunks)  # what is in the results file already
     total_reused = sum(len(v) for v in reused.values())
 
@@ -127,7 +127,7 @@ def evaluate_on_ray(policies: Sequence[PolicySpec], settings: EvalSettings, num_
     for c_i in range(len(configs)):
         submit(c_i, range(first_chunks))
 
-    total = len(configs) * settings.episodes + sum(len(v) for (_, ci_), v in reused.items() if ci_ >= first_chunks)
+    total = bar_total(settings, configs, reused)
     bar = ProgressBar(total, start=total_reused, stream=stream, unit="episodes", per_minute=True) if progress else None
     done, ran = total_reused, 0
     rows, replays, notes = [], {}, []
@@ -149,8 +149,7 @@ def evaluate_on_ray(policies: Sequence[PolicySpec], settings: EvalSettings, num_
                         break
                     submit(c_i, range(first_chunks, len(ranges)))
                     if bar:
-                        bar.total += sum(ranges[k][1] - ranges[k][0] for k in range(first_chunks, len(ranges))
-                                         if (c_i, k) not in reused)
+                        bar.total += top_up_to_run(ranges, first_chunks, c_i, reused)
                 key = (c_i, ci_)
                 if key in reused:
                     episodes.extend(reused[key])

@@ -170,7 +170,7 @@ def make_env(settings: EvalSettings, scenario: str, force_n: float, num_threads:
 
 
 def reused_chunks(store: Optional[ResultsFile], configs: list, ranges: list,
-                  first_chunks: Optional[int] = None) -> dict[tuple[int, int], list[dict]]:
+                  first_chunks: int) -> dict[tuple[int, int], list[dict]]:
     # `ranges`: the first chunks and, from index `first_chunks` on, the top-up's; a top-up
     # chunk is in the file only if it ran.
     """The chunks already in the results file, by (configuration, chunk) index; a chunk of
@@ -181,13 +181,26 @@ def reused_chunks(store: Optional[ResultsFile], configs: list, ranges: list,
             got = store.get_chunk(spec.name, scenario, force, ci_)
             if got is not None:
                 if len(got) != b - a:
-                    top_up = first_chunks is not None and ci_ >= first_chunks
+                    top_up = ci_ >= first_chunks
                     raise ResultsMismatch(f"{store.path}: chunk {ci_} of {spec.name}/{scenario}/{force_label(force)} N "
                                           f"holds {len(got)} episodes, expected {b - a}"
                                           + (" (a top-up chunk: it was written with another --episodes-short)"
                                              if top_up else ""))
                 reused[(c_i, ci_)] = got
     return reused
+
+
+def bar_total(settings: EvalSettings, configs: list, reused: dict) -> int:
+    """The progress bar's first total: every configuration's first episodes and the top-up
+    episodes read back from the file; top_up_to_run() adds a configuration's others once
+    it needs them."""
+    return len(configs) * settings.episodes + sum(len(v) for (_, ci_), v in reused.items()
+                                                  if ci_ >= settings.first_chunks)
+
+
+def top_up_to_run(ranges: list, first_chunks: int, c_i: int, reused: dict) -> int:
+    """Episodes of configuration c_i's top-up that are not in the results file."""
+    return sum(b - a for k, (a, b) in enumerate(ranges) if k >= first_chunks and (c_i, k) not in reused)
 
 
 def replay_label(spec: PolicySpec, force_n: float, settings: EvalSettings) -> str:
@@ -221,12 +234,10 @@ def evaluate(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads
              progress: bool = True, stream=None) -> dict:
     Recorder, store, ranges, configs = prepare(policies, settings, num_threads, results, record_dir)
     stream = stream or sys.stderr
-    first_chunks = len(chunk_ranges(settings.episodes, settings.chunk_episodes))
+    first_chunks = settings.first_chunks
     reused = reused_chunks(store, configs, ranges, first_chunks)
     total_reused = sum(len(v) for v in reused.values())
-    # The bar counts the first episodes of every configuration and the top-up episodes as
-    # they become known: read back from the file, or added when a configuration needs them.
-    total = len(configs) * settings.episodes + sum(len(v) for (_, ci_), v in reused.items() if ci_ >= first_chunks)
+    total = bar_total(settings, configs, reused)
     bar = ProgressBar(total, start=total_reused, stream=stream, unit="episodes", per_minute=True) if progress else None
     done = total_reused
     ran = 0
@@ -240,8 +251,7 @@ def evaluate(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads
                 if not settings.needs_top_up(episodes):
                     break
                 if bar:
-                    bar.total += sum(b2 - a2 for k, (a2, b2) in enumerate(ranges)
-                                     if k >= first_chunks and (c_i, k) not in reused)
+                    bar.total += top_up_to_run(ranges, first_chunks, c_i, reused)
             got = reused.get((c_i, ci_))
             if got is not None:
                 episodes.extend(got)

@@ -85,6 +85,11 @@ class EvalSettings:
         return (self.episodes_short > self.episodes
                 and sum(e["duration_s"] for e in episodes) / len(episodes) < self.short_s)
 
+    @property
+    def first_chunks(self) -> int:
+        """How many chunks the first --episodes take; the top-up's chunks follow them."""
+        return len(chunk_ranges(self.episodes, self.chunk_episodes))
+
     def top_up_ranges(self) -> list[tuple[int, int]]:
         """The top-up's chunks (episode index ranges): they continue the first chunks, whose
         indices, seeds and episodes stay those of a run without top-up."""
