@@ -109,16 +109,7 @@ void bind_world(py::module_& m) {
       .def("linear_momentum", [](const World& w) { return w.robot().linear_momentum(); })
       .def("touching_water", &World::touching_water)
       .def("non_foot_contact", &World::non_foot_contact)
-      .def("contact_counts", [](const World& w) {
-             const ContactCounts c = w.contact_counts();
-             py::dict d;
-             d["manifolds"] = c.manifolds;
-             d["foot_points"] = c.foot_points;
-             d["other_robot_points"] = c.other_robot_points;
-             d["self_points"] = c.self_points;
-             d["environment_points"] = c.environment_points;
-             return d;
-           },
+      .def("contact_counts", [](const World& w) { return bindings::contact_counts_dict(w.contact_counts()); },
            "The contact points of the last step's manifolds by kind (foot, other robot body, self, "
            "environment): each point is three rows of Bullet's solver. A diagnostic for physics studies.")
       .def("terrain_height", &World::terrain_height, py::arg("x"), py::arg("y"))

@@ -32,6 +32,16 @@ py::dict sensors_dict(const sim::SensorReadings& s) {
   return d;
 }
 
+pybind11::dict contact_counts_dict(const sim::ContactCounts& c) {
+  py::dict d;
+  d["manifolds"] = c.manifolds;
+  d["foot_points"] = c.foot_points;
+  d["other_robot_points"] = c.other_robot_points;
+  d["self_points"] = c.self_points;
+  d["environment_points"] = c.environment_points;
+  return d;
+}
+
 pybind11::dict physics_dict(const sim::PhysicsSettings& p) {
   auto gains = [](const sim::ServoGains& g) {
     py::dict d;

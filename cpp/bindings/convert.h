@@ -17,6 +17,7 @@ namespace cpgwalk::bindings {
 pybind11::dict sensors_dict(const sim::SensorReadings& s);
 /// Every field of the physics settings, by its C++ name (servo gains as {kp, kd} dicts).
 pybind11::dict physics_dict(const sim::PhysicsSettings& p);
+pybind11::dict contact_counts_dict(const sim::ContactCounts& c);
 
 /// Quaternion as a numpy (x, y, z, w).
 Eigen::Vector4d quat_xyzw(const Eigen::Quaterniond& q);
