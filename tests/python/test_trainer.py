@@ -100,7 +100,7 @@ def test_resume_applies_total_steps_and_rejects_what_it_would_ignore(tmp_path):
     # Flags that would change the run are refused, not dropped.
     r = _train("--resume", run, "--lr", "0.1", "--num-envs", "4", "--quiet")
     assert r.returncode == 2
-    assert ("--num-envs, --lr cannot change it (only --total-steps, --snapshot-every-steps, --tensorboard, --ray, "
+    assert ("--num-envs, --lr cannot change it (only --total-steps, --num-threads, --snapshot-every-steps, --tensorboard, --ray, "
             "--workers and --quiet apply)") in r.stderr, r.stderr
     r = _train("--resume", run, "--total-steps", 100, "--quiet")
     assert r.returncode == 2 and "has already taken 256 steps; give more" in r.stderr, r.stderr
@@ -183,6 +183,24 @@ def test_a_killed_run_resumes_to_the_same_result(tmp_path, whole_run, sig):
     # Same learning figures (wall-clock columns differ).
     strip = lambda rows: [r.split(",")[:2] + r.split(",")[4:] for r in rows]  # noqa: E731
     assert strip(rows_a) == strip(rows_b)
+
+
+def test_a_run_resumed_on_more_threads_continues_bit_for_bit(tmp_path):
+    """num_threads is resumable: a run that shared the machine on one thread can take both
+    cores once it is alone. Each env is stepped by one thread and depends on no other."""
+    cfg = dict(TINY, scenario="b", num_envs=4, total_steps=6 * 4 * 64)
+    Trainer(TrainConfig.from_dict(cfg), tmp_path / "whole", quiet=True).run()
+    Trainer(TrainConfig.from_dict(dict(cfg, total_steps=2 * 4 * 64)), tmp_path / "split", quiet=True).run()
+    t = Trainer(None, tmp_path / "split", resume=True, quiet=True,
+                changes={"total_steps": 6 * 4 * 64, "num_threads": 2})
+    assert t.config.num_threads == 2 and json.loads((tmp_path / "split" / "config.json").read_text())["num_threads"] == 2
+    t.run()
+    a, b = _policy_state(tmp_path / "whole"), _policy_state(tmp_path / "split")
+    for k in a:
+        assert torch.equal(a[k], b[k]), k
+    strip = lambda run: [r.split(",")[:2] + r.split(",")[4:]  # noqa: E731
+                         for r in (run / "progress.csv").read_text().splitlines()]
+    assert strip(tmp_path / "whole") == strip(tmp_path / "split")
 
 
 def test_a_mixed_batch_trains_and_a_ray_share_gets_its_envs(tmp_path):

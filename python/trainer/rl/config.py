@@ -39,7 +39,9 @@ class TrainConfig:
     total_steps: int = setting(200_000, help="environment steps, all envs together; with --resume a "
                                "larger budget continues the run", resumable=True)
     num_envs: int = setting(8, help="environments (the paper's threads)")
-    num_threads: int = setting(1, help="C++ threads stepping the envs", aliases=["--threads"])
+    num_threads: int = setting(1, help="C++ threads stepping the envs; each env is stepped by one thread and "
+                              "depends on no other, so a resumed run may take more or fewer",
+                              aliases=["--threads"], resumable=True)
     steps_per_env: int = setting(256, help="batch size per env per update (the paper: 16k, 8k, 4k per thread)")
     max_episode_s: float = setting(0.0, help="episode time limit (s); 0: none while learning, as in the paper")
     observation_noise: float = setting(0.0, help="multiplicative observation noise half-width (0.1 = U[0.9, 1.1])")
