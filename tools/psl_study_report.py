@@ -188,13 +188,15 @@ def main() -> None:
             vals = [v for v in vals if np.isfinite(v)]
             report["at"].setdefault(method, {})[s] = vals
             m, h = mean_ci(vals) if vals else (float("nan"), float("nan"))
-            cells.append(f"{m:.2f} +- {h:.2f} ({len(vals)})" if vals else "-")
+            cells.append("-" if not vals else f"{m:.2f} ({len(vals)}, no interval)" if len(vals) == 1
+                         else f"{m:.2f} +- {h:.2f} ({len(vals)})")
         reach = [steps_to_reach(p, args.threshold, args.smooth) for _, p in items]
         report["reached_steps"][method] = reach
         got = [r for r in reach if np.isfinite(r)]
         if got:
             m, h = mean_ci(got)
-            reach_cell = f"{m / 1e6:.2f}M +- {h / 1e6:.2f}M ({len(got)} of {len(reach)})"
+            spread = f" +- {h / 1e6:.2f}M" if len(got) > 1 else ""
+            reach_cell = f"{m / 1e6:.2f}M{spread} ({len(got)} of {len(reach)})"
         else:
             reach_cell = f"not reached (0 of {len(reach)})"
         lines.append(f"| {method.upper()} | {len(items)} | " + " | ".join(cells) + f" | {reach_cell} |")

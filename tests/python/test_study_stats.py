@@ -1,0 +1,61 @@
+"""The statistics of issue 13's report (tools/psl_study_report.py): Student t intervals,
+Welch's test, the value of a run at a step count and the steps to a threshold. They
+decide the study's conclusion, so they are checked against published t-table values and
+small hand-made logs."""
+import importlib.util
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+_PATH = Path(__file__).resolve().parents[2] / "tools" / "psl_study_report.py"
+_spec = importlib.util.spec_from_file_location("psl_study_report", _PATH)
+report = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(report)
+
+
+@pytest.mark.parametrize("df, q", [(1, 12.706), (2, 4.303), (4, 2.776), (10, 2.228), (30, 2.042)])
+def test_t_quantiles_match_the_t_table(df, q):
+    assert report.t_quantile_975(df) == pytest.approx(q, abs=1e-3)
+
+
+def test_two_sided_tail_of_student_t():
+    assert report.t_sf_two_sided(0.0, 5) == pytest.approx(1.0)
+    assert report.t_sf_two_sided(2.228, 10) == pytest.approx(0.05, abs=1e-4)
+    # df -> infinity: the normal distribution's 1.96.
+    assert report.t_sf_two_sided(1.96, 1e6) == pytest.approx(0.05, abs=1e-4)
+
+
+def test_mean_ci_over_three_seeds():
+    m, h = report.mean_ci([1.0, 2.0, 3.0])
+    assert m == 2.0 and h == pytest.approx(4.303 * 1.0 / math.sqrt(3), rel=1e-3)
+    m, h = report.mean_ci([5.0])
+    assert m == 5.0 and math.isnan(h)  # one seed: no interval
+
+
+def test_welch_separates_distinct_means_and_not_equal_ones():
+    t, p = report.welch([1.0, 1.1, 0.9], [3.0, 3.2, 2.8])
+    # Hand computed: t = -2 / sqrt(0.01/3 + 0.04/3) = -15.49, df = 2.94.
+    assert t == pytest.approx(-15.49, abs=0.01) and p < 0.001
+    t, p = report.welch([1.0, 2.0, 3.0], [1.5, 2.0, 2.5])
+    assert t == pytest.approx(0.0) and p == pytest.approx(1.0)
+
+
+def _log(rewards, batch=1000):
+    steps = np.arange(1, len(rewards) + 1, dtype=float) * batch
+    return {"steps": steps, "reward_per_episode": np.asarray(rewards, float)}
+
+
+def test_value_at_averages_the_last_rows_and_refuses_a_run_that_did_not_get_there():
+    p = _log([0, 0, 1, 2, 3, 4])  # steps 1000 .. 6000
+    assert report.value_at(p, 6000, smooth=2) == pytest.approx(3.5)
+    assert report.value_at(p, 4000, smooth=3) == pytest.approx(1.0)
+    assert math.isnan(report.value_at(p, 10_000, smooth=2))  # the run stopped at 6000
+
+
+def test_steps_to_reach_uses_the_smoothed_curve():
+    # One lucky row at 3000 does not count; the 2-row average reaches 4 at 6000.
+    p = _log([0, 0, 5, 0, 4, 4, 4])
+    assert report.steps_to_reach(p, 4.0, smooth=2) == 6000
+    assert math.isnan(report.steps_to_reach(p, 9.0, smooth=2))
