@@ -180,6 +180,15 @@ def test_policy_files_sharing_a_name_are_labelled_by_the_shortest_distinguishing
     assert labels["a/policy.pt"] == "Ours (a/policy.pt)" and labels["x/a/policy.pt"] == "Ours (x/a/policy.pt)"
 
 
+def test_replays_of_policy_files_sharing_a_name_go_to_distinct_files(tmp_path):
+    from cpgwalk.evaluation.runner import replay_file
+    from cpgwalk.evaluation.settings import PolicySpec
+    specs = [PolicySpec(n, None, n, n) for n in ("baseline", "runs/a/policy.pt", "runs/b/policy.pt", "c/step_1M.pt")]
+    files = {s.name: replay_file(tmp_path, s, "b", 300.0, specs)[1].name for s in specs}
+    assert files == {"baseline": "baseline_b_300N.html", "runs/a/policy.pt": "a_policy_b_300N.html",
+                     "runs/b/policy.pt": "b_policy_b_300N.html", "c/step_1M.pt": "step_1M_b_300N.html"}
+
+
 def test_the_paper_protocol_tops_up_short_configurations_and_keeps_the_first_episodes(tmp_path, capsys):
     """--episodes-short: a configuration whose first --episodes average under --short-s
     runs on to --episodes-short episodes; the first ones are those of the plain run, and a

@@ -158,7 +158,7 @@ def evaluate_on_ray(policies: Sequence[PolicySpec], settings: EvalSettings, num_
                     continue
                 chunk, html = ray.get(futures[key])
                 if html is not None:
-                    replay_key, out = replay_file(record_dir, spec, scenario, force)
+                    replay_key, out = replay_file(record_dir, spec, scenario, force, policies)
                     write_atomic(out, html)
                     replays[replay_key] = str(out)
                 write_chunk(key, chunk)

@@ -39,7 +39,7 @@ import numpy as np
 from ..envs import FALL_REASONS, BatchedEnv
 from ..progress import ProgressBar
 from .results import ResultsFile, ResultsMismatch
-from .settings import EvalSettings, PolicySpec, chunk_ranges, chunk_seed, force_label
+from .settings import EvalSettings, PolicySpec, chunk_ranges, chunk_seed, force_label, short_names
 
 Z95 = 1.96  # normal approximation of the 95 % confidence interval: Z95 * s / sqrt(n)
 
@@ -207,10 +207,14 @@ def replay_label(spec: PolicySpec, force_n: float, settings: EvalSettings) -> st
     return f"policy {spec.name}, pushes {force_label(force_n)} N, noise ±{100 * settings.noise:g} %"
 
 
-def replay_file(record_dir: Path, spec: PolicySpec, scenario: str, force_n: float) -> tuple[str, Path]:
-    """(key in the result's "replays", the HTML file) of a configuration's replay."""
+def replay_file(record_dir: Path, spec: PolicySpec, scenario: str, force_n: float,
+                policies: Sequence[PolicySpec]) -> tuple[str, Path]:
+    """(key in the result's "replays", the HTML file) of a configuration's replay; the file
+    is named by the policy's short name among `policies` (runs/a/policy.pt: a_policy)."""
     Path(record_dir).mkdir(parents=True, exist_ok=True)
-    tag = Path(spec.name).stem if spec.name not in ("baseline", "shipped") else spec.name
+    short = short_names([p.name for p in policies])[spec.name]
+    tag = short[:-3] if short.endswith(".pt") else short
+    tag = tag.replace("/", "_").replace("\\", "_")
     return (f"{spec.name}/{scenario}/{force_label(force_n)}",
             Path(record_dir) / f"{tag}_{scenario}_{force_label(force_n)}N.html")
 
@@ -275,7 +279,7 @@ def evaluate(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads
 
             chunk, recorder = run_chunk(env, spec.policy, seed, a, b - a, on_episode, make_recorder)
             if recorder is not None:
-                key, out = replay_file(record_dir, spec, scenario, force)
+                key, out = replay_file(record_dir, spec, scenario, force, policies)
                 recorder.save(str(out))
                 replays[key] = str(out)
             if store:

@@ -6,7 +6,8 @@ from __future__ import annotations
 import hashlib
 import math
 from dataclasses import asdict, dataclass
-from typing import Callable
+from pathlib import Path
+from typing import Callable, Sequence
 
 import numpy as np
 
@@ -129,3 +130,19 @@ class PolicySpec:
     @property
     def is_baseline(self) -> bool:
         return self.name == "baseline"
+
+
+def short_names(policies: Sequence[str]) -> dict[str, str]:
+    """Each policy's shortest trailing part of its path that tells it from the other
+    policy files ("baseline" and "shipped" stay as they are): runs/a/policy.pt and
+    runs/b/policy.pt become a/policy.pt and b/policy.pt. Table rows and replay file
+    names both use it, so two files of the same name never share a row or a file."""
+    files = [p for p in policies if p not in ("baseline", "shipped")]
+    parts = {p: Path(p).parts for p in files}
+    names = {p: p for p in policies if p in ("baseline", "shipped")}
+    for p in files:
+        k = 1
+        while k < len(parts[p]) and any(q != p and parts[q][-k:] == parts[p][-k:] for q in files):
+            k += 1
+        names[p] = str(Path(*parts[p][-k:]))
+    return names

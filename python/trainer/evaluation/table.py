@@ -5,7 +5,7 @@ from pathlib import Path
 from typing import Optional
 
 from ..envs.registry import SCENARIO_LETTERS
-from .settings import force_label
+from .settings import force_label, short_names
 
 # Table I (label tb:results) of the paper, "Results comparison for each simulated
 # scenarios": (t in s, r/t) per scenario, 1000 episodes per configuration, 1000 s cap,
@@ -48,18 +48,9 @@ def policy_labels(policies: list[str]) -> dict[str, str]:
     """Row labels: "Baseline", "Ours (shipped)", else "Ours (<path>)" with the shortest
     trailing part of each policy file's path that tells it from the other files
     (runs/a/policy.pt and runs/b/policy.pt become a/policy.pt and b/policy.pt)."""
-    files = [p for p in policies if p not in ("baseline", "shipped")]
-    parts = {p: Path(p).parts for p in files}
-
-    def tail(p: str, k: int) -> tuple[str, ...]:
-        return parts[p][-k:]
-
     labels = {"baseline": "Baseline", "shipped": "Ours (shipped)"}
-    for p in files:
-        k = 1
-        while k < len(parts[p]) and any(q != p and tail(q, k) == tail(p, k) for q in files):
-            k += 1
-        labels[p] = f"Ours ({Path(*tail(p, k))})"
+    labels.update({p: f"Ours ({short})" for p, short in short_names(policies).items()
+                   if p not in ("baseline", "shipped")})
     return labels
 
 
