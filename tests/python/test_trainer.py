@@ -3,6 +3,7 @@ its files; bad configs fail before any work; a run killed with SIGKILL and resum
 exactly where an uninterrupted run ends."""
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -201,6 +202,51 @@ def test_a_run_resumed_on_more_threads_continues_bit_for_bit(tmp_path):
     strip = lambda run: [r.split(",")[:2] + r.split(",")[4:]  # noqa: E731
                          for r in (run / "progress.csv").read_text().splitlines()]
     assert strip(tmp_path / "whole") == strip(tmp_path / "split")
+
+
+def test_a_run_switches_its_physics_at_a_checkpoint_and_records_where(tmp_path):
+    """--switch-physics: the rest of a long run under a faster preset. Up to the checkpoint
+    the run is the one it was; from it on it trains under the new physics, and its
+    config.json and checkpoints say where. A run stopped after the switch and before its
+    next checkpoint resumes with the switch still pending."""
+    steps = lambda updates: updates * 2 * 64  # noqa: E731
+    same, switched = tmp_path / "same", tmp_path / "switched"
+    Trainer(TrainConfig.from_dict(dict(TINY, scenario="b", total_steps=steps(2))), same, quiet=True).run()
+    shutil.copytree(same, switched)
+    Trainer(None, same, resume=True, quiet=True, changes={"total_steps": steps(4)}).run()
+    t = Trainer(None, switched, resume=True, quiet=True, changes={"total_steps": steps(4)},
+                switch_physics_to="dt200_rows")
+    record = [{"update": 2, "steps": steps(2), "from": "default", "to": "dt200_rows"}]
+    assert t.config.physics_preset == "dt200_rows" and t.config.physics_switches == record
+    del t  # stopped before its next checkpoint
+    t = Trainer(None, switched, resume=True, quiet=True)
+    assert t.config.physics_preset == "dt200_rows" and t.config.physics_switches == record
+    t.run()
+    saved = torch.load(switched / "checkpoint.pt", weights_only=False)["config"]
+    assert saved["physics_preset"] == "dt200_rows" and saved["physics_switches"] == record
+    rows = lambda run: [r.split(",")[:2] + r.split(",")[4:]  # noqa: E731
+                        for r in (run / "progress.csv").read_text().splitlines()]
+    a, b = rows(same), rows(switched)
+    assert len(a) == len(b) == 5 and a[:3] == b[:3]  # header and the two updates before the switch
+    assert a[3] != b[3] and a[4] != b[4]  # other physics, other rollouts
+    # It resumes again from a checkpoint taken after the switch.
+    Trainer(None, switched, resume=True, quiet=True, changes={"total_steps": steps(6)}).run()
+    with pytest.raises(ConfigError, match="already trains under dt200_rows"):
+        Trainer(None, switched, resume=True, quiet=True, switch_physics_to="dt200_rows")
+    with pytest.raises(ConfigError, match="must be one of"):
+        Trainer(None, switched, resume=True, quiet=True, switch_physics_to="fast")
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    (empty / "config.json").write_text(TrainConfig.from_dict(TINY).to_json())
+    with pytest.raises(ConfigError, match="no checkpoint yet"):
+        Trainer(None, empty, resume=True, quiet=True, switch_physics_to="dt200_rows")
+    r = _train("--switch-physics", "dt200_rows", "--quiet")
+    assert r.returncode == 2 and "--switch-physics applies to a resumed run" in r.stderr, r.stderr
+    cfg = json.loads((switched / "config.json").read_text())
+    cfg["physics_switches"] = [{"update": 2}]
+    (switched / "config.json").write_text(json.dumps(cfg))
+    with pytest.raises(ConfigError, match="physics_switches"):
+        Trainer(None, switched, resume=True, quiet=True)
 
 
 def test_a_mixed_batch_trains_and_a_ray_share_gets_its_envs(tmp_path):

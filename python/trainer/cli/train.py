@@ -10,6 +10,7 @@ from pathlib import Path
 
 from ..files import check_output_dir, check_output_file
 from ..paths import SHIPPED_POLICY
+from ..envs.registry import PHYSICS_PRESETS
 from ..rl.config import ALGORITHMS, RESUMABLE, ConfigError, TrainConfig
 from .common import seed_type
 from .flags import add_settings_flags, flag_name, given_settings, typed_flag
@@ -76,10 +77,15 @@ def _train(args: argparse.Namespace) -> int:
     try:
         if args.resume:
             trainer = make_trainer(None, Path(args.resume), resume=True, quiet=args.quiet,
-                                   changes=_resume_changes(args))
+                                   changes=_resume_changes(args), switch_physics_to=args.switch_physics)
             print(f"cpgwalk train: resuming {trainer.run_dir} at update {trainer.updates_done} "
                   f"({trainer.steps_done} of {trainer.config.total_steps} steps)", file=sys.stderr)
+            if args.switch_physics:
+                print(f"cpgwalk train: from update {trainer.updates_done} on the run trains under physics "
+                      f"{args.switch_physics} (recorded in its config.json, physics_switches)", file=sys.stderr)
         else:
+            if args.switch_physics:
+                raise ConfigError("--switch-physics applies to a resumed run: give --resume RUN")
             cfg = _config_from_args(args)
             run = Path(args.run_dir) if args.run_dir else Path("runs") / f"{cfg.scenario_label}-{cfg.algorithm}-s{cfg.seed}"
             trainer = make_trainer(cfg, check_output_dir(run, "--run-dir"), quiet=args.quiet)
@@ -143,7 +149,10 @@ def add_commands(sub) -> None:
     add_settings_flags(t, TrainConfig)
     t.add_argument("--run-dir", help="where to write the run (default runs/<scenario>-<algo>-s<seed>)")
     t.add_argument("--resume", metavar="RUN", help="continue the run in this folder where it stopped, with its "
-                   f"own config; only {RESUME_FLAGS} may be given with it")
+                   f"own config; only {RESUME_FLAGS} (and --switch-physics) may be given with it")
+    t.add_argument("--switch-physics", metavar="PRESET", choices=PHYSICS_PRESETS,
+                   help="with --resume: train under this physics preset from the run's checkpoint on "
+                   f"({', '.join(PHYSICS_PRESETS)}); the run records where it switched")
     t.add_argument("--quiet", action="store_true", help="no progress bar")
     t.set_defaults(func=_train)
 

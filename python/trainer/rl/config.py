@@ -78,6 +78,10 @@ class TrainConfig:
                        resumable=True, metavar="ADDRESS")
     workers: int = setting(1, help="Ray rollout workers, each owning num_envs / workers envs (must divide "
                            "num_envs)", resumable=True)
+    # Not a flag: the record of `cpgwalk train --resume RUN --switch-physics PRESET`, one
+    # {"update", "steps", "from", "to"} per switch, so that a run's physics can be told at
+    # every step (the run is exact within each stretch, not across a switch).
+    physics_switches: list = dataclasses.field(default_factory=list)
 
     def validate(self) -> "TrainConfig":
         def bad(name: str, why: str) -> None:
@@ -122,6 +126,11 @@ class TrainConfig:
         per_env("scenario", scenario_ok)
         per_env("push_force_n", force_ok)
         choice("physics_preset", PHYSICS_PRESETS)
+        if not isinstance(self.physics_switches, list) or not all(
+                isinstance(w, dict) and set(w) == {"update", "steps", "from", "to"} and w["to"] in PHYSICS_PRESETS
+                for w in self.physics_switches):
+            bad("physics_switches", "must be a list of {update, steps, from, to} records, 'to' one of "
+                f"{list(PHYSICS_PRESETS)} (written by train --resume --switch-physics, not by hand)")
         choice("algorithm", ALGORITHMS)
         choice("lr_schedule", LR_SCHEDULES)
         choice("activation", ACTIVATIONS)

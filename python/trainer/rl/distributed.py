@@ -337,7 +337,7 @@ class DistributedTrainer(Trainer):
     """The local Trainer, its rollouts collected by a WorkerPool."""
 
     def __init__(self, config: Optional[TrainConfig], run_dir: Path, resume: bool = False, quiet: bool = False,
-                 changes: Optional[dict] = None):
+                 changes: Optional[dict] = None, switch_physics_to: Optional[str] = None):
         self.pool: Optional[WorkerPool] = None
         self._run_dir_for_log = Path(run_dir)
 
@@ -346,7 +346,8 @@ class DistributedTrainer(Trainer):
             return self.pool
 
         try:
-            super().__init__(config, run_dir, resume=resume, env_factory=factory, quiet=quiet, changes=changes)
+            super().__init__(config, run_dir, resume=resume, env_factory=factory, quiet=quiet, changes=changes,
+                             switch_physics_to=switch_physics_to)
         except BaseException:
             if self.pool is not None:
                 self.pool.close()
@@ -403,7 +404,7 @@ class DistributedTrainer(Trainer):
 
 
 def make_trainer(config: Optional[TrainConfig], run_dir: Path, resume: bool = False, quiet: bool = False,
-                 changes: Optional[dict] = None) -> Trainer:
+                 changes: Optional[dict] = None, switch_physics_to: Optional[str] = None) -> Trainer:
     """The local Trainer or the DistributedTrainer, as the config's 'ray' says. On resume,
     `changes` (the resumable fields given: total_steps, ray, workers, ...) apply to the
     run's saved config, and decide where it trains ('ray': 'none' trains locally)."""
@@ -418,4 +419,5 @@ def make_trainer(config: Optional[TrainConfig], run_dir: Path, resume: bool = Fa
     if where.ray:
         import_ray()  # before any file is written
     cls = DistributedTrainer if where.ray else Trainer
-    return cls(None if resume else config, run_dir, resume=resume, quiet=quiet, changes=changes)
+    return cls(None if resume else config, run_dir, resume=resume, quiet=quiet, changes=changes,
+               switch_physics_to=switch_physics_to)

@@ -14,6 +14,7 @@ import json
 import math
 import random
 import time
+import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -23,7 +24,7 @@ import torch
 
 from . import checkpoint as ckpt
 from .agent import Batch, PpoAgent, gae
-from ..envs.registry import PRE_PRESET_PHYSICS
+from ..envs.registry import PHYSICS_PRESETS, PRE_PRESET_PHYSICS
 from ..files import atomic_open, write_atomic
 from .config import RESUMABLE, ConfigError, TrainConfig
 from .mirror import env_mirrors
@@ -69,6 +70,30 @@ def check_resumable(run_dir: Path, config: TrainConfig, checkpoint_config: dict)
         raise ConfigError(f"{run_dir}: config.json differs from the run's checkpoint in {', '.join(diff)}; "
                           f"a run resumes with the settings it was started with (only "
                           f"{', '.join(RESUMABLE)} may change): restore config.json, or start a new run")
+
+
+def config_at_checkpoint(config: TrainConfig, updates_done: int) -> TrainConfig:
+    """The config as the checkpoint of `updates_done` saved it: a physics switch recorded at
+    that update (or later) is pending, not yet in the checkpoint (the run stopped before
+    its next one), so it is taken back for the comparison with the checkpoint's config."""
+    pending = [w for w in config.physics_switches if w["update"] >= updates_done]
+    if not pending:
+        return config
+    return dataclasses.replace(config, physics_preset=pending[0]["from"],
+                               physics_switches=[w for w in config.physics_switches if w["update"] < updates_done])
+
+
+def switch_physics(config: TrainConfig, preset: str, updates_done: int, steps_done: int) -> None:
+    """From this checkpoint on the run trains under `preset` (a faster preset for the rest
+    of a long run, say); config.physics_switches records where, since the run's results
+    change from here (it is exact within each stretch)."""
+    if preset not in PHYSICS_PRESETS:
+        raise ConfigError(f"--switch-physics {preset!r}: must be one of {list(PHYSICS_PRESETS)}", field="physics_preset")
+    if preset == config.physics_preset:
+        raise ConfigError(f"--switch-physics {preset}: the run already trains under {preset}", field="physics_preset")
+    config.physics_switches = [*config.physics_switches, {"update": updates_done, "steps": steps_done,
+                                                          "from": config.physics_preset, "to": preset}]
+    config.physics_preset = preset
 
 
 def apply_resume_changes(config: TrainConfig, changes: dict) -> TrainConfig:
@@ -152,10 +177,11 @@ def rollout_batch(agent: PpoAgent, rollout: Rollout, cfg: TrainConfig) -> tuple[
 class Trainer:
     def __init__(self, config: TrainConfig | None, run_dir: Path, resume: bool = False,
                  env_factory: Callable[[TrainConfig], object] = make_env, quiet: bool = False,
-                 changes: dict | None = None):
+                 changes: dict | None = None, switch_physics_to: str | None = None):
         """With resume, `config` is None (the run folder's config.json is the config) and
         `changes` the resumable fields to change (`apply_resume_changes`), e.g. a larger
-        total_steps; the run's config.json records them."""
+        total_steps; `switch_physics_to` a physics preset the run trains under from its
+        checkpoint on (`switch_physics`). The run's config.json records them."""
         self.run_dir = Path(run_dir)
         config_path = self.run_dir / CONFIG_JSON
         state = None
@@ -169,7 +195,14 @@ class Trainer:
                 write_atomic(config_path, config.to_json())
             if (self.run_dir / ckpt.CHECKPOINT).exists():
                 state = ckpt.load(self.run_dir / ckpt.CHECKPOINT)
-                check_resumable(self.run_dir, config, state["config"])
+                check_resumable(self.run_dir, config_at_checkpoint(config, state["updates_done"]), state["config"])
+            if switch_physics_to is not None:
+                if state is None:
+                    raise ConfigError(f"--switch-physics: {self.run_dir} has no checkpoint yet; a run switches its "
+                                      "physics at a checkpoint (start it under the preset instead)")
+                switch_physics(config, switch_physics_to, state["updates_done"], state["steps_done"])
+                config.validate()
+                write_atomic(config_path, config.to_json())
             if changes:
                 total_steps = changes.get("total_steps")
                 done = state["steps_done"] if state else 0
@@ -179,6 +212,8 @@ class Trainer:
                 apply_resume_changes(config, changes).validate()
                 write_atomic(config_path, config.to_json())
         else:
+            if switch_physics_to is not None:
+                raise ConfigError("--switch-physics applies to a resumed run (--resume RUN)", field="physics_preset")
             config.validate()
             if (self.run_dir / ckpt.CHECKPOINT).exists():
                 raise ConfigError(f"{self.run_dir}: already holds a run; use --resume to continue it")
