@@ -23,7 +23,9 @@ def option_strings(command: str) -> set[str]:
 def test_every_field_has_its_flag(command, cls):
     flags = option_strings(command)
     missing = [f.name for f in dataclasses.fields(cls) if flag_name(f.name) not in flags]
-    assert not missing, missing
+    # The one field that is a record, not a setting: where a run switched physics, written
+    # by `train --resume --switch-physics`.
+    assert missing == (["physics_switches"] if cls is TrainConfig else []), missing
 
 
 def test_the_older_train_flags_are_aliases():
@@ -50,5 +52,5 @@ def test_the_older_evaluate_flags_are_aliases_and_defaults_are_the_dataclass():
 
 
 def test_resumable_fields_are_one_list():
-    # The fields a resumed run may change: where and how long it trains, and what it logs.
-    assert RESUMABLE == ("total_steps", "snapshot_every_steps", "tensorboard", "ray", "workers")
+    # The fields a resumed run may change: where, how long and on how many threads it trains, and what it logs.
+    assert RESUMABLE == ("total_steps", "num_threads", "snapshot_every_steps", "tensorboard", "ray", "workers")
