@@ -5,9 +5,11 @@
 # (b_psl/snapshots/) for the validation curve. Rerunning this script resumes it exactly.
 # THREADS (default 2, both cores: the run alone) steps its 8 envs; the thread count
 # changes nothing in the run, so a leg that shares the machine may take THREADS=1.
+# SWITCH=dt200_rows (once, at the 5M checkpoint, after validating it under both presets)
+# trains the rest of the run under that physics preset; config.json records the switch.
 # Stop with `pkill -USR1 -f "cpgwalk train --resume b_psl( |$)"` (at its next checkpoint,
 # nothing lost; -TERM stops at once, losing the updates since the last checkpoint).
 set -euo pipefail
 cd "$(dirname "$0")"
 nohup cpgwalk train --resume b_psl --total-steps "${TOTAL_STEPS:-100000000}" \
-  --threads "${THREADS:-2}" --quiet >> b_psl.log 2>&1 &
+  --threads "${THREADS:-2}" ${SWITCH:+--switch-physics "$SWITCH"} --quiet >> b_psl.log 2>&1 &
