@@ -84,11 +84,11 @@ def _train(args: argparse.Namespace) -> int:
                 print(f"cpgwalk train: from update {trainer.updates_done} on the run trains under physics "
                       f"{args.switch_physics} (recorded in its config.json, physics_switches)", file=sys.stderr)
         else:
-            if args.switch_physics:
-                raise ConfigError("--switch-physics applies to a resumed run: give --resume RUN")
             cfg = _config_from_args(args)
             run = Path(args.run_dir) if args.run_dir else Path("runs") / f"{cfg.scenario_label}-{cfg.algorithm}-s{cfg.seed}"
-            trainer = make_trainer(cfg, check_output_dir(run, "--run-dir"), quiet=args.quiet)
+            # The trainer refuses --switch-physics here: a fresh run starts under its preset.
+            trainer = make_trainer(cfg, check_output_dir(run, "--run-dir"), quiet=args.quiet,
+                                   switch_physics_to=args.switch_physics)
         stop.attach(trainer)
         row = trainer.run()
         if trainer.updates_done < trainer.n_updates:

@@ -1,7 +1,6 @@
 """Table I of the paper, in its layout: ours beside the paper's figures (Markdown)."""
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Optional
 
 from ..envs.registry import SCENARIO_LETTERS

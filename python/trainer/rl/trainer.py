@@ -10,11 +10,11 @@ from __future__ import annotations
 
 import collections
 import csv
+import dataclasses
 import json
 import math
 import random
 import time
-import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
