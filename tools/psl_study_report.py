@@ -8,9 +8,9 @@ whose first 5M steps are PPO+PSL seed 1) and writes, into --out-dir:
 - evolution.png: the paper's layout: reward per episode against steps, each run dotted,
   the mean over seeds solid, a band of the 95 % interval of that mean (Student t);
 - report.md and report.json: reward per episode at 1M, 2M, 3M and 5M steps (mean and 95 %
-  interval over seeds; Welch's t-test between methods), the steps each run needs to reach
-  --threshold (the reward per episode averaged over --smooth updates), the PSL z shares
-  per million steps.
+  interval over seeds; Welch's t-test between methods, with Holm-Bonferroni adjusted p over
+  all of them), the steps each run needs to reach --threshold (the reward per episode
+  averaged over --smooth updates), the PSL z shares per million steps.
 
 The reward per episode of a progress row is the mean over the last 100 training episodes
 (with exploration noise). "At S steps" is the mean of the rows in the last --smooth
@@ -93,6 +93,19 @@ def welch(a: list[float], b: list[float]) -> tuple[float, float]:
     t = (a.mean() - b.mean()) / math.sqrt(va + vb)
     df = (va + vb) ** 2 / (va ** 2 / (a.size - 1) + vb ** 2 / (b.size - 1))
     return float(t), t_sf_two_sided(float(t), df)
+
+
+def holm(p_values: list[float]) -> list[float]:
+    """Holm-Bonferroni adjusted p-values (same order): a family of m tests, the k-th smallest
+    p multiplied by m - k + 1, made monotone, capped at 1. Rejecting where the adjusted p
+    is below alpha keeps the family-wise error rate at alpha, under any dependence between
+    the tests (ours are dependent: the same runs at 1, 2, 3 and 5M)."""
+    order = sorted(range(len(p_values)), key=lambda i: p_values[i])
+    adjusted, running = [1.0] * len(p_values), 0.0
+    for rank, i in enumerate(order):
+        running = max(running, min(1.0, (len(p_values) - rank) * p_values[i]))
+        adjusted[i] = running
+    return adjusted
 
 
 def read_progress(run_dir: Path, max_steps: int) -> dict[str, np.ndarray]:
@@ -201,20 +214,31 @@ def main() -> None:
             reach_cell = f"not reached (0 of {len(reach)})"
         lines.append(f"| {method.upper()} | {len(items)} | " + " | ".join(cells) + f" | {reach_cell} |")
     methods = list(runs)
-    lines += ["", "Welch's t-test on the reward per episode (two-sided p):", "",
+    pairs = [(a, b) for i, a in enumerate(methods) for b in methods[i + 1:]]
+    for a, b in pairs:
+        for s in CHECKPOINTS:
+            va, vb = report["at"][a][s], report["at"][b][s]
+            if len(va) >= 2 and len(vb) >= 2:
+                t, p = welch(va, vb)
+                report["tests"].setdefault(f"{a} vs {b}", {})[s] = {"t": t, "p": p}
+    family = [(pair, s) for pair, by_steps in report["tests"].items() for s in by_steps
+              if np.isfinite(by_steps[s]["p"])]
+    for (pair, s), q in zip(family, holm([report["tests"][pair][s]["p"] for pair, s in family])):
+        report["tests"][pair][s]["p_holm"] = q
+    lines += ["", f"Welch's t-test on the reward per episode (two-sided p; in brackets Holm-Bonferroni over all "
+              f"{len(family)} tests, significant at a family-wise 0.05 where below 0.05):", "",
               "| pair | " + " | ".join(f"{s / 1e6:g}M" for s in CHECKPOINTS) + " |", "|---|" + "---|" * len(CHECKPOINTS)]
-    for i, a in enumerate(methods):
-        for b in methods[i + 1:]:
-            cells = []
-            for s in CHECKPOINTS:
-                va, vb = report["at"][a][s], report["at"][b][s]
-                if len(va) >= 2 and len(vb) >= 2:
-                    t, p = welch(va, vb)
-                    report["tests"].setdefault(f"{a} vs {b}", {})[s] = {"t": t, "p": p}
-                    cells.append(f"t = {t:+.2f}, p = {p:.3f}")
-                else:
-                    cells.append("-")
-            lines.append(f"| {a.upper()} vs {b.upper()} | " + " | ".join(cells) + " |")
+    for a, b in pairs:
+        cells = []
+        for s in CHECKPOINTS:
+            r = report["tests"].get(f"{a} vs {b}", {}).get(s)
+            if r is None:
+                cells.append("-")
+            elif "p_holm" in r:
+                cells.append(f"t = {r['t']:+.2f}, p = {r['p']:.3f} ({r['p_holm']:.3f})")
+            else:
+                cells.append(f"t = {r['t']:+.2f}, p = {r['p']:.3f}")
+        lines.append(f"| {a.upper()} vs {b.upper()} | " + " | ".join(cells) + " |")
     psl = [p for _, p in runs.get("ppo+psl", [])]
     if psl and "psl_z_below_1" in psl[0]:
         lines += ["", "PSL: where the samples fall (update means, averaged over each million steps and over seeds):", "",

@@ -42,6 +42,15 @@ def test_welch_separates_distinct_means_and_not_equal_ones():
     assert t == pytest.approx(0.0) and p == pytest.approx(1.0)
 
 
+def test_holm_multiplies_by_the_remaining_tests_and_stays_monotone():
+    # m = 4; sorted p 0.01, 0.02, 0.03, 0.5 -> x4, x3, x2, x1 = 0.04, 0.06, 0.06, 0.5.
+    adjusted = report.holm([0.03, 0.5, 0.01, 0.02])
+    assert adjusted == pytest.approx([0.06, 0.5, 0.04, 0.06])
+    # Monotone step: a larger raw p never gets a smaller adjusted p than a smaller raw p.
+    assert report.holm([0.010, 0.011]) == pytest.approx([0.02, 0.02])
+    assert report.holm([]) == []
+
+
 def _log(rewards, batch=1000):
     steps = np.arange(1, len(rewards) + 1, dtype=float) * batch
     return {"steps": steps, "reward_per_episode": np.asarray(rewards, float)}
