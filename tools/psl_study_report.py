@@ -10,7 +10,9 @@ whose first 5M steps are PPO+PSL seed 1) and writes, into --out-dir:
 - report.md and report.json: reward per episode at 1M, 2M, 3M and 5M steps (mean and 95 %
   interval over seeds; Welch's t-test between methods, with Holm-Bonferroni adjusted p over
   all of them), the steps each run needs to reach --threshold (the reward per episode
-  averaged over --smooth updates), the PSL z shares per million steps.
+  averaged over --smooth updates), the PSL z shares per million steps; with --symmetry
+  (tools/symmetry_measures.py's --out file), the symmetry measures per method, mean and
+  95 % interval over the seeds' final policies.
 
 The reward per episode of a progress row is the mean over the last 100 training episodes
 (with exploration noise). "At S steps" is the mean of the rows in the last --smooth
@@ -108,6 +110,41 @@ def holm(p_values: list[float]) -> list[float]:
     return adjusted
 
 
+def symmetry_table(measures: dict) -> tuple[list[str], dict]:
+    """Per method, over its policies: the action asymmetry on their own states and on the
+    baseline's, the mean action norm beside it (the asymmetry's scale), and the gait's
+    |left - right| step duration and length in the flat walk; the baseline's gait last."""
+    fields = {
+        "action asymmetry, own states": lambda r: r["action_asymmetry_own_states"]["mean"],
+        "action norm, own states": lambda r: r["action_asymmetry_own_states"]["action_norm"],
+        "action asymmetry, baseline's states": lambda r: r["action_asymmetry_baseline_states"]["mean"],
+        "step duration abs(L - R) (ms)": lambda r: 1e3 * abs(r["gait_flat"]["step_duration_s"]["left_minus_right"]),
+        "step length abs(L - R) (mm)": lambda r: 1e3 * abs(r["gait_flat"]["step_length_m"]["left_minus_right"]),
+        "falls in the flat walk": lambda r: float(r["gait_flat"]["falls"]),
+    }
+    by_method: dict[str, list[dict]] = defaultdict(list)
+    for row in measures["rows"]:
+        by_method[row.get("algorithm", row["policy"])].append(row)
+    lines = [f"Symmetry of the final policies (tools/symmetry_measures.py, seed {measures['seed']}; "
+             "mean +- 95 % interval over seeds):", "",
+             "| method | policies | " + " | ".join(fields) + " |", "|---|---|" + "---|" * len(fields)]
+    summary: dict = {}
+    for method, rows in by_method.items():
+        cells = []
+        for name, get in fields.items():
+            try:
+                vals = [get(r) for r in rows]
+            except KeyError:  # the baseline has no action asymmetry (its actions are zero)
+                cells.append("-")
+                continue
+            m, h = mean_ci(vals) if len(vals) > 1 else (vals[0], float("nan"))
+            summary.setdefault(method, {})[name] = {"mean": m, "ci95": h, "values": vals}
+            cells.append(f"{m:.3g} +- {h:.2g}" if len(vals) > 1 else f"{m:.3g}")
+        lines.append(f"| {method.upper() if method != 'baseline' else 'baseline (engine alone)'} | {len(rows)} | "
+                     + " | ".join(cells) + " |")
+    return lines, summary
+
+
 def read_progress(run_dir: Path, max_steps: int) -> dict[str, np.ndarray]:
     path = run_dir / "progress.csv"
     if not path.is_file():
@@ -171,6 +208,7 @@ def main() -> None:
     ap.add_argument("--threshold", type=float, default=4.0, help="reward per episode for the samples-needed column")
     ap.add_argument("--smooth", type=int, default=10, help="updates averaged for 'at S steps' and the threshold")
     ap.add_argument("--title", default="PPO, PPO+MSL, PPO+PSL on (b), 8 envs x 1,024 steps per update")
+    ap.add_argument("--symmetry", type=Path, help="tools/symmetry_measures.py --out file: a table per method")
     ap.add_argument("--out-dir", type=Path, required=True)
     args = ap.parse_args()
     runs: dict[str, list[tuple[str, dict]]] = defaultdict(list)
@@ -251,6 +289,9 @@ def main() -> None:
                 shares.append(float(np.mean(v)) if v else float("nan"))
             report["z_shares"][f"{lo // 1_000_000}-{lo // 1_000_000 + 1}M"] = dict(zip(Z_FIELDS, shares))
             lines.append(f"| {lo / 1e6:g}-{lo / 1e6 + 1:g}M | " + " | ".join(f"{100 * x:.0f} %" for x in shares) + " |")
+    if args.symmetry:
+        sym_lines, report["symmetry"] = symmetry_table(json.loads(args.symmetry.read_text()))
+        lines += [""] + sym_lines
     (args.out_dir / "report.md").write_text("\n".join(lines) + "\n")
     (args.out_dir / "report.json").write_text(json.dumps(report, indent=1, default=float) + "\n")
     print("\n".join(lines))

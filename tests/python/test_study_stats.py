@@ -68,3 +68,25 @@ def test_steps_to_reach_uses_the_smoothed_curve():
     p = _log([0, 0, 5, 0, 4, 4, 4])
     assert report.steps_to_reach(p, 4.0, smooth=2) == 6000
     assert math.isnan(report.steps_to_reach(p, 9.0, smooth=2))
+
+
+def _measure(algorithm, asym, norm, dur_lr, len_lr, falls=0):
+    gait = {"falls": falls, "step_duration_s": {"left_minus_right": dur_lr}, "step_length_m": {"left_minus_right": len_lr}}
+    return {"policy": f"{algorithm}.pt", "algorithm": algorithm, "gait_flat": gait,
+            "action_asymmetry_own_states": {"mean": asym, "action_norm": norm},
+            "action_asymmetry_baseline_states": {"mean": asym / 2}}
+
+
+def test_symmetry_table_groups_policies_by_method_and_keeps_the_baseline_gait():
+    baseline = {"policy": "baseline", "gait_flat": {"falls": 0, "step_duration_s": {"left_minus_right": -2e-4},
+                                                    "step_length_m": {"left_minus_right": 1e-5}}}
+    rows = [baseline, _measure("ppo", 1.0, 0.7, -0.002, 0.003), _measure("ppo", 1.2, 0.7, 0.004, -0.001),
+            _measure("ppo+psl", 0.3, 0.5, 0.001, 0.002, falls=1)]
+    lines, summary = report.symmetry_table({"seed": 123, "rows": rows})
+    assert summary["ppo"]["action asymmetry, own states"]["mean"] == pytest.approx(1.1)
+    # |L - R| per policy, then the mean: 2 and 4 ms -> 3 ms (signs do not cancel).
+    assert summary["ppo"]["step duration abs(L - R) (ms)"]["mean"] == pytest.approx(3.0)
+    assert summary["ppo+psl"]["falls in the flat walk"]["values"] == [1.0]
+    assert summary["baseline"]["step duration abs(L - R) (ms)"]["mean"] == pytest.approx(0.2)
+    assert "action asymmetry, own states" not in summary["baseline"]
+    assert any(line.startswith("| baseline (engine alone) | 1 | - |") for line in lines)
