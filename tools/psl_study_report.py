@@ -12,7 +12,9 @@ whose first 5M steps are PPO+PSL seed 1) and writes, into --out-dir:
   all of them), the steps each run needs to reach --threshold (the reward per episode
   averaged over --smooth updates), the PSL z shares per million steps; with --symmetry
   (tools/symmetry_measures.py's --out file), the symmetry measures per method, mean and
-  95 % interval over the seeds' final policies.
+  95 % interval over the seeds' final policies; with --evaluation (a `cpgwalk evaluate
+  --results` file of the final policies), their evaluated episode duration and reward per
+  method (each policy is matched to the --run folder its path starts with).
 
 The reward per episode of a progress row is the mean over the last 100 training episodes
 (with exploration noise). "At S steps" is the mean of the rows in the last --smooth
@@ -145,6 +147,53 @@ def symmetry_table(measures: dict) -> tuple[list[str], dict]:
     return lines, summary
 
 
+def evaluation_table(results_file: Path, runs: dict[str, list[str]]) -> tuple[list[str], dict]:
+    """The evaluated rows of the final policies, grouped by the method whose run folder each
+    policy lies in; per method and (scenario, force): mean over seeds of the mean episode
+    duration and reward, 95 % interval over seeds, and Welch's test between methods."""
+    folders = [(str(Path(f)), m) for m, fs in runs.items() for f in fs]
+    rows = [r["row"] for r in map(json.loads, results_file.read_text().splitlines()) if r.get("type") == "config"]
+    cells: dict[tuple, dict[str, dict[str, list[float]]]] = defaultdict(lambda: defaultdict(lambda: defaultdict(list)))
+    baseline: dict[tuple, dict] = {}
+    for r in rows:
+        key = (r["scenario"], r["force_n"])
+        if r["policy"] == "baseline":
+            baseline[key] = r
+            continue
+        method = next((m for f, m in folders if str(Path(r["policy"])).startswith(f + "/")), None)
+        if method is None:
+            raise SystemExit(f"{results_file}: policy {r['policy']!r} lies in none of the --run folders")
+        cells[key][method]["duration"].append(r["mean_duration_s"])
+        cells[key][method]["reward"].append(r["mean_reward"])
+    header = json.loads(results_file.read_text().splitlines()[0]).get("settings", {})
+    lines = [f"The final policies evaluated (`{results_file.name}`: {header.get('episodes')} episodes each, "
+             f"cap {header.get('cap_s'):g} s, noise {header.get('noise')}, seed {header.get('seed')}, physics "
+             f"{header.get('physics_preset')}); mean over seeds of each policy's mean, +- 95 % interval over seeds:", "",
+             "| scenario, force | method | policies | episode duration (s) | reward per episode |", "|---|---|---|---|---|"]
+    summary: dict = {}
+    for key in sorted(cells):
+        label = f"({key[0]}) {key[1]:g} N"
+        if key in baseline:
+            b = baseline[key]
+            lines.append(f"| {label} | baseline | 1 | {b['mean_duration_s']:.1f} +- {b['ci95_duration_s']:.1f} "
+                         f"(over its episodes) | {b['mean_reward']:.2f} |")
+        for method, v in cells[key].items():
+            (dm, dh), (rm, rh) = mean_ci(v["duration"]), mean_ci(v["reward"])
+            summary.setdefault(label, {})[method] = {"duration_s": v["duration"], "reward": v["reward"]}
+            lines.append(f"| {label} | {method.upper()} | {len(v['duration'])} | {dm:.1f} +- {dh:.1f} | {rm:.2f} +- {rh:.2f} |")
+        methods = list(cells[key])
+        tests = []
+        for i, a in enumerate(methods):
+            for b in methods[i + 1:]:
+                if len(cells[key][a]["duration"]) >= 2 and len(cells[key][b]["duration"]) >= 2:
+                    t, p = welch(cells[key][a]["duration"], cells[key][b]["duration"])
+                    summary[label][f"{a} vs {b}"] = {"t": t, "p": p}
+                    tests.append(f"{a.upper()} vs {b.upper()} t = {t:+.2f}, p = {p:.3f}")
+        if tests:
+            lines.append(f"| {label} | Welch on the duration | | " + "; ".join(tests) + " | |")
+    return lines, summary
+
+
 def read_progress(run_dir: Path, max_steps: int) -> dict[str, np.ndarray]:
     path = run_dir / "progress.csv"
     if not path.is_file():
@@ -209,6 +258,7 @@ def main() -> None:
     ap.add_argument("--smooth", type=int, default=10, help="updates averaged for 'at S steps' and the threshold")
     ap.add_argument("--title", default="PPO, PPO+MSL, PPO+PSL on (b), 8 envs x 1,024 steps per update")
     ap.add_argument("--symmetry", type=Path, help="tools/symmetry_measures.py --out file: a table per method")
+    ap.add_argument("--evaluation", type=Path, help="a cpgwalk evaluate --results file of the final policies")
     ap.add_argument("--out-dir", type=Path, required=True)
     args = ap.parse_args()
     runs: dict[str, list[tuple[str, dict]]] = defaultdict(list)
@@ -289,6 +339,9 @@ def main() -> None:
                 shares.append(float(np.mean(v)) if v else float("nan"))
             report["z_shares"][f"{lo // 1_000_000}-{lo // 1_000_000 + 1}M"] = dict(zip(Z_FIELDS, shares))
             lines.append(f"| {lo / 1e6:g}-{lo / 1e6 + 1:g}M | " + " | ".join(f"{100 * x:.0f} %" for x in shares) + " |")
+    if args.evaluation:
+        eval_lines, report["evaluation"] = evaluation_table(args.evaluation, report["runs"])
+        lines += [""] + eval_lines
     if args.symmetry:
         sym_lines, report["symmetry"] = symmetry_table(json.loads(args.symmetry.read_text()))
         lines += [""] + sym_lines

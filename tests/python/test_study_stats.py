@@ -90,3 +90,26 @@ def test_symmetry_table_groups_policies_by_method_and_keeps_the_baseline_gait():
     assert summary["baseline"]["step duration abs(L - R) (ms)"]["mean"] == pytest.approx(0.2)
     assert "action asymmetry, own states" not in summary["baseline"]
     assert any(line.startswith("| baseline (engine alone) | 1 | - |") for line in lines)
+
+
+def test_evaluation_table_matches_policies_to_their_run_folders(tmp_path):
+    import json
+    def row(policy, duration, reward):
+        return {"type": "config", "row": {"policy": policy, "scenario": "b", "force_n": 0.0, "mean_duration_s": duration,
+                                          "ci95_duration_s": 1.0, "mean_reward": reward}}
+    lines = [{"type": "header", "settings": {"episodes": 20, "cap_s": 1000.0, "noise": 0.1, "seed": 123,
+                                             "physics_preset": "default"}},
+             row("baseline", 11.0, 1.0), row("r/ppo1/policy.pt", 10.0, 2.0), row("r/ppo2/policy.pt", 12.0, 4.0),
+             row("long/b/snapshots/policy_5.pt", 20.0, 8.0), row("r/psl2/policy.pt", 30.0, 10.0)]
+    f = tmp_path / "eval.jsonl"
+    f.write_text("\n".join(map(json.dumps, lines)) + "\n")
+    runs = {"ppo": ["r/ppo1", "r/ppo2"], "ppo+psl": ["long/b", "r/psl2"]}
+    text, summary = report.evaluation_table(f, runs)
+    assert summary["(b) 0 N"]["ppo"]["duration_s"] == [10.0, 12.0]
+    assert summary["(b) 0 N"]["ppo+psl"]["reward"] == [8.0, 10.0]  # the snapshot under long/b counts as PSL
+    assert "ppo vs ppo+psl" in summary["(b) 0 N"]
+    assert any("| (b) 0 N | PPO | 2 | 11.0 +- " in line for line in text)
+    # A policy outside every run folder is named, not silently dropped ("r/ppo1x" is not "r/ppo1").
+    f.write_text("\n".join(map(json.dumps, lines + [row("r/ppo1x/policy.pt", 1.0, 1.0)])) + "\n")
+    with pytest.raises(SystemExit, match="r/ppo1x/policy.pt"):
+        report.evaluation_table(f, runs)
