@@ -6,8 +6,8 @@
 
 Left: the run's training reward per episode and training episode length against steps
 (progress.csv). Right: each validated policy's mean episode duration on (b) and (a) at
-0 N (mean +- 95 % interval over its episodes, from `cpgwalk evaluate --results`), at the
-policy's step count: taken from a snapshot's name (`policy_<steps>.pt`) or given with
+0 N (mean +- 95 % interval over its episodes, from `cpgwalk evaluate --results`), one series
+per physics preset the rows were evaluated under, at the policy's step count: taken from a snapshot's name (`policy_<steps>.pt`) or given with
 --point STEPS=PATH. The baseline's rows, if present, are drawn as horizontal lines.
 """
 from __future__ import annotations
@@ -72,21 +72,30 @@ def main() -> None:
 
     rows = [r for path in args.validation for r in read_rows(path)]
     colours = {"b": "tab:blue", "a": "tab:green"}
+    # One series per scenario and physics preset (a run that switched presets is validated
+    # under both at the switch): the preset a row was evaluated under is in the row.
+    presets = sorted({r.get("physics_preset", "default") for r in rows}, key=lambda x: (x != "default", x))
+    markers, dashes = ["o", "s", "^", "D"], ["--", ":", "-.", (0, (5, 1))]
     table = []
     for scen in ("b", "a"):
-        pts = sorted((policy_steps(r["policy"], points), r) for r in rows
-                     if r["scenario"] == scen and r["force_n"] == 0 and policy_steps(r["policy"], points) is not None)
-        if pts:
-            x = np.array([p for p, _ in pts]) / 1e6
-            y = np.array([r["mean_duration_s"] for _, r in pts])
-            e = np.array([r["ci95_duration_s"] for _, r in pts])
-            ax1.errorbar(x, y, yerr=e, marker="o", capsize=3, color=colours[scen], label=f"policy on ({scen})")
-            table += [(scen, p, r) for p, r in pts]
-        base = [r for r in rows if r["scenario"] == scen and r["force_n"] == 0 and r["policy"] == "baseline"]
-        if base:
-            ax1.axhline(base[0]["mean_duration_s"], ls="--", color=colours[scen], lw=1,
-                        label=f"baseline on ({scen})")
-    right = max([steps.max()] + [p / 1e6 for _, p, _ in table])
+        for k, preset in enumerate(presets):
+            mine = [r for r in rows if r["scenario"] == scen and r["force_n"] == 0
+                    and r.get("physics_preset", "default") == preset]
+            pts = sorted(((policy_steps(r["policy"], points), r) for r in mine
+                          if policy_steps(r["policy"], points) is not None), key=lambda pr: pr[0])
+            tag = f"({scen}), {preset}" if len(presets) > 1 else f"({scen})"
+            if pts:
+                x = np.array([p for p, _ in pts]) / 1e6
+                y = np.array([r["mean_duration_s"] for _, r in pts])
+                e = np.array([r["ci95_duration_s"] for _, r in pts])
+                ax1.errorbar(x, y, yerr=e, marker=markers[k % 4], capsize=3, color=colours[scen],
+                             alpha=1.0 if k == 0 else 0.7, label=f"policy on {tag}")
+                table += [(scen, preset, p, r) for p, r in pts]
+            base = [r for r in mine if r["policy"] == "baseline"]
+            if base:
+                ax1.axhline(base[0]["mean_duration_s"], ls=dashes[k % 4], color=colours[scen], lw=1,
+                            label=f"baseline on {tag}")
+    right = max([steps.max()] + [p / 1e6 for _, _, p, _ in table])
     ax0.set_xlim(0, right * 1.03)
     ax1.set_xlim(0, right * 1.03)
     cap = max((r["cap_s"] for r in rows), default=None)
@@ -98,8 +107,8 @@ def main() -> None:
     ax1.legend(loc="best", fontsize=8)
     fig.tight_layout()
     fig.savefig(args.out, dpi=120)
-    for scen, p, r in table:
-        print(f"({scen}) {p:>10d} steps: {r['mean_duration_s']:.1f} +- {r['ci95_duration_s']:.1f} s, "
+    for scen, preset, p, r in table:
+        print(f"({scen}) {preset:>10s} {p:>10d} steps: {r['mean_duration_s']:.1f} +- {r['ci95_duration_s']:.1f} s, "
               f"r/t {r['reward_per_s']:.2f}, capped {r['capped']}/{r['episodes']}")
 
 
