@@ -23,9 +23,9 @@ def option_strings(command: str) -> set[str]:
 def test_every_field_has_its_flag(command, cls):
     flags = option_strings(command)
     missing = [f.name for f in dataclasses.fields(cls) if flag_name(f.name) not in flags]
-    # The one field that is a record, not a setting: where a run switched physics, written
-    # by `train --resume --switch-physics`.
-    assert missing == (["physics_switches"] if cls is TrainConfig else []), missing
+    # The fields that are records, not settings: where a run switched physics (written by
+    # `train --resume --switch-physics`) and what it was forked from (`train --fork-from`).
+    assert missing == (["physics_switches", "forked_from"] if cls is TrainConfig else []), missing
 
 
 def test_the_older_train_flags_are_aliases():

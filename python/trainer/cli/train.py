@@ -3,6 +3,7 @@ and sweep."""
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import signal
 import sys
@@ -32,6 +33,37 @@ def _config_from_args(args: argparse.Namespace) -> TrainConfig:
         if e.field in given:  # say which flag set it, as typed
             raise ConfigError(f"{typed_flag(args, e.field)}: {e}", field=e.field) from None
         raise
+
+
+def _fork(args: argparse.Namespace) -> Path:
+    """--fork-from: the new run folder written from the source checkpoint (rl/fork.py),
+    its config the checkpoint's with the flags given applied; returned for resuming."""
+    from ..rl.fork import base_config, fork_run, source_checkpoint
+    clash = [flag for dest, flag in (("config", "--config"), ("resume", "--resume"),
+                                     ("switch_physics", "--switch-physics")) if getattr(args, dest)]
+    if clash:
+        raise ConfigError(f"--fork-from starts a new run from the checkpoint's own config (flags change it); "
+                          f"{', '.join(clash)} cannot be given with it")
+    if not args.run_dir:
+        raise ConfigError("--fork-from needs --run-dir: the new run's folder")
+    path = source_checkpoint(Path(args.fork_from))
+    state, base = base_config(path)
+    cfg = dataclasses.replace(base, hidden=list(base.hidden))
+    given = given_settings(args, TrainConfig)
+    for name, value in given.items():
+        setattr(cfg, name, value)
+    try:
+        cfg.validate()
+    except ConfigError as e:
+        if e.field in given:
+            raise ConfigError(f"{typed_flag(args, e.field)}: {e}", field=e.field) from None
+        raise
+    run = check_output_dir(Path(args.run_dir), "--run-dir")
+    record = fork_run(path, state, base, cfg, run)
+    changed = ", ".join(f"{k} {v[0]!r} -> {v[1]!r}" for k, v in record["changed"].items()) or "nothing"
+    print(f"cpgwalk train: {run} forked from {path} at update {record['update']} ({record['steps']} steps); "
+          f"changed: {changed} (recorded in its config.json, forked_from)", file=sys.stderr)
+    return run
 
 
 def _resume_changes(args: argparse.Namespace) -> dict:
@@ -75,7 +107,11 @@ def _train(args: argparse.Namespace) -> int:
     from ..rl.distributed import make_trainer
     trainer = None
     try:
-        if args.resume:
+        if args.fork_from:
+            trainer = make_trainer(None, _fork(args), resume=True, quiet=args.quiet)
+            print(f"cpgwalk train: the fork goes on from update {trainer.updates_done} "
+                  f"({trainer.steps_done} of {trainer.config.total_steps} steps)", file=sys.stderr)
+        elif args.resume:
             trainer = make_trainer(None, Path(args.resume), resume=True, quiet=args.quiet,
                                    changes=_resume_changes(args), switch_physics_to=args.switch_physics)
             print(f"cpgwalk train: resuming {trainer.run_dir} at update {trainer.updates_done} "
@@ -150,6 +186,10 @@ def add_commands(sub) -> None:
     t.add_argument("--run-dir", help="where to write the run (default runs/<scenario>-<algo>-s<seed>)")
     t.add_argument("--resume", metavar="RUN", help="continue the run in this folder where it stopped, with its "
                    f"own config; only {RESUME_FLAGS} (and --switch-physics) may be given with it")
+    t.add_argument("--fork-from", metavar="RUN_OR_CHECKPOINT",
+                   help="start a new run (--run-dir) from this run's checkpoint (or a checkpoint file): its "
+                   "whole state and config, with the flags given changing the config; a fork that changes "
+                   "nothing continues the source exactly; the new run records what it came from and changed")
     t.add_argument("--switch-physics", metavar="PRESET", choices=PHYSICS_PRESETS,
                    help="with --resume: train under this physics preset from the run's checkpoint on "
                    f"({', '.join(PHYSICS_PRESETS)}); the run records where it switched")

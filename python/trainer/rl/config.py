@@ -82,6 +82,9 @@ class TrainConfig:
     # {"update", "steps", "from", "to"} per switch, so that a run's physics can be told at
     # every step (the run is exact within each stretch, not across a switch).
     physics_switches: list = dataclasses.field(default_factory=list)
+    # Not a flag: the record of `cpgwalk train --fork-from CHECKPOINT` (rl/fork.py), one
+    # {"checkpoint", "sha256", "update", "steps", "changed"} per fork in the run's history.
+    forked_from: list = dataclasses.field(default_factory=list)
 
     def validate(self) -> "TrainConfig":
         def bad(name: str, why: str) -> None:
@@ -131,6 +134,11 @@ class TrainConfig:
                 for w in self.physics_switches):
             bad("physics_switches", "must be a list of {update, steps, from, to} records, 'to' one of "
                 f"{list(PHYSICS_PRESETS)} (written by train --resume --switch-physics, not by hand)")
+        if not isinstance(self.forked_from, list) or not all(
+                isinstance(w, dict) and set(w) == {"checkpoint", "sha256", "update", "steps", "changed"}
+                for w in self.forked_from):
+            bad("forked_from", "must be a list of {checkpoint, sha256, update, steps, changed} records "
+                "(written by train --fork-from, not by hand)")
         choice("algorithm", ALGORITHMS)
         choice("lr_schedule", LR_SCHEDULES)
         choice("activation", ACTIVATIONS)
