@@ -15,19 +15,16 @@ set -euo pipefail
 cd "$(dirname "$0")"
 SOURCE_COMMIT=35132c1
 src=""
-fork_source() {
-  if [ -z "$src" ]; then
-    src="$(mktemp -d)"
-    git archive "$SOURCE_COMMIT" b_psl/checkpoint.pt b_psl/progress.csv | tar -x -C "$src"
-  fi
-  echo "$src/b_psl"
-}
+if [ ! -f b_psl_kl/checkpoint.pt ] || [ ! -f b_psl_mix/checkpoint.pt ]; then
+  src="$(mktemp -d)"
+  git archive "$SOURCE_COMMIT" b_psl/checkpoint.pt b_psl/progress.csv | tar -x -C "$src"
+fi
 launch() {  # name, flags of the change
   local name="$1"; shift
   if [ -f "$name/checkpoint.pt" ]; then
     nohup cpgwalk train --resume "$name" --total-steps "${TOTAL_STEPS:-100000000}" --quiet >> "$name.log" 2>&1 &
   else
-    nohup cpgwalk train --fork-from "$(fork_source)" --run-dir "$name" --total-steps "${TOTAL_STEPS:-100000000}" \
+    nohup cpgwalk train --fork-from "$src/b_psl" --run-dir "$name" --total-steps "${TOTAL_STEPS:-100000000}" \
       --physics-preset dt200_rows --threads 1 --ray none --workers 1 "$@" --quiet >> "$name.log" 2>&1 &
   fi
 }
