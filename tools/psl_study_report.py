@@ -152,7 +152,8 @@ def evaluation_table(results_file: Path, runs: dict[str, list[str]]) -> tuple[li
     policy lies in; per method and (scenario, force): mean over seeds of the mean episode
     duration and reward, 95 % interval over seeds, and Welch's test between methods."""
     folders = [(str(Path(f)), m) for m, fs in runs.items() for f in fs]
-    rows = [r["row"] for r in map(json.loads, results_file.read_text().splitlines()) if r.get("type") == "config"]
+    records = [json.loads(line) for line in results_file.read_text().splitlines() if line.strip()]
+    rows = [r["row"] for r in records if r.get("type") == "config"]
     cells: dict[tuple, dict[str, dict[str, list[float]]]] = defaultdict(lambda: defaultdict(lambda: defaultdict(list)))
     baseline: dict[tuple, dict] = {}
     for r in rows:
@@ -165,7 +166,7 @@ def evaluation_table(results_file: Path, runs: dict[str, list[str]]) -> tuple[li
             raise SystemExit(f"{results_file}: policy {r['policy']!r} lies in none of the --run folders")
         cells[key][method]["duration"].append(r["mean_duration_s"])
         cells[key][method]["reward"].append(r["mean_reward"])
-    header = json.loads(results_file.read_text().splitlines()[0]).get("settings", {})
+    header = next((r.get("settings", {}) for r in records if r.get("type") == "header"), {})
     lines = [f"The final policies evaluated (`{results_file.name}`: {header.get('episodes')} episodes each, "
              f"cap {header.get('cap_s'):g} s, noise {header.get('noise')}, seed {header.get('seed')}, physics "
              f"{header.get('physics_preset')}); mean over seeds of each policy's mean, +- 95 % interval over seeds:", "",

@@ -21,9 +21,13 @@ from .flags import add_settings_flags, flag_name, given_settings, typed_flag
 RESUME_FLAGS = ", ".join(flag_name(f) for f in RESUMABLE) + " and --quiet"
 
 
-def _config_from_args(args: argparse.Namespace) -> TrainConfig:
-    """The config file's fields (or the defaults), overridden by the flags given."""
-    cfg = TrainConfig.load(Path(args.config)) if args.config else TrainConfig()
+def _config_from_args(args: argparse.Namespace, base: TrainConfig | None = None) -> TrainConfig:
+    """`base` (a fork's source config), else the config file's fields (or the defaults),
+    overridden by the flags given."""
+    if base is not None:
+        cfg = dataclasses.replace(base)
+    else:
+        cfg = TrainConfig.load(Path(args.config)) if args.config else TrainConfig()
     given = given_settings(args, TrainConfig)
     for name, value in given.items():
         setattr(cfg, name, value)
@@ -48,16 +52,7 @@ def _fork(args: argparse.Namespace) -> Path:
         raise ConfigError("--fork-from needs --run-dir: the new run's folder")
     path = source_checkpoint(Path(args.fork_from))
     state, base = base_config(path)
-    cfg = dataclasses.replace(base, hidden=list(base.hidden))
-    given = given_settings(args, TrainConfig)
-    for name, value in given.items():
-        setattr(cfg, name, value)
-    try:
-        cfg.validate()
-    except ConfigError as e:
-        if e.field in given:
-            raise ConfigError(f"{typed_flag(args, e.field)}: {e}", field=e.field) from None
-        raise
+    cfg = _config_from_args(args, base)
     run = check_output_dir(Path(args.run_dir), "--run-dir")
     record = fork_run(path, state, base, cfg, run)
     changed = ", ".join(f"{k} {v[0]!r} -> {v[1]!r}" for k, v in record["changed"].items()) or "nothing"

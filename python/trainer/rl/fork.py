@@ -2,7 +2,8 @@
 
 The new run folder gets the checkpoint's whole state (networks, normalizer, optimizer,
 RNG, update and step counters, recent episodes) under the new config, and the source's
-progress rows up to the checkpoint, so its curves start where the source's were; then it
+progress rows up to the checkpoint (the rows after it are dropped when the fork runs, as
+on a resume), so its curves start where the source's were; then it
 is resumed like any run. A fork that changes nothing continues the source exactly (tested):
 a branch of a run, for trying another setting from a point of it (another learning-rate
 schedule, a mixed batch of scenarios) while the source goes on. The fork records in its
@@ -11,17 +12,16 @@ setting it changed, old and new, since its results depend on both stretches.
 """
 from __future__ import annotations
 
-import csv
 import hashlib
 import json
+import shutil
 from pathlib import Path
 
 from . import checkpoint as ckpt
 from .config import RESUMABLE, ConfigError, TrainConfig
-from ..files import atomic_open, write_atomic
+from .trainer import CONFIG_JSON, PROGRESS_CSV
+from ..files import write_atomic
 
-CONFIG_JSON = "config.json"
-PROGRESS_CSV = "progress.csv"
 # Not settings of the branch but of its history: the fork carries them over as they were.
 CARRIED = ("physics_switches", "forked_from")
 
@@ -86,13 +86,7 @@ def fork_run(path: Path, state: dict, base: TrainConfig, config: TrainConfig, ru
     ckpt.save_atomic({**state, "agent": agent, "config": json.loads(config.to_json())}, run_dir / ckpt.CHECKPOINT)
     source_log = path.parent / PROGRESS_CSV
     if source_log.is_file():
-        with open(source_log, newline="") as fh:
-            reader = csv.DictReader(fh)
-            fields = reader.fieldnames or []
-            rows = [r for r in reader if int(r["update"]) <= record["update"]]
-        with atomic_open(run_dir / PROGRESS_CSV, "w", newline="") as fh:
-            w = csv.DictWriter(fh, fieldnames=fields)
-            w.writeheader()
-            w.writerows(rows)
+        # Whole: the rows after the checkpoint are dropped when the fork runs, as on any resume.
+        shutil.copyfile(source_log, run_dir / PROGRESS_CSV)
     write_atomic(run_dir / CONFIG_JSON, config.to_json())
     return record
