@@ -303,3 +303,21 @@ def test_without_ray_flag_ray_is_never_imported(tmp_path):
             "assert 'ray' not in sys.modules, 'ray was imported'")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path)
     assert r.returncode == 0, r.stderr[-2000:]
+
+
+NICENESS = ("import os, ray; from cpgwalk.rl.distributed import connect; "
+            "assert connect(ray, 'local'); "
+            "print('worker nice', ray.get(ray.remote(num_cpus=0)(lambda: os.nice(0)).remote())); ray.shutdown()")
+
+
+@pytest.mark.parametrize("setting, increment", [(None, 0), ("7", 7)])
+def test_a_local_cluster_runs_its_workers_at_the_drivers_priority(ray_module, tmp_path, setting, increment):
+    # Ray's default is nice 15, where beside any other process the rollouts all but stop;
+    # a user's RAY_worker_niceness is kept.
+    env = {k: v for k, v in os.environ.items() if k != "RAY_worker_niceness"}
+    if setting is not None:
+        env["RAY_worker_niceness"] = setting
+    r = subprocess.run([sys.executable, "-c", NICENESS], capture_output=True, text=True, cwd=tmp_path, env=env,
+                       timeout=300)
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert f"worker nice {min(os.nice(0) + increment, 19)}" in r.stdout, r.stdout

@@ -11,13 +11,12 @@
 # for bit either way, so a leg may take RAY=none WORKERS=1 THREADS=2 (no Ray), or
 # THREADS=1 with RAY=none when it shares the machine. Ray starts its workers at nice 15
 # (its worker_niceness setting), so beside any other process they yield almost entirely
-# (86 samples/s beside two evaluations, against 2,900 alone); RAY_worker_niceness=0, set
-# here unless given, starts them at the driver's priority instead.
+# (86 samples/s beside two evaluations, against 2,900 alone); `--ray local` starts them
+# at the driver's priority (RAY_worker_niceness=0 unless the environment sets it).
 # Stop with `pkill -USR1 -f "cpgwalk train --resume b_psl( |$)"` (at its next checkpoint,
 # nothing lost; -TERM stops at once, losing the updates since the last checkpoint).
 set -euo pipefail
 cd "$(dirname "$0")"
-export RAY_worker_niceness="${RAY_worker_niceness:-0}"
 nohup cpgwalk train --resume b_psl --total-steps "${TOTAL_STEPS:-100000000}" \
   --ray "${RAY:-local}" --workers "${WORKERS:-2}" --threads "${THREADS:-1}" \
   --quiet >> b_psl.log 2>&1 &

@@ -90,6 +90,12 @@ def connect(ray, address: str) -> bool:
     that the caller shuts it down. An already initialized Ray (a test's, a notebook's) is used."""
     if ray.is_initialized():
         return False
+    if address == "local":
+        # Ray starts its workers at nice 15 (its worker_niceness), so beside any other
+        # process on the machine they all but stop (86 samples/s against 2,900, see
+        # docs/cluster.md). A cluster this call starts runs them at the driver's priority
+        # unless the user set RAY_worker_niceness; a joined cluster keeps its own setting.
+        os.environ.setdefault("RAY_worker_niceness", "0")
     ray.init(address=address, log_to_driver=True)
     return True
 
