@@ -1,14 +1,16 @@
 """Issue 12's long-run figure: the training curve beside the validation curve.
 
-    python tools/validation_curve.py --run docs/results/long_run/b_psl \
+    python tools/validation_curve.py --run docs/results/long_run/b_psl [--run BRANCH ...] \
         --validation docs/results/long_run/validation.jsonl \
         [--point 3006464=docs/results/recipe/gamma0995/policy.pt] --out docs/results/long_run/curve.png
 
-Left: the run's training reward per episode and training episode length against steps
-(progress.csv). Right: each validated policy's mean episode duration on (b) and (a) at
+Left: each run's training reward per episode against steps (progress.csv; with one run,
+also its training episode length). Right: each validated policy's mean episode duration on (b) and (a) at
 0 N (mean +- 95 % interval over its episodes, from `cpgwalk evaluate --results`), one series
-per physics preset the rows were evaluated under, at the policy's step count: taken from a snapshot's name (`policy_<steps>.pt`) or given with
---point STEPS=PATH. The baseline's rows, if present, are drawn as horizontal lines.
+per run, scenario and physics preset the rows were evaluated under, at the policy's step
+count: taken from a snapshot's name (`RUN/snapshots/policy_<steps>.pt`, which also names
+its run) or given with --point STEPS=PATH (the first run's). The baseline's rows, if
+present, are drawn as horizontal lines.
 """
 from __future__ import annotations
 
@@ -38,9 +40,75 @@ def policy_steps(policy: str, points: dict[str, int]) -> int | None:
     return int(m.group(1)) if m else None
 
 
+def policy_run(policy: str, runs: list[str], points: dict[str, int]) -> str | None:
+    """The run a validated policy belongs to: the run whose folder name is a component of
+    the policy's path (RUN/snapshots/policy_N.pt); a --point policy belongs to the first
+    run; the baseline to none."""
+    if policy == "baseline":
+        return None
+    parts = Path(policy).parts
+    for name in runs:
+        if name in parts:
+            return name
+    return runs[0] if policy in points else None
+
+
+def read_progress(run: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    with open(run / "progress.csv", newline="") as fh:
+        prog = list(csv.DictReader(fh))
+    if not prog:
+        raise SystemExit(f"--run {run}: progress.csv has no rows")
+    col = lambda k: np.array([float(r[k]) for r in prog])  # noqa: E731
+    return col("steps") / 1e6, col("reward_per_episode"), col("episode_s")
+
+
+def fork_points(run: Path, runs: list[str]) -> tuple[str, int] | None:
+    """(source run, steps) of a branch made with `cpgwalk train --fork-from` from one of
+    `runs`, from its config.json; None for a run that is not such a branch."""
+    try:
+        forks = json.loads((run / "config.json").read_text()).get("forked_from") or []
+    except FileNotFoundError:
+        return None
+    for record in forks[:1]:
+        parts = Path(record["checkpoint"]).parts
+        for name in runs:
+            if name != run.name and name in parts:
+                return name, int(record["steps"])
+    return None
+
+
+def series(rows: list[dict], runs: list[str], points: dict[str, int],
+           forks: dict[str, tuple[str, int]] | None = None) -> list[tuple]:
+    """(run, scenario, preset, [(steps, row), ...]) for every validated (run, scenario,
+    physics preset) at 0 N, in the order of the runs, (b) before (a). A branch's series
+    starts at its source's policy at the fork, when that was validated."""
+    forks = forks or {}
+    out = []
+    presets = sorted({r.get("physics_preset", "default") for r in rows}, key=lambda x: (x != "default", x))
+
+    def mine(name, scen, preset, at=None):
+        return [(policy_steps(r["policy"], points), r) for r in rows
+                if r["scenario"] == scen and r["force_n"] == 0
+                and r.get("physics_preset", "default") == preset
+                and policy_run(r["policy"], runs, points) == name
+                and policy_steps(r["policy"], points) is not None
+                and (at is None or policy_steps(r["policy"], points) == at)]
+
+    for name in runs:
+        for scen in ("b", "a"):
+            for preset in presets:
+                pts = mine(name, scen, preset)
+                if pts and name in forks:
+                    pts = mine(*forks[name][:1], scen, preset, at=forks[name][1]) + pts
+                if pts:
+                    out.append((name, scen, preset, sorted(pts, key=lambda pr: pr[0])))
+    return out
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--run", type=Path, required=True)
+    ap.add_argument("--run", type=Path, action="append", required=True,
+                    help="a run folder (progress.csv); several for branches of one run")
     ap.add_argument("--validation", type=Path, action="append", required=True)
     ap.add_argument("--point", action="append", default=[], metavar="STEPS=PATH")
     ap.add_argument("--out", type=Path, required=True)
@@ -51,51 +119,61 @@ def main() -> None:
         if not sep or not steps.isdigit():
             raise SystemExit(f"--point {spec!r}: expected STEPS=PATH")
         points[path] = int(steps)
-    with open(args.run / "progress.csv", newline="") as fh:
-        prog = list(csv.DictReader(fh))
-    steps = np.array([float(r["steps"]) for r in prog]) / 1e6
-    reward = np.array([float(r["reward_per_episode"]) for r in prog])
-    length = np.array([float(r["episode_s"]) for r in prog])
+    names = [r.name for r in args.run]
+    if len(set(names)) != len(names):
+        raise SystemExit(f"--run: two runs share a folder name ({names}); the validation rows name runs by folder")
+    progress = {r.name: read_progress(r) for r in args.run}
+    forks = {r.name: f for r in args.run if (f := fork_points(r, names))}
+    rows = [r for path in args.validation for r in read_rows(path)]
 
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, (ax0, ax1) = plt.subplots(1, 2, figsize=(12, 4.5))
-    ax0.plot(steps, reward, color="tab:blue", lw=1.2, label="reward per episode")
+    palette = ["tab:blue", "tab:red", "tab:purple", "tab:orange", "tab:brown"]
+    colour = {name: palette[i % len(palette)] for i, name in enumerate(names)}
+    single = len(names) == 1
+    for name, (steps, reward, length) in progress.items():
+        # A branch's log repeats its source's rows up to the fork: drawn once, by the source.
+        keep = steps * 1e6 > forks[name][1] if name in forks else np.ones(steps.shape, bool)
+        ax0.plot(steps[keep], reward[keep], color=colour[name], lw=1.0 if not single else 1.2,
+                 label="reward per episode" if single else name)
+    if single:
+        ax0b = ax0.twinx()
+        steps, _, length = progress[names[0]]
+        ax0b.plot(steps, length, color="tab:grey", lw=0.8, alpha=0.7, label="episode length")
+        ax0b.set_ylabel("training episode length (s)")
+    else:
+        ax0.legend(loc="best", fontsize=8)
     ax0.set_xlabel("time steps (millions)")
     ax0.set_ylabel("training reward per episode (last 100 episodes)")
-    ax0b = ax0.twinx()
-    ax0b.plot(steps, length, color="tab:grey", lw=0.8, alpha=0.7, label="episode length")
-    ax0b.set_ylabel("training episode length (s)")
-    ax0.set_title(f"training: {args.run.name}")
+    ax0.set_title("training: " + ", ".join(names))
     ax0.grid(alpha=0.3)
 
-    rows = [r for path in args.validation for r in read_rows(path)]
-    colours = {"b": "tab:blue", "a": "tab:green"}
-    # One series per scenario and physics preset (a run that switched presets is validated
-    # under both at the switch): the preset a row was evaluated under is in the row.
+    # Scenario by marker and line, run by colour (one run: (b) blue, (a) green), preset by
+    # fill: a run that switched presets is validated under both at the switch.
     presets = sorted({r.get("physics_preset", "default") for r in rows}, key=lambda x: (x != "default", x))
-    markers, dashes = ["o", "s", "^", "D"], ["--", ":", "-.", (0, (5, 1))]
-    table = []
-    for scen in ("b", "a"):
-        for k, preset in enumerate(presets):
-            mine = [r for r in rows if r["scenario"] == scen and r["force_n"] == 0
+    markers, lines = {"b": "o", "a": "s"}, {"b": "-", "a": "--"}
+    found = series(rows, names, points, forks)
+    for name, scen, preset, pts in found:
+        x = np.array([p for p, _ in pts]) / 1e6
+        y = np.array([r["mean_duration_s"] for _, r in pts])
+        e = np.array([r["ci95_duration_s"] for _, r in pts])
+        c = {"b": "tab:blue", "a": "tab:green"}[scen] if single else colour[name]
+        hollow = len(presets) > 1 and preset != presets[-1]
+        tag = (f"({scen})" if single else f"{name} ({scen})") + (f", {preset}" if len(presets) > 1 else "")
+        ax1.errorbar(x, y, yerr=e, marker=markers[scen], ls=lines[scen], capsize=3, color=c,
+                     mfc="white" if hollow else c, label=f"policy: {tag}")
+    dashes = ["--", ":", "-.", (0, (5, 1))]
+    for k, preset in enumerate(presets):
+        for scen in ("b", "a"):
+            base = [r for r in rows if r["policy"] == "baseline" and r["scenario"] == scen and r["force_n"] == 0
                     and r.get("physics_preset", "default") == preset]
-            pts = sorted(((policy_steps(r["policy"], points), r) for r in mine
-                          if policy_steps(r["policy"], points) is not None), key=lambda pr: pr[0])
-            tag = f"({scen}), {preset}" if len(presets) > 1 else f"({scen})"
-            if pts:
-                x = np.array([p for p, _ in pts]) / 1e6
-                y = np.array([r["mean_duration_s"] for _, r in pts])
-                e = np.array([r["ci95_duration_s"] for _, r in pts])
-                ax1.errorbar(x, y, yerr=e, marker=markers[k % 4], capsize=3, color=colours[scen],
-                             alpha=1.0 if k == 0 else 0.7, label=f"policy on {tag}")
-                table += [(scen, preset, p, r) for p, r in pts]
-            base = [r for r in mine if r["policy"] == "baseline"]
             if base:
-                ax1.axhline(base[0]["mean_duration_s"], ls=dashes[k % 4], color=colours[scen], lw=1,
-                            label=f"baseline on {tag}")
-    right = max([steps.max()] + [p / 1e6 for _, _, p, _ in table])
+                tag = f"({scen})" + (f", {preset}" if len(presets) > 1 else "")
+                ax1.axhline(base[0]["mean_duration_s"], ls=dashes[k % 4], color="grey" if scen == "b" else "black",
+                            lw=1, label=f"baseline {tag}")
+    right = max([p[0].max() for p in progress.values()] + [p / 1e6 for *_, pts in found for p, _ in pts])
     ax0.set_xlim(0, right * 1.03)
     ax1.set_xlim(0, right * 1.03)
     cap = max((r["cap_s"] for r in rows), default=None)
@@ -104,12 +182,13 @@ def main() -> None:
     ax1.set_ylabel("validation episode duration (s), 0 N" + (f", cap {cap:g} s" if cap else ""))
     ax1.set_title("validation (seed %s, %s episodes)" % (rows[0]["seed"], rows[0]["episodes"]) if rows else "validation")
     ax1.grid(alpha=0.3, which="both")
-    ax1.legend(loc="best", fontsize=8)
+    ax1.legend(loc="best", fontsize=7)
     fig.tight_layout()
     fig.savefig(args.out, dpi=120)
-    for scen, preset, p, r in table:
-        print(f"({scen}) {preset:>10s} {p:>10d} steps: {r['mean_duration_s']:.1f} +- {r['ci95_duration_s']:.1f} s, "
-              f"r/t {r['reward_per_s']:.2f}, capped {r['capped']}/{r['episodes']}")
+    for name, scen, preset, pts in found:
+        for p, r in pts:
+            print(f"{name:>10s} ({scen}) {preset:>10s} {p:>10d} steps: {r['mean_duration_s']:.1f} +- "
+                  f"{r['ci95_duration_s']:.1f} s, r/t {r['reward_per_s']:.2f}, capped {r['capped']}/{r['episodes']}")
 
 
 if __name__ == "__main__":
