@@ -78,6 +78,7 @@ def test_tiny_evaluation_rows_capped_and_markdown(tmp_path, capsys):
     assert [r["row"] for r in records if r["type"] == "config"] == rows
     table = md.read_text()
     assert "| Baseline | 0 N |" in table and "| | 300 N |" in table.replace("|  |", "| |")
+    assert "| (a) falls |" in table
     for paper in ("(158)", "(0.46)", "(25)", "(0.42)", "(-0.11)", "(-0.51)"):
         assert paper in table, paper
     for row in rows:
@@ -225,3 +226,16 @@ def test_bad_top_up_settings_are_refused(capsys, flags, message):
     rc, out, err = run(capsys, *TINY, *flags)
     assert rc == 2
     assert __import__("re").search(message, err), err
+
+
+def test_the_falls_table_counts_each_cell_by_reason():
+    from cpgwalk.evaluation.table import falls_table
+    row = dict(policy="baseline", force_n=0, episodes=20, mean_duration_s=9.0, ci95_duration_s=1.0,
+               reward_per_s=0.1, ci95_reward_per_s=0.1)
+    result = {"rows": [dict(row, scenario="a", fall_reasons={}),
+                       dict(row, scenario="b", fall_reasons={"base tilted too far": 3, "base too low": 1,
+                                                             "a body other than the feet touched the terrain": 16}),
+                       dict(row, scenario="c", force_n=300, fall_reasons={"touched the water": 2, "new reason": 1})]}
+    lines = falls_table(result).splitlines()
+    assert lines[2] == "| Baseline | 0 N | 0 of 20 | 20 of 20: contact 16, tilt 3, low 1 | – | – |"
+    assert lines[3] == "|  | 300 N | – | – | 3 of 20: water 2, new reason 1 | – |"

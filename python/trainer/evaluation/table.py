@@ -53,6 +53,39 @@ def policy_labels(policies: list[str]) -> dict[str, str]:
     return labels
 
 
+# Short names of the fall reasons (envs.FALL_REASONS, from the C++ fall detector) for the
+# falls table; a reason not listed here is printed in full.
+FALL_SHORT = {"a body other than the feet touched the terrain": "contact", "base tilted too far": "tilt",
+              "base too low": "low", "touched the water": "water", "simulation diverged": "diverged"}
+
+
+def falls_table(result: dict) -> str:
+    """Per policy x force x scenario: the falls out of the episodes, by reason."""
+    scen = list(SCENARIO_LETTERS)
+    by = {(r["policy"], r["scenario"], float(r["force_n"])): r for r in result["rows"]}
+    policies = list(dict.fromkeys(r["policy"] for r in result["rows"]))
+    labels = policy_labels(policies)
+    lines = ["| | Force | " + " | ".join(f"({s}) falls" for s in scen) + " |", "|---|---|" + "---|" * len(scen)]
+    for p in policies:
+        forces = list(dict.fromkeys(float(r["force_n"]) for r in result["rows"] if r["policy"] == p))
+        for j, f in enumerate(forces):
+            cells = []
+            for s in scen:
+                r = by.get((p, s, f))
+                if r is None:
+                    cells.append("–")
+                    continue
+                reasons = sorted(r["fall_reasons"].items(), key=lambda kv: (-kv[1], kv[0]))
+                falls = sum(n for _, n in reasons)
+                why = ", ".join(f"{FALL_SHORT.get(k, k)} {n}" for k, n in reasons)
+                cells.append(f"{falls} of {r['episodes']}" + (f": {why}" if why else ""))
+            lines.append(f"| {labels[p] if j == 0 else ''} | {force_label(f)} N | " + " | ".join(cells) + " |")
+    legend = ("Falls by reason: contact, a body other than the feet touched the terrain; tilt, the base "
+              "tilted more than the limit; low, the base too low above the ground below it; water; diverged. "
+              "The other episodes reached the cap.")
+    return "\n".join(lines) + "\n\n" + legend + "\n"
+
+
 def markdown_table(result: dict) -> str:
     """Table I in the paper's layout: rows policy x force, per scenario t (s) and r/t;
     each cell is ours, with the paper's figure in parentheses."""
@@ -86,4 +119,4 @@ def markdown_table(result: dict) -> str:
             f"{st['cap_s']:g} s cap, pushes every {st['push_interval_s']:g} s for "
             f"{1000 * st['push_duration_s']:g} ms, observation noise ±{100 * st['noise']:g} %, seed {st['seed']}. "
             "– : not evaluated (ours) or left out of the paper's table.")
-    return "\n".join(lines) + "\n\n" + note + "\n"
+    return "\n".join(lines) + "\n\n" + note + "\n\n" + falls_table(result)
