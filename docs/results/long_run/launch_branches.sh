@@ -7,6 +7,10 @@
 #   b_psl_kl:  the KL-adaptive learning rate (--lr-schedule kl, target 0.01), where the
 #              reference's updates run at approx KL 0.08-0.10 with a constant 3e-4;
 #   b_psl_mix: 2 of the 8 envs on flat ground (a) (--scenario b b b b b b a a).
+# At 10M the KL branch walked flat ground in 20 of 20 validation episodes where the two
+# others fell in 8 and 9 (README): b_psl_kl became the long run and is resumed by
+# launch.sh (two Ray workers); this script stays the record of the fork, and resumes
+# b_psl_mix (and b_psl_kl, on one thread) if ever wanted.
 # The first call forks them (cpgwalk train --fork-from; the source checkpoint is taken from
 # git, commit 35132c1, and its sha256 is recorded in each branch's config.json); later calls
 # resume them. Each steps its envs on one thread (two runs, two cores). Stop them at their
