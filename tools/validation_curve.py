@@ -99,7 +99,8 @@ def series(rows: list[dict], runs: list[str], points: dict[str, int],
             for preset in presets:
                 pts = mine(name, scen, preset)
                 if pts and name in forks:
-                    pts = mine(*forks[name][:1], scen, preset, at=forks[name][1]) + pts
+                    source, fork_steps = forks[name]
+                    pts = mine(source, scen, preset, at=fork_steps) + pts
                 if pts:
                     out.append((name, scen, preset, sorted(pts, key=lambda pr: pr[0])))
     return out

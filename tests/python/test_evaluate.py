@@ -239,3 +239,8 @@ def test_the_falls_table_counts_each_cell_by_reason():
     lines = falls_table(result).splitlines()
     assert lines[2] == "| Baseline | 0 N | 0 of 20 | 20 of 20: contact 16, tilt 3, low 1 | – | – |"
     assert lines[3] == "|  | 300 N | – | – | 3 of 20: water 2, new reason 1 | – |"
+
+
+def test_every_fall_reason_has_a_short_name():
+    from cpgwalk.evaluation.table import FALL_SHORT
+    assert set(envs.FALL_REASONS) - {"none"} == set(FALL_SHORT)
