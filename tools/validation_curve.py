@@ -130,7 +130,7 @@ def main() -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, (ax0, ax1) = plt.subplots(1, 2, figsize=(12, 4.5))
+    fig, (ax0, ax1) = plt.subplots(1, 2, figsize=(14, 4.5))
     palette = ["tab:blue", "tab:red", "tab:purple", "tab:orange", "tab:brown"]
     colour = {name: palette[i % len(palette)] for i, name in enumerate(names)}
     single = len(names) == 1
@@ -183,7 +183,7 @@ def main() -> None:
     ax1.set_ylabel("validation episode duration (s), 0 N" + (f", cap {cap:g} s" if cap else ""))
     ax1.set_title("validation (seed %s, %s episodes)" % (rows[0]["seed"], rows[0]["episodes"]) if rows else "validation")
     ax1.grid(alpha=0.3, which="both")
-    ax1.legend(loc="best", fontsize=7)
+    ax1.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=7, borderaxespad=0)  # off the data
     fig.tight_layout()
     fig.savefig(args.out, dpi=120)
     for name, scen, preset, pts in found:
