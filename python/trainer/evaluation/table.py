@@ -53,6 +53,18 @@ def policy_labels(policies: list[str]) -> dict[str, str]:
     return labels
 
 
+def _grid(result: dict):
+    """The table's rows in order: (policy, label on its first row else '', force, the row of
+    each scenario or None), shared by Table I and the falls table."""
+    by = {(r["policy"], r["scenario"], float(r["force_n"])): r for r in result["rows"]}
+    policies = list(dict.fromkeys(r["policy"] for r in result["rows"]))
+    labels = policy_labels(policies)
+    for p in policies:
+        forces = list(dict.fromkeys(float(r["force_n"]) for r in result["rows"] if r["policy"] == p))
+        for j, f in enumerate(forces):
+            yield p, labels[p] if j == 0 else "", f, {s: by.get((p, s, f)) for s in SCENARIO_LETTERS}
+
+
 # Short names of the fall reasons (envs.FALL_REASONS, from the C++ fall detector) for the
 # falls table; a reason not listed here is printed in full.
 FALL_SHORT = {"a body other than the feet touched the terrain": "contact", "base tilted too far": "tilt",
@@ -62,24 +74,17 @@ FALL_SHORT = {"a body other than the feet touched the terrain": "contact", "base
 def falls_table(result: dict) -> str:
     """Per policy x force x scenario: the falls out of the episodes, by reason."""
     scen = list(SCENARIO_LETTERS)
-    by = {(r["policy"], r["scenario"], float(r["force_n"])): r for r in result["rows"]}
-    policies = list(dict.fromkeys(r["policy"] for r in result["rows"]))
-    labels = policy_labels(policies)
     lines = ["| | Force | " + " | ".join(f"({s}) falls" for s in scen) + " |", "|---|---|" + "---|" * len(scen)]
-    for p in policies:
-        forces = list(dict.fromkeys(float(r["force_n"]) for r in result["rows"] if r["policy"] == p))
-        for j, f in enumerate(forces):
-            cells = []
-            for s in scen:
-                r = by.get((p, s, f))
-                if r is None:
-                    cells.append("–")
-                    continue
-                reasons = sorted(r["fall_reasons"].items(), key=lambda kv: (-kv[1], kv[0]))
-                falls = sum(n for _, n in reasons)
-                why = ", ".join(f"{FALL_SHORT.get(k, k)} {n}" for k, n in reasons)
-                cells.append(f"{falls} of {r['episodes']}" + (f": {why}" if why else ""))
-            lines.append(f"| {labels[p] if j == 0 else ''} | {force_label(f)} N | " + " | ".join(cells) + " |")
+    for _, label, f, rows in _grid(result):
+        cells = []
+        for r in rows.values():
+            if r is None:
+                cells.append("–")
+                continue
+            reasons = sorted(r["fall_reasons"].items(), key=lambda kv: (-kv[1], kv[0]))
+            why = ", ".join(f"{FALL_SHORT.get(k, k)} {n}" for k, n in reasons)
+            cells.append(f"{sum(n for _, n in reasons)} of {r['episodes']}" + (f": {why}" if why else ""))
+        lines.append(f"| {label} | {force_label(f)} N | " + " | ".join(cells) + " |")
     legend = ("Falls by reason: contact, a body other than the feet touched the terrain; tilt, the base "
               "tilted more than the limit; low, the base too low above the ground below it; water; diverged. "
               "The other episodes reached the cap.")
@@ -91,29 +96,22 @@ def markdown_table(result: dict) -> str:
     each cell is ours, with the paper's figure in parentheses."""
     st = result["settings"]
     scen = list(SCENARIO_LETTERS)
-    by = {(r["policy"], r["scenario"], float(r["force_n"])): r for r in result["rows"]}
-    policies = list(dict.fromkeys(r["policy"] for r in result["rows"]))
-    labels = policy_labels(policies)
     lines = [
         "| | Force | " + " | ".join(f"({s}) t (s) | ({s}) r/t" for s in scen) + " |",
         "|---|---|" + "---|---|" * len(scen),
     ]
-    for p in policies:
+    for p, label, f, rows in _grid(result):
         kind = "baseline" if p == "baseline" else "ours"
-        label = labels[p]
-        forces = list(dict.fromkeys(float(r["force_n"]) for r in result["rows"] if r["policy"] == p))
-        for j, f in enumerate(forces):
-            paper = PAPER_TABLE_I.get((kind, int(f)) if float(f).is_integer() else (kind, f), {})
-            cells = []
-            for s in scen:
-                r = by.get((p, s, f))
-                pv = paper.get(s) if paper else None
-                t_cell = _cell(r and r["mean_duration_s"], r and r["ci95_duration_s"], pv and pv[0], "t")
-                if r and r["episodes"] != st["episodes"]:
-                    t_cell += f" [n={r['episodes']}]"  # topped up (--episodes-short)
-                cells.append(t_cell)
-                cells.append(_cell(r and r["reward_per_s"], r and r["ci95_reward_per_s"], pv and pv[1], "r"))
-            lines.append(f"| {label if j == 0 else ''} | {force_label(f)} N | " + " | ".join(cells) + " |")
+        paper = PAPER_TABLE_I.get((kind, int(f)) if float(f).is_integer() else (kind, f), {})
+        cells = []
+        for s, r in rows.items():
+            pv = paper.get(s) if paper else None
+            t_cell = _cell(r and r["mean_duration_s"], r and r["ci95_duration_s"], pv and pv[0], "t")
+            if r and r["episodes"] != st["episodes"]:
+                t_cell += f" [n={r['episodes']}]"  # topped up (--episodes-short)
+            cells.append(t_cell)
+            cells.append(_cell(r and r["reward_per_s"], r and r["ci95_reward_per_s"], pv and pv[1], "r"))
+        lines.append(f"| {label} | {force_label(f)} N | " + " | ".join(cells) + " |")
     note = (f"Each cell: ours ± 95 % CI (normal approximation, 1.96 s/√n) and, in parentheses, the paper's "
             f"Table I ({PAPER_EPISODES} episodes, {PAPER_CAP_S:.0f} s cap). Ours: {episodes_text(st)}, "
             f"{st['cap_s']:g} s cap, pushes every {st['push_interval_s']:g} s for "
