@@ -244,3 +244,29 @@ def test_the_falls_table_counts_each_cell_by_reason():
 def test_every_fall_reason_has_a_short_name():
     from cpgwalk.evaluation.table import FALL_SHORT
     assert set(envs.FALL_REASONS) - {"none"} == set(FALL_SHORT)
+
+
+def test_evaluation_runs_under_the_physics_the_policies_were_trained_under(tmp_path, capsys):
+    torch = pytest.importorskip("torch")
+    from cpgwalk.paths import SHIPPED_POLICY
+    from cpgwalk.rl.policy_file import LoadedPolicy
+    trained = LoadedPolicy(SHIPPED_POLICY).config.physics_preset
+    other = next(p for p in envs.PHYSICS_PRESETS if p != trained)
+    quick = ["evaluate", "--scenarios", "a", "--forces", "0", "--episodes", "1", "--cap", "0.2", "--num-envs", "1",
+             "--json"]
+
+    def physics(*flags):
+        rc, out, err = run(capsys, *quick, *flags)
+        assert rc == 0, err
+        return {r["physics_preset"] for r in json.loads(out)["rows"]}, err
+
+    rows, err = physics("--policy", "baseline", "shipped")
+    assert rows == {trained} and f"physics {trained} (the policies' training physics" in err
+    assert physics("--policy", "baseline", "--quiet")[0] == {envs.registry.DEFAULT_PHYSICS_PRESET}
+    assert physics("--policy", "shipped", "--physics", other, "--quiet")[0] == {other}
+    # Two policies trained under different physics: the table needs one named.
+    d = torch.load(SHIPPED_POLICY, weights_only=False)
+    d["config"]["physics_preset"] = other
+    torch.save(d, tmp_path / "other.pt")
+    rc, _, err = run(capsys, *quick, "--quiet", "--policy", "shipped", str(tmp_path / "other.pt"))
+    assert rc == 2 and "trained under different physics presets" in err and f"other.pt: {other}" in err, err

@@ -1,5 +1,6 @@
 """The policy that ships with the package: it loads, fits this build's environment, its
-C++ export agrees with it, and `cpgwalk play` uses it by default."""
+C++ export agrees with it, and `cpgwalk play` uses it by default, under the physics it
+was trained under."""
 import json
 
 import numpy as np
@@ -31,3 +32,13 @@ def test_play_uses_it_by_default(capsys):
     summary = json.loads(capsys.readouterr().out)
     assert summary["policy"].endswith("coman_b_ppo_psl.pt")
     assert summary["episode_s"] > 0
+
+
+def test_play_runs_under_the_policys_training_physics_unless_told(capsys):
+    trained = LoadedPolicy(SHIPPED_POLICY).config.physics_preset
+    other = next(p for p in envs.PHYSICS_PRESETS if p != trained)
+    for flags, expected in (([], trained), (["--physics", other], other)):
+        assert cli.main(["play", "--scenario", "a", "--seconds", "0.5", *flags]) == 0
+        assert json.loads(capsys.readouterr().out)["physics_preset"] == expected
+    assert cli.main(["play", "--policy", "baseline", "--scenario", "a", "--seconds", "0.5"]) == 0
+    assert json.loads(capsys.readouterr().out)["physics_preset"] == envs.registry.DEFAULT_PHYSICS_PRESET

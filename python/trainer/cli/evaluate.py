@@ -16,8 +16,10 @@ from .flags import add_settings_flags, given_settings
 
 def _evaluate(args: argparse.Namespace) -> int:
     from ..evaluation.runner import _record_dir_check, evaluate, load_policies
+    from ..evaluation.settings import policies_physics
     from ..evaluation.table import markdown_table
-    settings = EvalSettings(**given_settings(args, EvalSettings)).validate()
+    given = given_settings(args, EvalSettings)
+    settings = EvalSettings(**given).validate()
     threads = args.threads if args.threads is not None else min(2, os.cpu_count() or 1)
     if not 1 <= threads <= MAX_THREADS:
         raise ValueError(f"--threads must be in [1, {MAX_THREADS}], got {threads}")
@@ -33,6 +35,11 @@ def _evaluate(args: argparse.Namespace) -> int:
         from ..evaluation.distributed import ray_evaluator
         run_eval = ray_evaluator(args.ray)
     policies = load_policies(args.policy)
+    if "physics_preset" not in given:
+        settings.physics_preset = policies_physics(policies)
+        if not args.quiet:
+            print(f"cpgwalk evaluate: physics {settings.physics_preset} (the policies' training physics; "
+                  "--physics names another)", file=sys.stderr)
     try:
         result = run_eval(policies, settings, num_threads=threads,
                           results=Path(args.results) if args.results else None,

@@ -4,6 +4,7 @@ from __future__ import annotations
 import argparse
 import json
 
+from ..envs.registry import DEFAULT_PHYSICS_PRESET, PHYSICS_PRESETS
 from ..files import check_output_file
 from .common import seed_type
 
@@ -14,8 +15,10 @@ def _play(args: argparse.Namespace) -> int:
     if args.replay:
         check_output_file(args.replay, "--replay")  # before the episode, not after it
     policy, label = load_policy(args.policy)
+    physics = args.physics or (policy.config.physics_preset if args.policy != "baseline" else DEFAULT_PHYSICS_PRESET)
     summary = play_episode(policy, args.scenario, seconds=args.seconds, seed=args.seed,
-                           push_force_n=args.push, observation_noise=args.noise, replay=args.replay)
+                           push_force_n=args.push, observation_noise=args.noise, replay=args.replay,
+                           physics_preset=physics)
     summary["policy"] = label
     print(json.dumps(summary, indent=2))
     return 0
@@ -30,4 +33,6 @@ def add_commands(sub) -> None:
     p.add_argument("--push", type=float, default=0.0, help="push force (N) every 4 s for 25 ms")
     p.add_argument("--noise", type=float, default=0.0, help="observation noise half-width (0.1 = +-10%%)")
     p.add_argument("--replay", help="write a self-contained HTML replay of the episode here")
+    p.add_argument("--physics", choices=PHYSICS_PRESETS, help="physics preset (default: the one the policy was "
+                   f"trained under; {DEFAULT_PHYSICS_PRESET} for the baseline)")
     p.set_defaults(func=_play)

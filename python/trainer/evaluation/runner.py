@@ -52,8 +52,11 @@ def load_policies(names: Sequence[str]) -> list[PolicySpec]:
             import torch
             torch.set_num_threads(1)
         policy, source = load_policy(name)
-        digest = "baseline" if name == "baseline" else hashlib.sha256(Path(source).read_bytes()).hexdigest()
-        out.append(PolicySpec(name, policy, source, digest))
+        if name == "baseline":
+            out.append(PolicySpec(name, policy, source, "baseline"))
+        else:
+            out.append(PolicySpec(name, policy, source, hashlib.sha256(Path(source).read_bytes()).hexdigest(),
+                                  trained_physics=policy.config.physics_preset))
     return out
 
 

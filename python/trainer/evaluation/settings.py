@@ -7,7 +7,7 @@ import hashlib
 import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Callable, Sequence
+from typing import Callable, Optional, Sequence
 
 import numpy as np
 
@@ -36,7 +36,9 @@ class EvalSettings:
     push_duration_s: float = setting(0.025, help="duration of a push (s)")
     physics_preset: str = setting(DEFAULT_PHYSICS_PRESET, aliases=["--physics"],
                                   help=f"physics preset: {', '.join(PHYSICS_PRESETS)} ({PRE_PRESET_PHYSICS}: the "
-                                  "settings before presets)")
+                                  "settings before presets); not given, `cpgwalk evaluate` takes the one the "
+                                  "policies were trained under (`policies_physics`), this default for the "
+                                  "baseline alone")
 
     def validate(self) -> "EvalSettings":
         if not self.scenarios:
@@ -126,10 +128,25 @@ class PolicySpec:
     policy: Callable[[np.ndarray], np.ndarray]
     source: str          # the file it came from, or 'baseline'
     digest: str          # sha256 of the file ('baseline' for the baseline)
+    trained_physics: Optional[str] = None  # the preset its training ended under; None: the baseline
 
     @property
     def is_baseline(self) -> bool:
         return self.name == "baseline"
+
+
+def policies_physics(policies: Sequence[PolicySpec]) -> str:
+    """The physics preset an evaluation runs under when none is given: the one the trained
+    policies were trained under at the end of their training (a policy meets the solver it
+    learned on), the default preset for the baseline alone. Policies trained under different
+    presets need one named: the rows of one table share their physics."""
+    trained = {p.name: p.trained_physics for p in policies if p.trained_physics is not None}
+    presets = set(trained.values())
+    if len(presets) > 1:
+        raise ValueError("--physics: the policies were trained under different physics presets ("
+                         + ", ".join(f"{n}: {t}" for n, t in trained.items())
+                         + f"); name the one to evaluate under (one of {', '.join(PHYSICS_PRESETS)})")
+    return presets.pop() if presets else DEFAULT_PHYSICS_PRESET
 
 
 def short_names(policies: Sequence[str]) -> dict[str, str]:

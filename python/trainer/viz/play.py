@@ -6,15 +6,16 @@ from typing import Callable, Optional
 import numpy as np
 
 from ..envs import FALL_REASONS, BatchedEnv
+from ..envs.registry import DEFAULT_PHYSICS_PRESET
 
 
 def play_episode(policy: Callable[[np.ndarray], np.ndarray], scenario: str, seconds: float = 30.0,
                  seed: int = 0, push_force_n: float = 0.0, observation_noise: float = 0.0,
-                 replay: Optional[str] = None) -> dict:
+                 replay: Optional[str] = None, physics_preset: str = DEFAULT_PHYSICS_PRESET) -> dict:
     if not seconds > 0:
         raise ValueError(f"seconds must be > 0, got {seconds}")
     env = BatchedEnv(scenario, 1, 1, seed, max_episode_s=float(seconds), push_force_n=push_force_n,
-                     observation_noise=observation_noise)
+                     observation_noise=observation_noise, physics_preset=physics_preset)
     obs = env.reset(seed)
     recorder = None
     if replay:
@@ -37,7 +38,7 @@ def play_episode(policy: Callable[[np.ndarray], np.ndarray], scenario: str, seco
             break
         obs = r.observations
     summary = {"scenario": scenario, "seed": seed, "push_force_n": push_force_n,
-               "observation_noise": observation_noise, "episode_s": float(r.episode_seconds[0]),
+               "observation_noise": observation_noise, "physics_preset": physics_preset, "episode_s": float(r.episode_seconds[0]),
                "fell": bool(r.terminated[0]), "fall_reason": FALL_REASONS[int(r.fall_reasons[0])],
                "reward": total, "reward_per_s": total / max(float(r.episode_seconds[0]), 1e-9),
                "objectives_conquered": int(r.conquered[0]), "path_m": path, "steps": steps}
