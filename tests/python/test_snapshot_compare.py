@@ -1,0 +1,59 @@
+"""tools/snapshot_compare.py, the tests behind the README's claims about issue 12's
+snapshots: Fisher's exact test against published examples, and the per-cell comparison
+of results files (each episode counted once, one reference, one set of settings)."""
+import importlib.util
+import json
+from pathlib import Path
+
+import pytest
+
+_PATH = Path(__file__).resolve().parents[2] / "tools" / "snapshot_compare.py"
+_spec = importlib.util.spec_from_file_location("snapshot_compare", _PATH)
+sc = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(sc)
+
+
+# (8, 12, 0, 20): the tables as unlikely are x = 8 and x = 0, so p = 2 C(20, 8) / C(40, 8).
+@pytest.mark.parametrize("table, p", [((3, 1, 1, 3), 0.4857), ((1, 9, 11, 3), 0.002759), ((8, 12, 0, 20), 0.003276),
+                                      ((0, 20, 0, 20), 1.0)])
+def test_fisher_exact_matches_published_values(table, p):
+    assert sc.fisher_exact(*table) == pytest.approx(p, abs=5e-5)
+
+
+def _file(path, episodes_by_policy, seed=123):
+    lines = [{"type": "header", "format": "cpgwalk-evaluation-1",
+              "settings": {"noise": 0.1, "cap_s": 1000.0, "seed": seed, "num_envs": 4, "chunk_episodes": 8,
+                           "push_interval_s": 4.0, "push_duration_s": 0.025, "physics_preset": "dt200_rows"}}]
+    for policy, durations in episodes_by_policy.items():
+        eps = [{"index": i, "duration_s": d, "reward": 0.5 * d, "capped": d == 1000.0,
+                "fall_reason": None if d == 1000.0 else "base tilted too far"} for i, d in enumerate(durations)]
+        lines.append({"type": "chunk", "policy": policy, "policy_sha256": policy * 2, "scenario": "a", "force_n": 0,
+                      "chunk": 0, "seed": 1, "episodes": eps})
+    path.write_text("\n".join(json.dumps(x) for x in lines) + "\n")
+    return str(path)
+
+
+def test_each_cell_against_the_reference(tmp_path, capsys):
+    a = _file(tmp_path / "a.jsonl", {"baseline": [1000.0] * 4, "old": [1000.0] * 4})
+    b = _file(tmp_path / "b.jsonl", {"baseline": [1000.0] * 4, "new": [100.0, 200.0, 300.0, 1000.0]})
+    assert sc.main(["--reference", "old", a, b]) == 0
+    out = capsys.readouterr().out
+    rows = {line.split(" | ")[1]: line for line in out.splitlines() if line.startswith("| (a)")}
+    assert set(rows) == {"old", "baseline", "new"}  # the baseline in both files counted once
+    assert "| 4 | 1000.0 +- 0.0 | 1000.0 |" in rows["baseline"]
+    assert "(reference)" in rows["old"]
+    assert "| 400.0 +- " in rows["new"] and "| 250.0 | 0.50 +- 0.00 | 3 |" in rows["new"]
+    assert rows["new"].endswith(f"| {sc.fisher_exact(3, 1, 0, 4):.3f} |")
+
+
+def test_refusals_name_the_problem(tmp_path, capsys):
+    a = _file(tmp_path / "a.jsonl", {"p1": [10.0, 20.0], "p2": [30.0, 40.0]})
+    assert sc.main(["--reference", "p", a]) == 2
+    assert "matches 2 policies" in capsys.readouterr().err
+    b = _file(tmp_path / "b.jsonl", {"p1": [10.0, 20.0]}, seed=7)
+    assert sc.main(["--reference", "p1", a, b]) == 2
+    err = capsys.readouterr().err
+    assert "b.jsonl: other settings" in err and "'seed': (123, 7)" in err, err
+    (tmp_path / "c.jsonl").write_text('{"type": "chunk"}\n')
+    assert sc.main(["--reference", "p1", str(tmp_path / "c.jsonl")]) == 2
+    assert "not a results header" in capsys.readouterr().err

@@ -1,0 +1,143 @@
+"""Compare policies cell by cell from the episodes of `cpgwalk evaluate --results` files,
+with the tests behind the README's claims about issue 12's snapshots.
+
+Every (scenario, force) cell found in the files gets one line per policy: episodes, mean
+duration +- 95 % (normal approximation, as Table I), median duration, reward per second
++- 95 %, falls; and against the reference policy, two-sided p-values of Welch's t-test on
+the durations and on the reward rates, and of Fisher's exact test on falls against
+episodes that reached the cap (only where some episode of the two reached it).
+
+    python tools/snapshot_compare.py --reference policy_20070400 FILE.jsonl [FILE.jsonl ...]
+
+--reference picks the policy whose name contains the string (one policy must match).
+The files must share their result-affecting settings (seed, cap, noise, physics...):
+episodes of different settings are not samples of one cell.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import json
+import math
+import sys
+from pathlib import Path
+
+_spec = importlib.util.spec_from_file_location("psl_study_report", Path(__file__).with_name("psl_study_report.py"))
+_report = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(_report)
+welch = _report.welch
+
+Z95 = 1.96
+SETTINGS_THAT_MATTER = ("noise", "cap_s", "seed", "push_interval_s", "push_duration_s", "physics_preset",
+                        "num_envs", "chunk_episodes")
+
+
+def fisher_exact(a: int, b: int, c: int, d: int) -> float:
+    """Two-sided p of Fisher's exact test on the table [[a, b], [c, d]]: the probability,
+    under the hypergeometric law of the margins, of a table no more likely than this one."""
+    row1, col1, n = a + b, a + c, a + b + c + d
+    lo, hi = max(0, col1 - (n - row1)), min(row1, col1)
+
+    def prob(x: int) -> float:
+        return math.comb(row1, x) * math.comb(n - row1, col1 - x) / math.comb(n, col1)
+
+    observed = prob(a)
+    return min(1.0, sum(p for p in map(prob, range(lo, hi + 1)) if p <= observed * (1 + 1e-9)))
+
+
+def read_episodes(paths: list[str]) -> tuple[dict, dict]:
+    """{(scenario, force): {policy: [episode, ...]}} from the files, each episode once
+    (a resumed file holds no chunk twice; two files may both hold the baseline's), and
+    the shared settings."""
+    cells: dict = {}
+    seen: set = set()
+    shared: dict | None = None
+    for path in paths:
+        lines = Path(path).read_text().splitlines()
+        if not lines:
+            raise ValueError(f"{path}: empty, not a cpgwalk evaluation results file")
+        header = json.loads(lines[0])
+        if header.get("type") != "header":
+            raise ValueError(f"{path}: first line is not a results header (a `cpgwalk evaluate --results` file?)")
+        settings = {k: header["settings"].get(k) for k in SETTINGS_THAT_MATTER}
+        if shared is None:
+            shared = settings
+        elif settings != shared:
+            diff = {k: (shared[k], settings[k]) for k in settings if settings[k] != shared[k]}
+            raise ValueError(f"{path}: other settings than {paths[0]} ({diff}): not one sample per cell")
+        for line in lines[1:]:
+            rec = json.loads(line)
+            if rec.get("type") != "chunk":
+                continue
+            for e in rec["episodes"]:
+                key = (rec["policy_sha256"], rec["scenario"], rec["force_n"], e["index"])
+                if key in seen:
+                    continue
+                seen.add(key)
+                cells.setdefault((rec["scenario"], rec["force_n"]), {}).setdefault(rec["policy"], []).append(e)
+    return cells, shared or {}
+
+
+def _mean_ci(values: list[float]) -> tuple[float, float]:
+    n = len(values)
+    m = sum(values) / n
+    s = math.sqrt(sum((v - m) ** 2 for v in values) / (n - 1)) if n > 1 else 0.0
+    return m, Z95 * s / math.sqrt(n)
+
+
+def _median(values: list[float]) -> float:
+    v = sorted(values)
+    return v[len(v) // 2] if len(v) % 2 else 0.5 * (v[len(v) // 2 - 1] + v[len(v) // 2])
+
+
+def _p(p: float) -> str:
+    return "-" if math.isnan(p) else f"{p:.3f}"
+
+
+def compare(cells: dict, reference: str) -> str:
+    policies = sorted({p for by_policy in cells.values() for p in by_policy})
+    matches = [p for p in policies if reference in p]
+    if len(matches) != 1:
+        raise ValueError(f"--reference {reference!r} matches {len(matches)} policies ({matches or 'none'}) "
+                         f"of {policies}; give a string that names one")
+    ref = matches[0]
+    lines = ["| cell | policy | n | t (s) | median t | r/t | falls | p (t) | p (r/t) | p (falls) |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for (scenario, force), by_policy in sorted(cells.items()):
+        for policy in sorted(by_policy, key=lambda p: (p != ref, p)):
+            eps = by_policy[policy]
+            t = [e["duration_s"] for e in eps]
+            rt = [e["reward"] / e["duration_s"] for e in eps]
+            falls = sum(not e["capped"] for e in eps)
+            (tm, tc), (rm, rc) = _mean_ci(t), _mean_ci(rt)
+            tests = ["(reference)", "", ""]
+            if policy != ref and ref in by_policy:
+                r_eps = by_policy[ref]
+                r_falls = sum(not e["capped"] for e in r_eps)
+                p_falls = float("nan")
+                if falls < len(eps) or r_falls < len(r_eps):
+                    p_falls = fisher_exact(falls, len(eps) - falls, r_falls, len(r_eps) - r_falls)
+                tests = [_p(welch(t, [e["duration_s"] for e in r_eps])[1]),
+                         _p(welch(rt, [e["reward"] / e["duration_s"] for e in r_eps])[1]), _p(p_falls)]
+            lines.append(f"| ({scenario}) {force:g} N | {policy} | {len(eps)} | {tm:.1f} +- {tc:.1f} | "
+                         f"{_median(t):.1f} | {rm:.2f} +- {rc:.2f} | {falls} | " + " | ".join(tests) + " |")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--reference", required=True, help="a string naming the reference policy, e.g. policy_20070400")
+    ap.add_argument("files", nargs="+", help="`cpgwalk evaluate --results` files")
+    args = ap.parse_args(argv)
+    try:
+        cells, settings = read_episodes(args.files)
+        print(compare(cells, args.reference))
+    except (OSError, ValueError, KeyError, json.JSONDecodeError) as e:
+        print(f"snapshot_compare: {e}", file=sys.stderr)
+        return 2
+    print(f"\nsettings: {settings}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
