@@ -208,6 +208,8 @@ void bind_env(py::module_& m) {
            py::arg("path"))
       .def_property_readonly("observation_size", &MlpPolicy::observation_size)
       .def_property_readonly("action_size", &MlpPolicy::action_size)
+      .def_property_readonly("physics_preset", &MlpPolicy::physics_preset,
+                             "The physics preset the policy was trained under ('' for a format 1 file).")
       .def("act",
            [](const MlpPolicy& p, const py::handle& obs) {
              const py::array arr = py::array::ensure(obs);

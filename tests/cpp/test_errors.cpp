@@ -192,6 +192,17 @@ TEST_F(PolicyFile, AValidFileLoads) {
   EXPECT_NEAR(p.act(Eigen::Vector2d(1, 1))[0], 0.1, 1e-12);
 }
 
+TEST_F(PolicyFile, Format2RecordsThePhysicsItWasTrainedUnder) {
+  const std::string body = "mean 0 0\nvar 1 1\nlayer 2 1\n0.5 -0.5\n0.1\n";
+  const std::string head = "cpgwalk-mlp 2\nobs_size 2 act_size 1 activation tanh layers 1 clip 10 epsilon 1e-8 physics ";
+  EXPECT_EQ(MlpPolicy(write(head + "dt200_rows\n" + body)).physics_preset(), "dt200_rows");
+  EXPECT_EQ(MlpPolicy(write(std::string(kHead) + "0.5 -0.5\n0.1\n")).physics_preset(), "");  // format 1: none
+  const std::string msg = error_of(write(head + "warp9\n" + body));
+  expect_contains(msg, "line 2: physics: ");
+  expect_contains(msg, "warp9");
+  expect_contains(error_of(write("cpgwalk-mlp 3\n")), "unsupported format version '3' (this reads 1 and 2)");
+}
+
 TEST_F(PolicyFile, EmptyFile) { expect_contains(error_of(write("")), "empty file: not a cpgwalk MLP export"); }
 
 TEST_F(PolicyFile, TruncatedFileNamesTheLineAndTheSizes) {

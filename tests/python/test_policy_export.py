@@ -70,3 +70,27 @@ def test_the_playback_binary_plays_the_policy(tmp_path, trained):
     assert s["mode"] == "policy" and s["sim_seconds"] > 0 and "reward_per_s" in s
     bad = subprocess.run([binary, "--policy", str(tmp_path / "nope.txt"), "--quiet"], capture_output=True, text=True)
     assert bad.returncode == 2 and "--policy" in bad.stderr
+
+
+def test_the_playback_binary_plays_under_the_policys_training_physics(tmp_path, trained):
+    pt, text = trained
+    binary = shutil.which("cpgwalk-gait") or shutil.which("cpgwalk-gait", path=sysconfig.get_path("scripts"))
+    if binary is None:
+        pytest.skip("cpgwalk-gait is not installed")
+    trained_under = LoadedPolicy(pt).config.physics_preset
+    header = text.read_text().splitlines()[1]
+    assert header.endswith(f" physics {trained_under}")
+    other = next(p for p in envs.PHYSICS_PRESETS if p != trained_under)
+    moved = tmp_path / "moved.txt"
+    moved.write_text(text.read_text().replace(header, header.replace(f"physics {trained_under}", f"physics {other}"), 1))
+    assert cpgwalk._core.MlpPolicy(str(moved)).physics_preset == other
+
+    def physics(*flags):
+        out = tmp_path / "summary.json"
+        r = subprocess.run([binary, "--policy", str(moved), "--scenario", "a", "--seconds", "2", "--quiet",
+                            "--summary", str(out), *flags], capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        return json.loads(out.read_text())["physics_preset"]
+
+    assert physics() == other
+    assert physics("--physics", trained_under) == trained_under

@@ -25,6 +25,7 @@ def test_shipped_export_matches_the_torch_policy():
     cpp = cpgwalk._core.MlpPolicy(str(SHIPPED_POLICY.with_suffix(".txt")))
     obs = envs.BatchedEnv("b", 2, 1, 0).reset(0)
     assert np.abs(cpp.act(obs) - p(obs)).max() < 1e-5
+    assert cpp.physics_preset == p.config.physics_preset
 
 
 def test_play_uses_it_by_default(capsys):

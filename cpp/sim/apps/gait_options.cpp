@@ -9,6 +9,7 @@
 #include "cpgwalk/engine/walk_engine.h"
 #include "cpgwalk/engine/walk_parameters.h"
 #include "cpgwalk/sim/control/fall_detector.h"
+#include "cpgwalk/sim/env/mlp_policy.h"
 #include "cpgwalk/sim/physics/physics_settings.h"
 #include "cpgwalk/sim/terrain/scenario.h"
 
@@ -109,7 +110,7 @@ std::string velocity_violation(double vx, double vy, double vtheta, double step_
 GaitOptions parse_gait_options(const std::vector<std::string>& args) {
   GaitOptions o;
   o.step_duration_s = engine::WalkCommand{}.duration_s;
-  bool velocity_given = false;
+  bool velocity_given = false, physics_given = false;
 
   for (std::size_t i = 0; i < args.size(); ++i) {
     std::string flag = args[i], value;
@@ -174,6 +175,7 @@ GaitOptions parse_gait_options(const std::vector<std::string>& args) {
               "must be in (0, " + fmt(sim::kMaxTimeStep_s) + "] s");
     } else if (flag == "--physics") {
       o.physics_preset = next();
+      physics_given = true;
       try {
         sim::physics_preset(o.physics_preset);
       } catch (const std::invalid_argument& e) {
@@ -229,6 +231,15 @@ GaitOptions parse_gait_options(const std::vector<std::string>& args) {
   }
 
   // Cross-flag checks, once every flag is known.
+  if (!physics_given && !o.policy_path.empty()) {
+    // A policy plays under the physics it was trained under unless told otherwise. A file
+    // that does not read leaves the default here: loading it for the run names the problem.
+    try {
+      const sim::MlpPolicy policy(o.policy_path);
+      if (!policy.physics_preset().empty()) o.physics_preset = policy.physics_preset();
+    } catch (const std::runtime_error&) {
+    }
+  }
   const sim::PhysicsSettings preset = sim::physics_preset(o.physics_preset);
   if (o.physics_dt_s == 0.0) o.physics_dt_s = preset.time_step_s;
   if (o.solver_iterations == 0) o.solver_iterations = preset.solver_iterations;
@@ -295,7 +306,9 @@ std::string gait_usage() {
        "  --physics-dt S         physics step, default the preset's ("
     << sim::PhysicsSettings{}.time_step_s << " s for '" << sim::kDefaultPhysicsPreset
     << "'); the engine runs every round(" << engine::kUpdatePeriod_s << " / dt) steps\n"
-       "  --physics PRESET       physics settings by name, default '" << sim::kDefaultPhysicsPreset << "' (";
+       "  --physics PRESET       physics settings by name, default '" << sim::kDefaultPhysicsPreset
+    << "', with --policy the\n"
+       "                         one the policy was trained under (";
   for (std::size_t i = 0; i < sim::physics_preset_names().size(); ++i) {
     s << (i ? ", " : "") << sim::physics_preset_names()[i];
   }

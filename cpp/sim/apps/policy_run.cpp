@@ -73,6 +73,7 @@ std::string policy_summary_json(const PolicySummary& s, const GaitOptions& o, co
   w.key("scenario").value(o.scenario);
   w.key("seed").value(static_cast<unsigned long long>(o.seed));
   w.key("model").value(model_path);
+  w.key("physics_preset").value(o.physics_preset);
   w.key("push_force_n").value(o.push_force_n);
   w.key("observation_noise").value(o.noise);
   w.key("time_cap_s").value(o.seconds);

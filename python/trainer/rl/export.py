@@ -18,9 +18,10 @@ def _numbers(values) -> str:
 def export_mlp_text(policy_path: Path, out_path: Path) -> Path:
     p = LoadedPolicy(Path(policy_path))
     linears = [m for m in p.policy.mean_net if isinstance(m, nn.Linear)]
-    lines = ["cpgwalk-mlp 1",
+    lines = ["cpgwalk-mlp 2",
              f"obs_size {p.obs_size} act_size {p.act_size} activation {p.config.activation} "
-             f"layers {len(linears)} clip {p.normalizer.clip!r} epsilon {p.normalizer.epsilon!r}",
+             f"layers {len(linears)} clip {p.normalizer.clip!r} epsilon {p.normalizer.epsilon!r} "
+             f"physics {p.config.physics_preset}",
              "mean " + _numbers(p.normalizer.mean), "var " + _numbers(p.normalizer.var)]
     for lin in linears:
         w = lin.weight.detach().numpy()

@@ -1,5 +1,7 @@
 #include "cpgwalk/sim/env/mlp_policy.h"
 
+#include "cpgwalk/sim/physics/physics_settings.h"
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -92,7 +94,8 @@ class Reader {
 MlpPolicy::MlpPolicy(const std::string& path) : path_(path) {
   Reader r(path);
   if (r.word("header") != "cpgwalk-mlp") r.fail("not a cpgwalk MLP export (first word must be 'cpgwalk-mlp')");
-  if (r.number("version") != 1) r.fail_here("unsupported format version '" + r.last() + "' (this reads 1)");
+  const double version = r.number("version");
+  if (version != 1 && version != 2) r.fail_here("unsupported format version '" + r.last() + "' (this reads 1 and 2)");
   r.expect("obs_size");
   const int obs = r.count("obs_size");
   r.expect("act_size");
@@ -107,6 +110,15 @@ MlpPolicy::MlpPolicy(const std::string& path) : path_(path) {
   r.expect("epsilon");
   const double eps = r.number("epsilon");
   if (!(eps > 0.0)) r.fail_here("epsilon must be > 0, got " + std::to_string(eps));
+  if (version >= 2) {
+    r.expect("physics");
+    physics_preset_ = r.word("physics preset");
+    try {
+      sim::physics_preset(physics_preset_);  // throws for an unknown name
+    } catch (const std::invalid_argument& e) {
+      r.fail_here(std::string("physics: ") + e.what());
+    }
+  }
   r.expect("mean");
   const std::vector<double> mean = r.numbers(obs, "mean");
   mean_ = Eigen::Map<const Eigen::VectorXd>(mean.data(), obs);

@@ -2,11 +2,13 @@
 // action) from the plain-text export of `cpgwalk export-policy`, computed with Eigen.
 //
 // File format (whitespace-separated, one header line first):
-//   cpgwalk-mlp 1
-//   obs_size <O> act_size <A> activation <tanh|elu|relu> layers <L> clip <c> epsilon <e>
+//   cpgwalk-mlp 2
+//   obs_size <O> act_size <A> activation <tanh|elu|relu> layers <L> clip <c> epsilon <e> physics <preset>
 //   mean <O numbers>   var <O numbers>
 //   then L times: layer <in> <out>  <out x in weights, row-major>  <out biases>
-// The last layer is linear; the others apply the activation.
+// The last layer is linear; the others apply the activation. `physics` names the preset the
+// policy's training ended under (a policy belongs under the solver it learned on); format 1
+// files, written before it was recorded, have no such field.
 #pragma once
 
 #include <Eigen/Core>
@@ -25,13 +27,15 @@ class MlpPolicy {
   int action_size() const { return action_size_; }
   /// The deterministic action (the Gaussian's mean) for one raw observation.
   Eigen::VectorXd act(const Eigen::VectorXd& raw_observation) const;
+  /// The physics preset the policy was trained under; empty for a format 1 file.
+  const std::string& physics_preset() const { return physics_preset_; }
 
  private:
   struct Layer {
     Eigen::MatrixXd weight;  // out x in
     Eigen::VectorXd bias;
   };
-  std::string path_, activation_;
+  std::string path_, activation_, physics_preset_;
   Eigen::VectorXd mean_, inv_std_;
   double clip_ = 10.0;
   int action_size_ = 0;
