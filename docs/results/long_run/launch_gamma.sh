@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Issue 12's branch b_psl_kl_g999: the long run b_psl_kl forked at its checkpoint of update
-# 2750 (22,528,000 steps, between its 20M snapshot, the shipped policy, and the 22.9M on
-# which its training reward jumped) with one change, the discount 0.995 -> 0.999 (a 20 s
+# 2750 (22,528,000 steps: the checkpoint in git nearest its 20M snapshot, the shipped
+# policy; 1M steps after its training reward stopped rising) with one change, the discount 0.995 -> 0.999 (a 20 s
 # value horizon at 50 Hz instead of 4 s). Why: from 20M to 40M the long run's validation
 # reward rate rose in every cell while its durations fell ((a) 0 falls -> 13 of 20 at
 # 40M; (d) start-up falls), the signature of a policy trading survival for speed under a
