@@ -112,11 +112,13 @@ def test_interrupted_evaluation_resumes_without_rerunning(tmp_path, capsys, monk
     assert stats == {"constructed": 1, "resets": 1}
     assert result["episodes_reused"] == 5 and result["episodes_run"] == 1
     assert result["rows"] == reference
-    # Everything is in the file now: nothing is run at all.
+    # Everything is in the file now: nothing is run at all, and nothing is added to it.
     stats = counting_env(monkeypatch)
+    before = res.read_bytes()
     rc, out, err = run(capsys, *common, "--forces", "0", "300", "--results", str(res))
     assert rc == 0 and stats["constructed"] == 0
     assert json.loads(out)["rows"] == reference
+    assert res.read_bytes() == before
 
     # Other result-affecting settings: refused, with the difference named.
     rc, out, err = run(capsys, *common, "--forces", "0", "--results", str(res), "--cap", "6")

@@ -5,6 +5,7 @@
 #   ./validate.sh RUN STEPS [NAME]   e.g. ./validate.sh b_psl_kl 10002432 kl_10M
 # evaluates RUN/snapshots/policy_STEPS.pt into validation_NAME_dt200_rows.jsonl
 # (NAME defaults to RUN_STEPS). The evaluation resumes from that file if it was cut short.
+# The other cells (300 N on (a)-(d), (c) and (d) at 0 N): validate_cells.sh.
 set -euo pipefail
 cd "$(dirname "$0")"
 run="$1"; steps="$2"; name="${3:-${run}_${steps}}"

@@ -26,6 +26,7 @@ class ResultsFile:
         self.key = settings.key()
         self.chunks: dict[tuple[str, str, float, int], list[dict]] = {}
         self.digests: dict[str, str] = {}
+        self.rows: set[str] = set()  # the config rows in the file, so that a rerun adds none twice
         lines = self._read_good_lines()
         if lines:
             header = lines[0]
@@ -42,6 +43,8 @@ class ResultsFile:
                     k = (rec["policy"], rec["scenario"], float(rec["force_n"]), int(rec["chunk"]))
                     self.chunks[k] = rec["episodes"]
                     self.digests.setdefault(rec["policy"], rec["policy_sha256"])
+                elif rec.get("type") == "config":
+                    self.rows.add(json.dumps(rec["row"], sort_keys=True))
         else:
             self._append({"type": "header", "format": RESULTS_FORMAT, "settings": self.key})
 
@@ -96,4 +99,9 @@ class ResultsFile:
                       "force_n": force_label(force_n), "chunk": chunk, "seed": seed, "episodes": episodes})
 
     def add_config(self, row: dict) -> None:
-        self._append({"type": "config", "row": row})
+        """A finished configuration's row, unless the file holds it already (a rerun of a
+        finished command reads every chunk back and leaves the file as it was)."""
+        key = json.dumps(row, sort_keys=True)
+        if key not in self.rows:
+            self.rows.add(key)
+            self._append({"type": "config", "row": row})
