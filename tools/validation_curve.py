@@ -69,7 +69,7 @@ def fork_points(run: Path, runs: list[str]) -> tuple[str, int] | None:
         forks = json.loads((run / "config.json").read_text()).get("forked_from") or []
     except FileNotFoundError:
         return None
-    for record in forks[:1]:
+    for record in forks[-1:]:  # the last fork made this run; earlier ones came with its source
         parts = Path(record["checkpoint"]).parts
         for name in runs:
             if name != run.name and name in parts:

@@ -52,6 +52,16 @@ def test_rows_go_to_their_runs_and_a_branch_starts_at_its_fork(tmp_path):
                      ("kl", "a"): [(10000, 1000.0)]}  # the source's (a) at the fork was not validated
 
 
+def test_a_branch_of_a_branch_starts_at_its_own_fork(tmp_path):
+    _run(tmp_path / "src", [5000, 10000])
+    _run(tmp_path / "kl", [5000, 10000], fork=("src", 5000))
+    _run(tmp_path / "g", [5000, 10000, 12000], fork=("src", 5000))
+    config = json.loads((tmp_path / "g" / "config.json").read_text())
+    config["forked_from"].append({**config["forked_from"][0], "checkpoint": "/tmp/y/kl/checkpoint.pt", "steps": 10000})
+    (tmp_path / "g" / "config.json").write_text(json.dumps(config))
+    assert curve.fork_points(tmp_path / "g", ["src", "kl", "g"]) == ("kl", 10000)
+
+
 def test_the_figure_and_its_table_are_written(tmp_path):
     _run(tmp_path / "src", [5000, 10000])
     _run(tmp_path / "kl", [5000, 10000], fork=("src", 5000))
