@@ -10,12 +10,12 @@ from .common import seed_type
 
 
 def _play(args: argparse.Namespace) -> int:
-    from ..rl.policy_file import load_policy
+    from ..rl.policy_file import load_policy, trained_physics
     from ..viz.play import play_episode
     if args.replay:
         check_output_file(args.replay, "--replay")  # before the episode, not after it
     policy, label = load_policy(args.policy)
-    physics = args.physics or (policy.config.physics_preset if args.policy != "baseline" else DEFAULT_PHYSICS_PRESET)
+    physics = args.physics or trained_physics(policy) or DEFAULT_PHYSICS_PRESET
     summary = play_episode(policy, args.scenario, seconds=args.seconds, seed=args.seed,
                            push_force_n=args.push, observation_noise=args.noise, replay=args.replay,
                            physics_preset=physics)

@@ -45,18 +45,15 @@ Z95 = 1.96  # normal approximation of the 95 % confidence interval: Z95 * s / sq
 
 
 def load_policies(names: Sequence[str]) -> list[PolicySpec]:
-    from ..rl.policy_file import load_policy
+    from ..rl.policy_file import load_policy, trained_physics
     out = []
     for name in dict.fromkeys(names):
         if name != "baseline":
             import torch
             torch.set_num_threads(1)
         policy, source = load_policy(name)
-        if name == "baseline":
-            out.append(PolicySpec(name, policy, source, "baseline"))
-        else:
-            out.append(PolicySpec(name, policy, source, hashlib.sha256(Path(source).read_bytes()).hexdigest(),
-                                  trained_physics=policy.config.physics_preset))
+        digest = "baseline" if name == "baseline" else hashlib.sha256(Path(source).read_bytes()).hexdigest()
+        out.append(PolicySpec(name, policy, source, digest, trained_physics=trained_physics(policy)))
     return out
 
 

@@ -67,6 +67,12 @@ class LoadedPolicy:
         return mean.numpy()
 
 
+def trained_physics(policy) -> str | None:
+    """The physics preset a loaded policy's training ended under (its config's, which a
+    physics switch updates); None for the baseline, which was never trained."""
+    return policy.config.physics_preset if isinstance(policy, LoadedPolicy) else None
+
+
 def load_policy(name: str):
     """A policy by name: 'baseline' (the walk engine alone), 'shipped' (the trained policy
     of this package) or a policy file's path. Returns (policy, where it came from)."""
