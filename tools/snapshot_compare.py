@@ -9,6 +9,13 @@ episodes that reached the cap (only where some episode of the two reached it).
 
     python tools/snapshot_compare.py --reference policy_20070400 FILE.jsonl [FILE.jsonl ...]
 
+Below the cells, one line per policy sums it up against the reference over the cells both
+were measured in: cells where it lasts longer / shorter on average (cells where both reach
+the cap in every episode count as ties), the two-sided sign test on those, the geometric mean
+of the ratio of mean durations, and its falls on flat ground (a) at 0 N. The shipping rule
+of issue 12 reads off it: no fall on (a) at 0 N (the engine alone walks all 20), then the
+highest geometric mean over the full set of cells.
+
 --reference picks the policy whose name contains the string (one policy must match).
 The files must share their result-affecting settings (seed, cap, noise, physics...):
 episodes of different settings are not samples of one cell.
@@ -124,6 +131,41 @@ def compare(cells: dict, reference: str) -> str:
     return "\n".join(lines)
 
 
+def sign_test(wins: int, losses: int) -> float:
+    """Two-sided p of the sign test: the binomial(wins + losses, 1/2) probability of a split
+    at least as uneven as this one."""
+    n, k = wins + losses, max(wins, losses)
+    if n == 0:
+        return float("nan")
+    return min(1.0, 2 * sum(math.comb(n, i) for i in range(k, n + 1)) / 2 ** n)
+
+
+def summarize(cells: dict, reference: str) -> str:
+    """One line per policy against the reference (see the module's docstring)."""
+    ref = next(p for by_policy in cells.values() for p in by_policy if reference in p)
+    policies = sorted({p for by_policy in cells.values() for p in by_policy} - {ref})
+    lines = ["| policy | cells | longer | shorter | sign test p | geometric mean of t / t(reference) | (a) 0 N falls |",
+             "|---|---|---|---|---|---|---|"]
+    for policy in policies:
+        wins = losses = shared = 0
+        log_ratio = 0.0
+        for by_policy in cells.values():
+            if policy not in by_policy or ref not in by_policy:
+                continue
+            shared += 1
+            t = _mean_ci([e["duration_s"] for e in by_policy[policy]])[0]
+            t_ref = _mean_ci([e["duration_s"] for e in by_policy[ref]])[0]
+            log_ratio += math.log(t / t_ref)
+            wins += t > t_ref
+            losses += t < t_ref
+        flat = cells.get(("a", 0), {}).get(policy)
+        flat_falls = "-" if flat is None else f"{sum(not e['capped'] for e in flat)} of {len(flat)}"
+        gmean = f"{math.exp(log_ratio / shared):.2f}" if shared else "-"
+        lines.append(f"| {policy} | {shared} | {wins} | {losses} | {_p(sign_test(wins, losses))} | {gmean} | "
+                     f"{flat_falls} |")
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--reference", required=True, help="a string naming the reference policy, e.g. policy_20070400")
@@ -132,6 +174,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         cells, settings = read_episodes(args.files)
         print(compare(cells, args.reference))
+        print()
+        print(summarize(cells, args.reference))
     except (OSError, ValueError, KeyError, json.JSONDecodeError) as e:
         print(f"snapshot_compare: {e}", file=sys.stderr)
         return 2

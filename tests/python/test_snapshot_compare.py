@@ -57,3 +57,28 @@ def test_refusals_name_the_problem(tmp_path, capsys):
     (tmp_path / "c.jsonl").write_text('{"type": "chunk"}\n')
     assert sc.main(["--reference", "p1", str(tmp_path / "c.jsonl")]) == 2
     assert "not a results header" in capsys.readouterr().err
+
+
+def test_sign_test_matches_the_binomial():
+    assert sc.sign_test(7, 0) == pytest.approx(2 / 128)
+    assert sc.sign_test(6, 1) == pytest.approx(2 * 8 / 128)
+    assert sc.sign_test(3, 3) == 1.0
+
+
+def test_summary_counts_cells_against_the_reference(tmp_path, capsys):
+    a = _file(tmp_path / "a.jsonl", {"ref": [1000.0] * 2, "new": [1000.0, 400.0], "other": [1000.0] * 2})
+    b = tmp_path / "b.jsonl"
+    lines = a and Path(a).read_text().splitlines()
+    chunk = json.loads(lines[1])
+    extra = []
+    for policy, durations in {"ref": [10.0, 30.0], "new": [40.0, 40.0]}.items():
+        extra.append(dict(chunk, policy=policy, policy_sha256=policy * 2, scenario="b",
+                          episodes=[dict(chunk["episodes"][0], index=i, duration_s=d, capped=False)
+                                    for i, d in enumerate(durations)]))
+    b.write_text("\n".join([lines[0]] + [json.dumps(x) for x in extra]) + "\n")
+    assert sc.main(["--reference", "ref", a, str(b)]) == 0
+    rows = {line.split(" | ")[0][2:]: line for line in capsys.readouterr().out.splitlines()
+            if line.startswith("| new |") or line.startswith("| other |")}
+    # new: (a) 700 against 1000 (shorter), (b) 40 against 20 (longer); gmean sqrt(0.7 * 2)
+    assert rows["new"] == f"| new | 2 | 1 | 1 | 1.000 | {(0.7 * 2) ** 0.5:.2f} | 1 of 2 |"
+    assert rows["other"] == "| other | 1 | 0 | 0 | - | 1.00 | 0 of 2 |"
