@@ -8,16 +8,17 @@
 # horizon too short to see the fall's cost (README, "The long run").
 # The first call forks it (cpgwalk train --fork-from; the source checkpoint comes from git,
 # commit 8fdad39, its sha256 recorded in the branch's config.json); later calls resume it.
-# One env thread, no Ray (it shares the machine with the long run, also on one thread then:
-# RAY=none WORKERS=1 THREADS=1 ./launch.sh). A policy snapshot every 2.5M steps.
+# By default one env thread, no Ray (it shares the machine with the long run, also on one
+# thread then: RAY=none WORKERS=1 THREADS=1 ./launch.sh); alone, RAY=local WORKERS=2 gives
+# it both cores (the run is the same bit for bit either way). A policy snapshot every 2.5M steps.
 # Stop it at its next checkpoint: pkill -USR1 -f "cpgwalk train --(resume|fork-from) .*b_psl_kl_g999( |$)"
 set -euo pipefail
 cd "$(dirname "$0")"
 name=b_psl_kl_g999
 SOURCE_COMMIT=8fdad39
 if [ -f "$name/checkpoint.pt" ]; then
-  nohup cpgwalk train --resume "$name" --total-steps "${TOTAL_STEPS:-100000000}" --threads 1 --ray none \
-    --workers 1 --quiet >> "$name.log" 2>&1 &
+  nohup cpgwalk train --resume "$name" --total-steps "${TOTAL_STEPS:-100000000}" --threads "${THREADS:-1}" \
+    --ray "${RAY:-none}" --workers "${WORKERS:-1}" --quiet >> "$name.log" 2>&1 &
 else
   src="$(mktemp -d)"
   git archive "$SOURCE_COMMIT" b_psl_kl/checkpoint.pt b_psl_kl/progress.csv b_psl_kl/config.json | tar -x -C "$src"
