@@ -101,13 +101,18 @@ def _p(p: float) -> str:
     return "-" if math.isnan(p) else f"{p:.3f}"
 
 
-def compare(cells: dict, reference: str) -> str:
+def _reference(cells: dict, reference: str) -> str:
+    """The one policy whose name contains the string."""
     policies = sorted({p for by_policy in cells.values() for p in by_policy})
     matches = [p for p in policies if reference in p]
     if len(matches) != 1:
         raise ValueError(f"--reference {reference!r} matches {len(matches)} policies ({matches or 'none'}) "
                          f"of {policies}; give a string that names one")
-    ref = matches[0]
+    return matches[0]
+
+
+def compare(cells: dict, reference: str) -> str:
+    ref = _reference(cells, reference)
     lines = ["| cell | policy | n | t (s) | median t | r/t | falls | p (t) | p (r/t) | p (falls) |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     for (scenario, force), by_policy in sorted(cells.items()):
@@ -142,7 +147,7 @@ def sign_test(wins: int, losses: int) -> float:
 
 def summarize(cells: dict, reference: str) -> str:
     """One line per policy against the reference (see the module's docstring)."""
-    ref = next(p for by_policy in cells.values() for p in by_policy if reference in p)
+    ref = _reference(cells, reference)
     policies = sorted({p for by_policy in cells.values() for p in by_policy} - {ref})
     lines = ["| policy | cells | longer | shorter | sign test p | geometric mean of t / t(reference) | (a) 0 N falls |",
              "|---|---|---|---|---|---|---|"]
@@ -153,8 +158,7 @@ def summarize(cells: dict, reference: str) -> str:
             if policy not in by_policy or ref not in by_policy:
                 continue
             shared += 1
-            t = _mean_ci([e["duration_s"] for e in by_policy[policy]])[0]
-            t_ref = _mean_ci([e["duration_s"] for e in by_policy[ref]])[0]
+            t, t_ref = (sum(e["duration_s"] for e in eps) / len(eps) for eps in (by_policy[policy], by_policy[ref]))
             log_ratio += math.log(t / t_ref)
             wins += t > t_ref
             losses += t < t_ref

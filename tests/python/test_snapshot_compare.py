@@ -68,7 +68,7 @@ def test_sign_test_matches_the_binomial():
 def test_summary_counts_cells_against_the_reference(tmp_path, capsys):
     a = _file(tmp_path / "a.jsonl", {"ref": [1000.0] * 2, "new": [1000.0, 400.0], "other": [1000.0] * 2})
     b = tmp_path / "b.jsonl"
-    lines = a and Path(a).read_text().splitlines()
+    lines = Path(a).read_text().splitlines()
     chunk = json.loads(lines[1])
     extra = []
     for policy, durations in {"ref": [10.0, 30.0], "new": [40.0, 40.0]}.items():
