@@ -75,6 +75,21 @@ def test_a_fork_with_other_settings_records_them_and_trains_under_them(source, t
     assert len(_rows(f)) == 7
 
 
+def test_a_fork_with_a_larger_batch_trains_to_its_step_budget(source, tmp_path):
+    """The budget is in steps: a fork from update 2 (2 x 128 steps) to a batch of 4 x 128
+    samples takes ceil((6 x 128 - 2 x 128) / 512) = 1 update, not total / batch - 2 < 0
+    (a fork from a run's later checkpoint to a larger batch would otherwise stop at once)."""
+    src, _ = source
+    f = tmp_path / "big"
+    r = _train("--fork-from", src / "checkpoint.pt", "--run-dir", f, "--total-steps", 6 * STEPS,
+               "--steps-per-env", 4 * 64)
+    assert r.returncode == 0, r.stderr
+    rows = [line.split(",") for line in (f / "progress.csv").read_text().splitlines()[1:]]
+    assert [(int(u), int(s)) for u, s, *_ in rows] == [(1, STEPS), (2, 2 * STEPS), (3, 6 * STEPS)]
+    state = torch.load(f / "checkpoint.pt", weights_only=False)
+    assert state["updates_done"] == 3 and state["steps_done"] == 6 * STEPS
+
+
 def test_what_cannot_fork_is_refused_before_any_file_is_written(source, tmp_path):
     src, _ = source
     cases = [

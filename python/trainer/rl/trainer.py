@@ -244,7 +244,11 @@ class Trainer:
                 raise ConfigError(f"{self.run_dir / ckpt.CHECKPOINT}: does not fit the run's config.json "
                                   f"({str(e).strip().splitlines()[-1] if str(e).strip() else e!r})") from None
             self.checkpoint_update = self.updates_done
-        self.n_updates = math.ceil(config.total_steps / config.batch_size)
+        # The budget is in steps: the updates left are those the remaining steps need at this
+        # run's batch (a fork may have changed the batch; otherwise this is
+        # ceil(total_steps / batch_size), as the update and step counters agree).
+        self.n_updates = self.updates_done + max(0, math.ceil((config.total_steps - self.steps_done)
+                                                              / config.batch_size))
         self.writer = None
         if config.tensorboard:
             try:

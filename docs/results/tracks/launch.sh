@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# The two training tracks of Table I's robustness study (README of this folder), both
+# forked from the run that produced the shipped policy: b_psl_kl_g999's checkpoint of update
+# 3650 (29,900,800 steps; git d87dba3), the checkpoint in git nearest the shipped snapshot
+# (30,064,640) that carries the whole training state.
+#   ./launch.sh paper    the paper's protocol ((b) only, no pushes, no noise) with the
+#                        paper's smallest batch: 8 envs x 4,096 = 32,768 samples per update
+#                        (the 2,048-sample minibatch kept: 16 minibatches), to 100M steps.
+#   ./launch.sh robust   beyond the paper: see the `robust` case below.
+# The first call forks (cpgwalk train --fork-from, the source checkpoint taken from git,
+# its sha256 recorded in config.json); later calls resume exactly.
+# Environment: CPGWALK (the command, default cpgwalk), THREADS (env threads, default 1: the
+# two tracks share the machine's 2 cores), TOTAL_STEPS.
+# Stop losslessly at the next checkpoint: pkill -USR1 -f "cpgwalk train --(resume|fork-from) .*tracks/TRACK( |$)"
+set -euo pipefail
+cd "$(dirname "$0")"
+track="${1:?usage: launch.sh paper|robust}"
+CPGWALK="${CPGWALK:-cpgwalk}"
+SOURCE_COMMIT=d87dba3
+SOURCE=docs/results/long_run/b_psl_kl_g999
+case "$track" in
+  paper) name=paper_b32k
+         fork=(--steps-per-env 4096 --minibatches 16) ;;
+  *) echo "launch.sh: unknown track '$track' (paper, robust)" >&2; exit 2 ;;
+esac
+here="$(pwd)"
+if [ -f "$name/checkpoint.pt" ]; then
+  nohup "$CPGWALK" train --resume "$here/$name" --total-steps "${TOTAL_STEPS:-100000000}" \
+    --threads "${THREADS:-1}" --ray none --quiet >> "$name.log" 2>&1 &
+else
+  src="$(mktemp -d)"
+  git -C "$(git rev-parse --show-toplevel)" archive "$SOURCE_COMMIT" "$SOURCE/checkpoint.pt" "$SOURCE/progress.csv" \
+    "$SOURCE/config.json" | tar -x -C "$src"
+  nohup "$CPGWALK" train --fork-from "$src/$SOURCE" --run-dir "$here/$name" \
+    --total-steps "${TOTAL_STEPS:-100000000}" "${fork[@]}" --snapshot-every-steps 2500000 \
+    --threads "${THREADS:-1}" --ray none --workers 1 --quiet >> "$name.log" 2>&1 &
+fi
+echo "launched $name (pid $!), log $(pwd)/$name.log"
