@@ -5,6 +5,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -110,7 +111,8 @@ void bind_env(py::module_& m) {
                        const py::object& observation_noise, const py::object& push_force_n,
                        const py::object& push_interval_s, const py::object& push_duration_s,
                        const py::object& engine_updates_per_step, const py::object& residual_cutoff_hz,
-                       const std::string& physics_preset) {
+                       const std::string& physics_preset, const py::object& push_interval_jitter_s,
+                       const py::object& push_force_min_fraction, const py::object& push_fall_window_s) {
              // Bounds before any thread starts or world is built (the C++ side checks them too).
              const int n = static_cast<int>(integer_arg(num_envs, "num_envs", 1, kMaxEnvs));
              const int threads = static_cast<int>(integer_arg(num_threads, "num_threads", 1, kMaxThreads));
@@ -122,6 +124,9 @@ void bind_env(py::module_& m) {
 
              c.push_interval_s = number_arg(push_interval_s, "push_interval_s");
              c.push_duration_s = number_arg(push_duration_s, "push_duration_s");
+             c.push_interval_jitter_s = number_arg(push_interval_jitter_s, "push_interval_jitter_s");
+             c.push_force_min_fraction = number_arg(push_force_min_fraction, "push_force_min_fraction");
+             c.push_fall_window_s = number_arg(push_fall_window_s, "push_fall_window_s");
              c.engine_updates_per_step = static_cast<int>(integer_arg(engine_updates_per_step,
                                                                       "engine_updates_per_step", 1, 100));
              c.residual_cutoff_hz = number_arg(residual_cutoff_hz, "residual_cutoff_hz");
@@ -140,7 +145,10 @@ void bind_env(py::module_& m) {
            py::arg("observation_noise") = d.observation_noise, py::arg("push_force_n") = d.push_force_n,
            py::arg("push_interval_s") = d.push_interval_s, py::arg("push_duration_s") = d.push_duration_s,
            py::arg("engine_updates_per_step") = d.engine_updates_per_step,
-           py::arg("residual_cutoff_hz") = d.residual_cutoff_hz, py::arg("physics_preset") = kDefaultPhysicsPreset)
+           py::arg("residual_cutoff_hz") = d.residual_cutoff_hz, py::arg("physics_preset") = kDefaultPhysicsPreset,
+           py::arg("push_interval_jitter_s") = d.push_interval_jitter_s,
+           py::arg("push_force_min_fraction") = d.push_force_min_fraction,
+           py::arg("push_fall_window_s") = d.push_fall_window_s)
       .def_property_readonly("num_envs", [](const PyBatchedEnv& e) { return e.env->num_envs(); })
       .def_property_readonly("num_threads", [](const PyBatchedEnv& e) { return e.env->num_threads(); })
       .def_property_readonly("control_period_s", [](PyBatchedEnv& e) { return e.env->env(0).control_period_s(); })
@@ -194,7 +202,34 @@ void bind_env(py::module_& m) {
              return py::make_tuple(o.x_m, o.y_m, o.theta_rad);
            },
            py::arg("i"), "World-frame objective (x m, y m, theta rad) of env i.")
-      .def("episode_time_s", [](PyBatchedEnv& e, int i) { return e.env_at(i).world().time_s(); }, py::arg("i"));
+      .def("episode_time_s", [](PyBatchedEnv& e, int i) { return e.env_at(i).world().time_s(); }, py::arg("i"))
+      .def("set_push_force_n",
+           [](PyBatchedEnv& e, const py::object& force_n) {
+             const int n = e.env->num_envs();
+             // All checked before any env changes.
+             const std::vector<double> forces = per_env<double>(force_n, "push_force_n", n);
+             for (int i = 0; i < n; ++i) {
+               if (!(forces[i] >= 0.0) || !std::isfinite(forces[i])) {
+                 throw py::value_error("push_force_n[" + std::to_string(i) + "] = " + std::to_string(forces[i]) +
+                                       ": must be a finite number >= 0 (N)");
+               }
+             }
+             for (int i = 0; i < n; ++i) e.env->env(i).set_push_force_n(forces[i]);
+           },
+           py::arg("push_force_n"),
+           "The push magnitude (N) of every env from its next push on: one value, or one per env.")
+      .def("push_counts",
+           [](PyBatchedEnv& e) {
+             const int n = e.env->num_envs();
+             py::array_t<std::int64_t> pushes(n), falls(n);
+             for (int i = 0; i < n; ++i) {
+               pushes.mutable_at(i) = e.env->env(i).push_count();
+               falls.mutable_at(i) = e.env->env(i).push_falls();
+             }
+             return py::make_tuple(pushes, falls);
+           },
+           "(pushes, push_falls), int64 [N]: pushes started in each env since it was built, and the "
+           "falls within push_fall_window_s of one.");
 
   py::class_<MlpPolicy>(m, "MlpPolicy",
                         "A policy exported as plain text (cpgwalk export-policy), evaluated in C++ with Eigen.")

@@ -209,6 +209,67 @@ TEST(LocomotionEnv, ActionsAreCheckedAndObservationsBounded) {
   }
 }
 
+// Pushes for training: intervals U[4 - 1, 4 + 1] s and magnitudes U[0.5 F, F], each one
+// seen in the world as it starts; a push too strong to survive is counted as the push's fall.
+TEST(LocomotionEnv, TrainingPushesVaryInIntervalAndMagnitudeAndTheirFallsAreCounted) {
+  EnvConfig cfg = env_config("a");
+  cfg.push_force_n = 60.0;  // gentle: the baseline survives them
+  cfg.push_interval_jitter_s = 1.0;
+  cfg.push_force_min_fraction = 0.5;
+  LocomotionEnv env(cfg, 9);
+  Obs o;
+  env.reset(std::nullopt, o.data());
+  const Act zero = LocomotionEnv::zero_action();
+  std::vector<double> starts, magnitudes;
+  bool te = false, tr = false;
+  StepInfo info;
+  for (int t = 0; t < 1500 && !te; ++t) {  // 30 s
+    env.step(zero.data(), o.data(), te, tr, info);
+    if (info.pushed) {
+      starts.push_back(info.episode_s - info.since_push_s);
+      magnitudes.push_back(env.world().push_force_n().norm());
+    }
+  }
+  ASSERT_FALSE(te) << "fell at " << info.episode_s << " s";
+  ASSERT_GE(starts.size(), 6u);
+  EXPECT_EQ(env.push_count(), static_cast<std::int64_t>(starts.size()));
+  EXPECT_EQ(env.push_falls(), 0);
+  std::vector<double> gaps{starts[0]};
+  for (std::size_t i = 1; i < starts.size(); ++i) gaps.push_back(starts[i] - starts[i - 1]);
+  for (double g : gaps) {
+    EXPECT_GE(g, 3.0 - 0.021);  // to the control step (20 ms) the push waits for
+    EXPECT_LE(g, 5.0 + 0.021);
+  }
+  for (double f : magnitudes) {
+    EXPECT_GE(f, 30.0 - 1e-9);
+    EXPECT_LE(f, 60.0 + 1e-9);
+  }
+  EXPECT_GT(*std::max_element(gaps.begin(), gaps.end()) - *std::min_element(gaps.begin(), gaps.end()), 0.2);
+  EXPECT_GT(*std::max_element(magnitudes.begin(), magnitudes.end()) -
+                *std::min_element(magnitudes.begin(), magnitudes.end()), 3.0);
+
+  // The curriculum's knob: from the next push on, a shove no walker survives.
+  env.set_push_force_n(3000.0);
+  EXPECT_THROW(env.set_push_force_n(-1.0), std::invalid_argument);
+  EXPECT_THROW(env.set_push_force_n(NAN), std::invalid_argument);
+  te = false;
+  for (int t = 0; t < 500 && !te; ++t) env.step(zero.data(), o.data(), te, tr, info);
+  ASSERT_TRUE(te);
+  EXPECT_GE(info.since_push_s, 0.0);
+  EXPECT_LE(info.since_push_s, cfg.push_fall_window_s);
+  EXPECT_EQ(env.push_falls(), 1);
+  EXPECT_GE(env.world().push_force_n().norm(), 1500.0 - 1e-9);
+}
+
+TEST(LocomotionEnv, PushVarietyIsChecked) {
+  EnvConfig cfg = env_config("a");
+  cfg.push_interval_jitter_s = 4.0;  // not below the interval
+  EXPECT_THROW(LocomotionEnv(cfg, 1), std::invalid_argument);
+  cfg.push_interval_jitter_s = 0.0;
+  cfg.push_force_min_fraction = 1.5;
+  EXPECT_THROW(LocomotionEnv(cfg, 1), std::invalid_argument);
+}
+
 TEST(ObjectiveTask, ObjectivesAreReachableAndInsideTheRegions) {
   for (const std::string s : {"a", "c", "d"}) {
     World w(test::coman_config(s, 9));

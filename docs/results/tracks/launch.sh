@@ -6,7 +6,8 @@
 #   ./launch.sh paper    the paper's protocol ((b) only, no pushes, no noise) with the
 #                        paper's smallest batch: 8 envs x 4,096 = 32,768 samples per update
 #                        (the 2,048-sample minibatch kept: 16 minibatches), to 100M steps.
-#   ./launch.sh robust   beyond the paper: see the `robust` case below.
+#   ./launch.sh robust   beyond the paper: trained on what Table I tests (the `robust` case below),
+#                        to at least 60M steps beyond the fork (100M in all by default).
 # The first call forks (cpgwalk train --fork-from, the source checkpoint taken from git,
 # its sha256 recorded in config.json); later calls resume exactly.
 # Environment: CPGWALK (the command, default cpgwalk), THREADS (env threads, default 1: the
@@ -21,6 +22,13 @@ SOURCE=docs/results/long_run/b_psl_kl_g999
 case "$track" in
   paper) name=paper_b32k
          fork=(--steps-per-env 4096 --minibatches 16) ;;
+  robust) name=robust_b32k
+         # Table I's conditions, with variety: (a)-(d) two envs each; pushes every U[3, 5] s of
+         # U[F/2, F] N, F from 400 N by a curriculum (+-25 N per checkpoint, 400-600 N, target
+         # 5 % falls within 2 s of a push); 10 % observation noise.
+         fork=(--steps-per-env 4096 --minibatches 16 --scenario a b c d a b c d --observation-noise 0.1
+               --push-force-n 400 --push-force-min-fraction 0.5 --push-interval-jitter-s 1.0
+               --push-curriculum-max-n 600 --push-curriculum-step-n 25 --push-curriculum-target 0.05) ;;
   *) echo "launch.sh: unknown track '$track' (paper, robust)" >&2; exit 2 ;;
 esac
 here="$(pwd)"

@@ -26,7 +26,8 @@ MAX_ENVS: int = _core.MAX_ENVS
 MAX_THREADS: int = _core.MAX_THREADS
 # The keyword options of BatchedEnv (and of the Gymnasium envs, which pass them on).
 ENV_OPTIONS = ("model_path", "max_episode_s", "observation_noise", "push_force_n", "push_interval_s",
-               "push_duration_s", "engine_updates_per_step", "residual_cutoff_hz", "physics_preset")
+               "push_duration_s", "engine_updates_per_step", "residual_cutoff_hz", "physics_preset",
+               "push_interval_jitter_s", "push_force_min_fraction", "push_fall_window_s")
 
 
 def check_options(where: str, options: dict) -> None:
@@ -73,6 +74,16 @@ class BatchedEnv:
 
     def objective(self, i: int = 0) -> tuple[float, float, float]:
         return self._env.objective(i)
+
+    def set_push_force_n(self, force_n) -> None:
+        """The push magnitude (N) from each env's next push on: one value or one per env."""
+        self._env.set_push_force_n(force_n)
+
+    def push_counts(self) -> tuple[np.ndarray, np.ndarray]:
+        """(pushes, push_falls) per env since it was built: pushes started, and falls within
+        push_fall_window_s of a push's start."""
+        pushes, falls = self._env.push_counts()
+        return np.asarray(pushes), np.asarray(falls)
 
 
 class BaselinePolicy:

@@ -47,6 +47,18 @@ class TrainConfig:
     observation_noise: float = setting(0.0, help="multiplicative observation noise half-width (0.1 = U[0.9, 1.1])")
     push_force_n: float | list = setting(0.0, help="push force (N) every 4 s for 25 ms; several: one per env",
                                          metavar="N")
+    push_interval_jitter_s: float = setting(0.0, help="training pushes: each interval U[4 - j, 4 + j] s "
+                                            "(0: every 4 s, as Table I tests)", metavar="S")
+    push_force_min_fraction: float = setting(1.0, help="training pushes: each magnitude U[f x F, F] N, F the "
+                                             "push force (1: exactly F, as Table I tests)", metavar="F")
+    push_curriculum_max_n: float = setting(0.0, help="> 0: a push curriculum up to this force (N): F starts at "
+                                           "the push force and, at each checkpoint, rises by the step if the "
+                                           "falls per push since the last one were at most the target, or falls "
+                                           "back by a step (not below the start) if above 3 x the target; "
+                                           "envs with push force 0 stay unpushed; 0: no curriculum", metavar="N")
+    push_curriculum_step_n: float = setting(25.0, help="the push curriculum's step (N)", metavar="N")
+    push_curriculum_target: float = setting(0.05, help="the push curriculum's target: falls within 2 s of a "
+                                            "push, per push")
     physics_preset: str = setting(DEFAULT_PHYSICS_PRESET, help="physics preset (solver settings)",
                                   choices=PHYSICS_PRESETS)
     # PPO
@@ -156,6 +168,19 @@ class TrainConfig:
         for name in ("symmetry_weight", "entropy_coef", "value_coef", "max_episode_s"):
             number(name, 0)
         number("observation_noise", 0, 1)
+        number("push_interval_jitter_s", 0, 4)
+        if self.push_interval_jitter_s == 4:
+            bad("push_interval_jitter_s", "must be in [0, 4) (s; pushes come every 4 s on average)")
+        number("push_force_min_fraction", 0, 1)
+        number("push_curriculum_max_n", 0, 10_000)
+        number("push_curriculum_step_n", 0, 10_000, open_lo=True)
+        number("push_curriculum_target", 0, 1, open_lo=True)
+        if self.push_curriculum_max_n > 0:
+            start = self.push_curriculum_start_n
+            if start <= 0:
+                bad("push_curriculum_max_n", "needs a push force > 0 to start from (push_force_n)")
+            if self.push_curriculum_max_n < start:
+                bad("push_curriculum_max_n", f"must be at least the push force it starts from ({start:g} N)")
         if self.observation_noise == 1:
             bad("observation_noise", "must be in [0, 1)")
         # The initial std exp(init_log_std): from 4.5e-5 to 2.7, where actions live in [-1, 1].
@@ -177,7 +202,16 @@ class TrainConfig:
             bad("workers", "needs 'ray' (--ray ADDRESS|auto|local); without it training is local")
         if self.num_envs % self.workers:
             bad("workers", f"must divide num_envs = {self.num_envs} (each worker owns num_envs / workers envs)")
+        if self.push_curriculum_max_n > 0 and self.ray:
+            bad("push_curriculum_max_n", "a push curriculum trains locally for now (ray '' or 'none'): the "
+                "Ray workers do not report their pushes")
         return self
+
+    @property
+    def push_curriculum_start_n(self) -> float:
+        """Where a push curriculum starts: the largest push force of the batch."""
+        forces = self.push_force_n if isinstance(self.push_force_n, list) else [self.push_force_n]
+        return float(max(forces)) if forces else 0.0
 
     @property
     def scenario_label(self) -> str:

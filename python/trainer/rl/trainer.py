@@ -29,6 +29,7 @@ from ..files import atomic_open, write_atomic
 from .config import RESUMABLE, ConfigError, TrainConfig
 from .mirror import env_mirrors
 from .policy_file import export_policy
+from .push_curriculum import CURRICULUM_CSV, CURRICULUM_FIELDS, PushCurriculum, truncate_log, window_counts
 from ..progress import ProgressBar
 
 PROGRESS_CSV = "progress.csv"
@@ -58,7 +59,8 @@ def make_env(config: TrainConfig):
     return BatchedEnv(scenario=config.scenario, num_envs=config.num_envs, num_threads=config.num_threads,
                       seed=config.seed, max_episode_s=config.max_episode_s,
                       observation_noise=config.observation_noise, push_force_n=config.push_force_n,
-                      physics_preset=config.physics_preset)
+                      push_interval_jitter_s=config.push_interval_jitter_s,
+                      push_force_min_fraction=config.push_force_min_fraction, physics_preset=config.physics_preset)
 
 
 def check_resumable(run_dir: Path, config: TrainConfig, checkpoint_config: dict) -> None:
@@ -237,6 +239,7 @@ class Trainer:
         self.best_reward = -math.inf
         self.recent = collections.deque(maxlen=100)  # (episode reward, episode seconds)
         self.checkpoint_update: int | None = None  # the update of the last checkpoint on disk
+        self.curriculum = PushCurriculum.of(config)
         if state is not None:
             try:
                 self._load(state)
@@ -261,7 +264,8 @@ class Trainer:
         return {"agent": self.agent.state_dict(), "rng": ckpt.rng_state(self.generator),
                 "updates_done": self.updates_done, "steps_done": self.steps_done, "wall_s": self.wall_s,
                 "best_reward": self.best_reward, "recent": list(self.recent),
-                "config": json.loads(self.config.to_json())}
+                "config": json.loads(self.config.to_json()),
+                **({"push_level_n": self.curriculum.level_n} if self.curriculum else {})}
 
     def _load(self, state: dict) -> None:
         self.agent.load_state_dict(state["agent"])
@@ -271,6 +275,9 @@ class Trainer:
         self.wall_s = state["wall_s"]
         self.best_reward = state["best_reward"]
         self.recent.extend(tuple(x) for x in state["recent"])
+        if self.curriculum is not None and "push_level_n" in state:
+            # A checkpoint without one (a fork from a run without the curriculum) starts it.
+            self.curriculum.level_n = float(state["push_level_n"])
 
     def _collect(self, obs: np.ndarray, ep_ret: np.ndarray, ep_len: np.ndarray):
         rollout = collect_rollout(self.env, lambda o, t: self.agent.act(o, self.generator), obs,
@@ -307,11 +314,32 @@ class Trainer:
             w.writeheader()
             w.writerows(rows)
 
+    def _reset_envs(self) -> np.ndarray:
+        """The seeded reset after a checkpoint (and at the start), under the push level the
+        curriculum has reached; its push counts start the next window."""
+        if self.curriculum is not None:
+            self.env.set_push_force_n(self.curriculum.forces(self.config))
+        obs = self.env.reset(env_seed(self.config.seed, self.updates_done))
+        if self.curriculum is not None:
+            self._push_base = self.env.push_counts()
+        return obs
+
+    def _judge_pushes(self) -> dict:
+        """The curriculum's step at a checkpoint: its row of curriculum.csv."""
+        pushes, falls = window_counts(self.env, self._push_base)
+        before = self.curriculum.level_n
+        after = self.curriculum.judge(pushes, falls)
+        return {"update": self.updates_done, "steps": self.steps_done, "push_force_n": before, "pushes": pushes,
+                "push_falls": falls, "falls_per_push": round(falls / pushes, 5) if pushes else "",
+                "next_push_force_n": after}
+
     def run(self) -> dict:
         cfg = self.config
         self._truncate_progress_log()
+        if self.curriculum is not None:
+            truncate_log(self.run_dir, self.updates_done)
         bar = None if self.quiet else ProgressBar(cfg.total_steps, start=self.steps_done)
-        obs = self.env.reset(env_seed(cfg.seed, self.updates_done))
+        obs = self._reset_envs()
         ep_ret = np.zeros(cfg.num_envs)
         ep_len = np.zeros(cfg.num_envs)
         row: dict = {}
@@ -341,9 +369,14 @@ class Trainer:
                     (self.run_dir / "snapshots").mkdir(exist_ok=True)
                     export_policy(self.agent, cfg, self.run_dir / "snapshots" / f"policy_{self.steps_done}.pt",
                                   note=f"snapshot, update {self.updates_done}, {self.steps_done} steps")
+                judged = self._judge_pushes() if self.curriculum is not None else None
                 ckpt.save_atomic(self._state(), self.run_dir / ckpt.CHECKPOINT)
                 self.checkpoint_update = self.updates_done
-                obs = self.env.reset(env_seed(cfg.seed, self.updates_done))
+                if judged is not None:
+                    append_csv_row(self.run_dir / CURRICULUM_CSV, CURRICULUM_FIELDS, judged)
+                    if self.writer is not None:
+                        self.writer.add_scalar("train/push_force_n", judged["push_force_n"], self.steps_done)
+                obs = self._reset_envs()
                 ep_ret[:] = 0.0
                 ep_len[:] = 0
                 if self.stop_at_checkpoint and self.updates_done < self.n_updates:

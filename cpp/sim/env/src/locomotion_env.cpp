@@ -25,6 +25,12 @@ LocomotionEnv::LocomotionEnv(const EnvConfig& config, std::uint64_t seed) : conf
   require(config_.push_force_n >= 0.0 && std::isfinite(config_.push_force_n), "push_force_n must be >= 0");
   require(config_.push_interval_s > 0.0, "push_interval_s must be > 0");
   require(config_.push_duration_s > 0.0, "push_duration_s must be > 0");
+  require(config_.push_interval_jitter_s >= 0.0 && config_.push_interval_jitter_s < config_.push_interval_s,
+          "push_interval_jitter_s must be in [0, push_interval_s)");
+  require(config_.push_force_min_fraction >= 0.0 && config_.push_force_min_fraction <= 1.0,
+          "push_force_min_fraction must be in [0, 1]");
+  require(config_.push_fall_window_s >= 0.0 && std::isfinite(config_.push_fall_window_s),
+          "push_fall_window_s must be >= 0");
   require(config_.observation_noise >= 0.0 && config_.observation_noise < 1.0, "observation_noise must be in [0, 1)");
   require(config_.nominal_step_duration_s > 0.0, "nominal_step_duration_s must be > 0");
   build_world(seed);
@@ -69,7 +75,22 @@ void LocomotionEnv::begin_episode(engine::Foot first_support) {
   controller_->engine().set_walking(true);  // the learning task always walks
   previous_action_.fill(0.0f);
   episode_s_ = 0.0;
-  next_push_s_ = config_.push_interval_s;
+  last_push_s_ = -1.0;
+  next_push_s_ = next_push_interval_s();
+}
+
+double LocomotionEnv::next_push_interval_s() {
+  // No draw without jitter (or without pushes): the RNG stream, and so every episode, is
+  // then that of an env without these settings.
+  if (config_.push_interval_jitter_s <= 0.0 || config_.push_force_n <= 0.0) return config_.push_interval_s;
+  std::uniform_real_distribution<double> u(config_.push_interval_s - config_.push_interval_jitter_s,
+                                           config_.push_interval_s + config_.push_interval_jitter_s);
+  return u(rng_);
+}
+
+void LocomotionEnv::set_push_force_n(double force_n) {
+  require(force_n >= 0.0 && std::isfinite(force_n), "push_force_n must be >= 0");
+  config_.push_force_n = force_n;
 }
 
 void LocomotionEnv::reset(std::optional<std::uint64_t> seed, float* obs_out) {
@@ -136,9 +157,16 @@ double LocomotionEnv::step(const float* action, float* obs_out, bool& terminated
     if (config_.push_force_n > 0.0 && episode_s_ + 1e-9 >= next_push_s_) {
       std::uniform_real_distribution<double> angle(0.0, 2 * M_PI);
       const double phi = angle(rng_);
-      world_->push(config_.push_force_n * Eigen::Vector3d(std::cos(phi), std::sin(phi), 0.0),
-                   config_.push_duration_s, Eigen::Vector3d::Zero());
-      next_push_s_ += config_.push_interval_s;
+      double magnitude = config_.push_force_n;
+      if (config_.push_force_min_fraction < 1.0) {
+        std::uniform_real_distribution<double> u(config_.push_force_min_fraction * config_.push_force_n,
+                                                 config_.push_force_n);
+        magnitude = u(rng_);
+      }
+      world_->push(magnitude * Eigen::Vector3d(std::cos(phi), std::sin(phi), 0.0), config_.push_duration_s,
+                   Eigen::Vector3d::Zero());
+      last_push_s_ = episode_s_;
+      next_push_s_ += next_push_interval_s();
       info.pushed = true;
       ++push_count_;
     }
@@ -153,6 +181,8 @@ double LocomotionEnv::step(const float* action, float* obs_out, bool& terminated
     reward = task_->update(r.head<2>(), r.z(), control_period_s(), rng_);
   }
   terminated = info.fall != FallReason::kNone;
+  info.since_push_s = last_push_s_ < 0.0 ? -1.0 : episode_s_ - last_push_s_;
+  if (terminated && last_push_s_ >= 0.0 && info.since_push_s <= config_.push_fall_window_s + 1e-9) ++push_falls_;
   truncated = !terminated && config_.max_episode_s > 0.0 && episode_s_ + 1e-9 >= config_.max_episode_s;
   info.conquered = task_->conquered();
   info.episode_s = episode_s_;

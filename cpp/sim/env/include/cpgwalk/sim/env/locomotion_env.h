@@ -37,6 +37,13 @@ struct EnvConfig {
   double push_force_n = 0.0;
   double push_interval_s = 4.0;
   double push_duration_s = 0.025;
+  /// Training variety (the defaults draw nothing, so an env without them is unchanged):
+  /// each interval U[interval - jitter, interval + jitter] (jitter < interval), each
+  /// magnitude U[fraction x push_force_n, push_force_n] (fraction in [0, 1]).
+  double push_interval_jitter_s = 0.0;
+  double push_force_min_fraction = 1.0;
+  /// A fall within this time of a push's start is counted as that push's (push_falls()).
+  double push_fall_window_s = 2.0;
   /// Multiplicative observation noise U[1 - n, 1 + n], drawn every step for every
   /// sensor-derived observation (and the engine's own sensor readings).
   double observation_noise = 0.0;
@@ -53,6 +60,7 @@ struct StepInfo {
   int conquered = 0;        // objectives conquered so far in the episode
   double episode_s = 0.0;   // simulated time since reset
   bool pushed = false;      // a push started during this step
+  double since_push_s = -1; // time since the last push started (s); -1: none yet this episode
 };
 
 class LocomotionEnv {
@@ -82,8 +90,12 @@ class LocomotionEnv {
   World& world() { return *world_; }
   WalkController& controller() { return *controller_; }
   const ObjectiveTask& task() const { return *task_; }
-  /// Pushes started since the env was built.
+  /// Pushes started since the env was built, and the falls within push_fall_window_s of
+  /// one (what a push curriculum or a failure-per-push figure counts).
   std::int64_t push_count() const { return push_count_; }
+  std::int64_t push_falls() const { return push_falls_; }
+  /// The push magnitude (N) from the next push on (a curriculum's level); >= 0, finite.
+  void set_push_force_n(double force_n);
   /// Robot position (m) and heading (rad) on the ground plane, from the base.
   Eigen::Vector3d robot_xy_yaw() const;
 
@@ -102,8 +114,9 @@ class LocomotionEnv {
   std::unique_ptr<ObjectiveTask> task_;
   std::array<NamedFrame, 2> sole_frames_;  // right, left: looked up once per world
   std::array<float, kActionSize> previous_action_{};
-  double episode_s_ = 0.0, next_push_s_ = 0.0;
-  std::int64_t push_count_ = 0;
+  double next_push_interval_s();
+  double episode_s_ = 0.0, next_push_s_ = 0.0, last_push_s_ = -1.0;
+  std::int64_t push_count_ = 0, push_falls_ = 0;
 };
 
 }  // namespace cpgwalk::sim
