@@ -13,6 +13,7 @@ pybind11_add_module(_core
   bind_controller.cpp
   bind_env.cpp
   bind_scene.cpp
+  bind_rollout.cpp
   bind_bench.cpp
 )
 target_link_libraries(_core PRIVATE cpgwalk_sim cpgwalk_sim_bench)

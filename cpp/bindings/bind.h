@@ -16,6 +16,7 @@ void bind_walk_engine(pybind11::module_& m);    // bind_walk_engine.cpp: WalkEng
 void bind_controller(pybind11::module_& m);     // bind_controller.cpp: sim::WalkController
 void bind_env(pybind11::module_& m);            // bind_env.cpp: BatchedEnv, layouts, symmetries
 void bind_scene(pybind11::module_& m);          // bind_scene.cpp: scene snapshots on BatchedEnv (after bind_env)
+void bind_rollout(pybind11::module_& m);        // bind_rollout.cpp: RolloutPolicy, BatchedEnv.rollout (after bind_env)
 void bind_bench(pybind11::module_& m);          // bind_bench.cpp: physics, engine, controller benchmarks
 
 }  // namespace cpgwalk::bindings

@@ -59,5 +59,6 @@ PYBIND11_MODULE(_core, m) {
   bindings::bind_controller(m);
   bindings::bind_env(m);
   bindings::bind_scene(m);
+  bindings::bind_rollout(m);
   bindings::bind_bench(m);
 }

@@ -13,6 +13,7 @@ from .batched import (
     OBSERVATION_BLOCKS,
     OBSERVATION_SIZE,
     SYMMETRIES,
+    RolloutPolicy,
     BaselinePolicy,
     BatchedEnv,
     StepResult,
@@ -21,7 +22,8 @@ from .batched import (
 from .registry import ENV_IDS, PHYSICS_PRESETS, SCENARIO_LETTERS, SCENARIO_TABLE
 
 __all__ = ["ACTION_BLOCKS", "ACTION_SIZE", "ENV_OPTIONS", "FALL_REASONS", "MAX_ENVS", "MAX_THREADS",
-           "OBSERVATION_BLOCKS", "OBSERVATION_SIZE", "SYMMETRIES", "BaselinePolicy", "BatchedEnv", "StepResult",
+           "OBSERVATION_BLOCKS", "OBSERVATION_SIZE", "SYMMETRIES", "RolloutPolicy", "BaselinePolicy", "BatchedEnv",
+           "StepResult",
            "check_options", "ENV_IDS", "PHYSICS_PRESETS", "SCENARIO_LETTERS", "SCENARIO_TABLE"]
 
 try:

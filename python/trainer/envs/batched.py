@@ -24,6 +24,8 @@ FALL_REASONS: list[str] = _core.FALL_REASONS
 # Resource bounds of one batch (cpp/sim/env/include/cpgwalk/sim/env/batched_env.h says why).
 MAX_ENVS: int = _core.MAX_ENVS
 MAX_THREADS: int = _core.MAX_THREADS
+# The learner's policy as the C++ rollout evaluates it (BatchedEnv.rollout; rl/cpp_rollout.py builds it).
+RolloutPolicy = _core.RolloutPolicy
 # The keyword options of BatchedEnv (and of the Gymnasium envs, which pass them on).
 ENV_OPTIONS = ("model_path", "max_episode_s", "observation_noise", "push_force_n", "push_interval_s",
                "push_duration_s", "engine_updates_per_step", "residual_cutoff_hz", "physics_preset")
@@ -67,6 +69,12 @@ class BatchedEnv:
 
     def step(self, actions: np.ndarray) -> StepResult:
         return StepResult(*(np.array(x, copy=True) for x in self._env.step(actions)))
+
+    def rollout(self, policy: "_core.RolloutPolicy", observations: np.ndarray, noise: np.ndarray) -> dict:
+        """noise.shape[0] steps of every env with `policy` acting in C++ on the standard
+        normals `noise` [T, N, A], from `observations` (those of the last reset or step).
+        A dict of new arrays (`_core.BatchedEnv.rollout` lists them)."""
+        return self._env.rollout(policy, observations, noise)
 
     def robot_xy_yaw(self, i: int = 0) -> np.ndarray:
         return np.asarray(self._env.robot_xy_yaw(i))

@@ -54,23 +54,24 @@ void BatchedEnv::step(const float* actions, const BatchOutputs& out) {
                                   std::to_string(k % kActionSize) + "] is not finite");
     }
   }
-  pool_.parallel_for(num_envs(), [&](int i) {
-    const std::size_t o = static_cast<std::size_t>(i) * kObservationSize;
-    bool terminated = false, truncated = false;
-    StepInfo info;
-    const double r = envs_[i]->step(actions + static_cast<std::size_t>(i) * kActionSize, out.observations + o,
-                                    terminated, truncated, info);
-    out.rewards[i] = static_cast<float>(r);
-    out.terminated[i] = terminated;
-    out.truncated[i] = truncated;
-    out.episode_seconds[i] = static_cast<float>(info.episode_s);
-    out.conquered[i] = info.conquered;
-    out.fall_reasons[i] = static_cast<std::int32_t>(info.fall);
-    if (terminated || truncated) {
-      std::copy(out.observations + o, out.observations + o + kObservationSize, out.final_observations + o);
-      envs_[i]->reset(std::nullopt, out.observations + o);
-    }
-  });
+  pool_.parallel_for(num_envs(), [&](int i) { step_env(i, actions + static_cast<std::size_t>(i) * kActionSize, out); });
+}
+
+void BatchedEnv::step_env(int i, const float* action, const BatchOutputs& out) {
+  const std::size_t o = static_cast<std::size_t>(i) * kObservationSize;
+  bool terminated = false, truncated = false;
+  StepInfo info;
+  const double r = envs_[i]->step(action, out.observations + o, terminated, truncated, info);
+  out.rewards[i] = static_cast<float>(r);
+  out.terminated[i] = terminated;
+  out.truncated[i] = truncated;
+  out.episode_seconds[i] = static_cast<float>(info.episode_s);
+  out.conquered[i] = info.conquered;
+  out.fall_reasons[i] = static_cast<std::int32_t>(info.fall);
+  if (terminated || truncated) {
+    std::copy(out.observations + o, out.observations + o + kObservationSize, out.final_observations + o);
+    envs_[i]->reset(std::nullopt, out.observations + o);
+  }
 }
 
 }  // namespace cpgwalk::sim

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -49,6 +50,12 @@ class BatchedEnv {
   /// its final observation goes to `final_observations`, the first one of the next
   /// episode to `observations`. Non-finite actions throw before any env is stepped.
   void step(const float* actions, const BatchOutputs& out);
+  /// What step() does for env i alone: steps it with its action row (kActionSize floats)
+  /// and writes row i of `out`, resetting it if its episode ended. Safe to call for
+  /// different envs on different threads (policy_rollout.h runs each env on its own).
+  void step_env(int i, const float* action, const BatchOutputs& out);
+  /// task(i) for every env index, on the pool's threads (each takes the next index).
+  void for_each_env(const std::function<void(int)>& task) { pool_.parallel_for(num_envs(), task); }
 
  private:
   std::vector<std::unique_ptr<LocomotionEnv>> envs_;
