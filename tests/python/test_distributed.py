@@ -95,6 +95,20 @@ def test_ray_workers_equal_the_local_trainer_bit_for_bit(cluster, reference, tmp
     assert not (run / "workers.log").exists()
 
 
+def test_ray_workers_equal_the_local_trainer_on_the_cpp_rollout_path(cluster, tmp_path):
+    """rollout: cpp (the policy acting in the C++ env): 2 workers, each running its envs'
+    rollouts in C++ on its share of the noise, give the local run on the same path bit
+    for bit (a row's action depends on that row only; the learner computes the log-probs)."""
+    from cpgwalk.rl.distributed import DistributedTrainer
+    cfg = dict(TINY, rollout="cpp", total_steps=4 * 4 * 64)
+    local = Trainer(TrainConfig(**cfg), tmp_path / "local", quiet=True)
+    local.run()
+    trainer = DistributedTrainer(TrainConfig(**cfg, ray=cluster, workers=2), tmp_path / "dist", quiet=True)
+    trainer.run()
+    assert list(trainer.recent) == list(local.recent) and len(local.recent) > 0
+    assert_same_run(tmp_path / "local", tmp_path / "dist")
+
+
 def _wait_for(path, rows=None, timeout=180.0):
     deadline = time.time() + timeout
     while time.time() < deadline:

@@ -15,6 +15,7 @@ from ..settings import setting
 ALGORITHMS = ("ppo", "ppo+msl", "ppo+psl")
 LR_SCHEDULES = ("constant", "linear", "kl")
 ACTIVATIONS = ("tanh", "elu", "relu")  # rl/networks.py builds them
+ROLLOUTS = ("python", "cpp")  # where the policy acts during a rollout (rl/cpp_rollout.py)
 
 
 class ConfigError(ValueError):
@@ -72,6 +73,11 @@ class TrainConfig:
                                         "steps also saves the policy as snapshots/policy_<steps>.pt (validation "
                                         "curves); 0: none", resumable=True)
     tensorboard: bool = setting(True, help="write TensorBoard logs (run folder/tensorboard)", resumable=True)
+    # Where the policy acts while collecting (rl/cpp_rollout.py). Not resumable: the paths agree
+    # to float tolerance, not bit for bit, so a change would not continue the run exactly.
+    rollout: str = setting("python", help="python: torch acts step by step; cpp: the C++ env runs the policy "
+                           "for the whole rollout (faster; learns the same, not bit for bit the same run)",
+                           choices=ROLLOUTS)
     # Distributed rollouts (rl/distributed.py); they do not change the results.
     ray: str = setting("", help="collect rollouts on this Ray cluster: 'auto', 'local' (a one-machine "
                        "cluster started here), HOST:PORT or ray://HOST:10001; '' or 'none': locally",
@@ -142,6 +148,7 @@ class TrainConfig:
         choice("algorithm", ALGORITHMS)
         choice("lr_schedule", LR_SCHEDULES)
         choice("activation", ACTIVATIONS)
+        choice("rollout", ROLLOUTS)
         integer("seed", 0, 2 ** 64 - 1)
         integer("num_threads", 1, MAX_THREADS)
         for name in ("total_steps", "steps_per_env", "epochs", "minibatches", "checkpoint_every"):

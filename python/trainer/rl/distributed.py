@@ -32,6 +32,12 @@ Why the distributed run equals the local one
   same kernels; on a cluster mixing CPU generations the forward passes may differ in the
   last bit. The cost: each worker's policy pass has num_envs rows, not w.
 
+On the C++ rollout path (`rollout: cpp`, rl/cpp_rollout.py) a worker runs its envs with
+  the policy in C++ on its share of the same noise; a row's action depends on that row
+  alone there, so no full-shape batch is needed. The log-probs are computed by the learner
+  on the assembled rollout (one batched pass, as the local trainer does), so the run again
+  equals the local run on the same path bit for bit.
+
 Faults
   A worker whose process dies (or whose node is lost) is replaced by a new actor, which
   rebuilds the same envs, resets them from a seed derived from the run seed, the update and
@@ -64,6 +70,7 @@ import numpy as np
 import torch
 
 from .agent import PpoAgent
+from .cpp_rollout import fill_log_probs, run_cpp_rollout
 from .config import ConfigError, TrainConfig
 from .trainer import (CONFIG_JSON, Rollout, Trainer, append_csv_row, apply_resume_changes, collect_rollout,
                       count_episodes, make_env, rollout_batch)
@@ -127,6 +134,7 @@ class RolloutWorker:
         torch.set_num_threads(1)
         cfg = TrainConfig.from_dict(config)
         self.total_envs = cfg.num_envs
+        self.rollout = cfg.rollout
         self.first, self.count = first_env, num_envs
         # The construction seed does not matter (every rollout starts after a seeded reset);
         # it is the local trainer's env seed of these envs all the same.
@@ -162,7 +170,12 @@ class RolloutWorker:
         if self.obs is None:
             raise RuntimeError("RolloutWorker.rollout before the envs were reset")
         noise = np.asarray(noise, dtype=np.float32)
-        r = collect_rollout(self.env, lambda o, t: self._act(o, noise[t]), self.obs, steps)
+        if self.rollout == "cpp":
+            # Each env's actions depend only on its own row: no need for the full batch shape.
+            # The learner computes the log-probs (fill_log_probs), in the local trainer's pass.
+            r = run_cpp_rollout(self.env, self.agent, self.obs, noise)
+        else:
+            r = collect_rollout(self.env, lambda o, t: self._act(o, noise[t]), self.obs, steps)
         self.obs = r.last_obs
         return pack_rollout(r), time.perf_counter() - t0
 
@@ -375,6 +388,8 @@ class DistributedTrainer(Trainer):
         # per step from the generator (and nothing else draws from it during a rollout).
         noise = np.stack([torch.randn((N, A), generator=self.generator).numpy() for _ in range(T)])
         rollout, replaced = pool.collect(self._weights(), noise, T, self.updates_done)
+        if cfg.rollout == "cpp":
+            fill_log_probs(self.agent, rollout)
         for k in replaced:  # their envs were reset: the episodes running there are void
             a, b = pool.envs_of(k)
             ep_ret[a:b] = 0.0

@@ -269,8 +269,12 @@ class Trainer:
         self.recent.extend(tuple(x) for x in state["recent"])
 
     def _collect(self, obs: np.ndarray, ep_ret: np.ndarray, ep_len: np.ndarray):
-        rollout = collect_rollout(self.env, lambda o, t: self.agent.act(o, self.generator), obs,
-                                  self.config.steps_per_env)
+        if self.config.rollout == "cpp":
+            from .cpp_rollout import collect_cpp
+            rollout = collect_cpp(self.env, self.agent, self.generator, obs, self.config.steps_per_env)
+        else:
+            rollout = collect_rollout(self.env, lambda o, t: self.agent.act(o, self.generator), obs,
+                                      self.config.steps_per_env)
         count_episodes(rollout, ep_ret, ep_len, self.env.control_period_s, self.recent)
         batch, raw_obs = rollout_batch(self.agent, rollout, self.config)
         return batch, rollout.last_obs, raw_obs
