@@ -38,6 +38,23 @@ def test_bench_json_has_the_figures():
     assert set(b["memory_mb_per_world"]) == {"a", "b", "c", "d"}
 
 
+def test_bench_rollout_paths_reports_both_paths_and_the_ceiling():
+    """The command of issue 27's figures, on a tiny setting (its figures mean nothing here:
+    they are taken on an idle machine with the defaults)."""
+    r = run("bench", "--rollout-paths", "--json", "--seconds", "0.2", "--train-updates", "1",
+            "--steps-per-env", "8", "--presets", "default")
+    assert r.returncode == 0, r.stderr
+    b = json.loads(r.stdout)
+    ceiling = b["ceiling_env_steps_per_s_8_envs_2_threads"]
+    assert b["preset"] == "default" and ceiling > 0
+    for path in ("python", "cpp"):
+        v = b[path]
+        assert v["rollout"] == path and v["batch"] == 8 * 8 and v["updates"] == 1 and v["env_threads"] == 2
+        assert v["samples_per_s"] > 0 and v["fraction_of_ceiling"] == v["samples_per_s"] / ceiling
+    assert b["ratio_cpp_to_python"] == b["cpp"]["samples_per_s"] / b["python"]["samples_per_s"]
+    _error(run("bench", "--rollout-paths", "--train-updates", "0"), "--train-updates 0: --rollout-paths times")
+
+
 # ---- bad input to the console command: exit 2, a message naming it, no traceback -------
 
 def _error(r, message):

@@ -124,10 +124,13 @@ def pybullet_steps_per_s(seconds: float, time_step_s: float, iterations: int) ->
         p.disconnect(cid)
 
 
-def _recipe_samples_per_s(preset: str, updates: int, threads: int = 2) -> dict:
+def _recipe_samples_per_s(preset: str, updates: int, threads: int = 2, rollout: str = "python",
+                          steps_per_env: int | None = None) -> dict:
     """Our Trainer on the shipped policy's recipe (the config saved in the shipped policy
     file: 8 envs x 1,024 steps, 5 epochs x 4 minibatches, [128, 128]), one warm-up update,
-    then `updates` timed ones, with the envs on `threads` C++ threads and torch on 1."""
+    then `updates` timed ones, with the envs on `threads` C++ threads and torch on 1, the
+    policy acting in torch (`rollout` python) or in the C++ env (cpp). `steps_per_env`
+    shortens the rollout (a quick check; the figure is then not the recipe's)."""
     import dataclasses
     import tempfile
 
@@ -135,7 +138,9 @@ def _recipe_samples_per_s(preset: str, updates: int, threads: int = 2) -> dict:
     from ..rl.policy_file import LoadedPolicy
     from ..rl.trainer import Trainer
     cfg = dataclasses.replace(LoadedPolicy(SHIPPED_POLICY).config, num_threads=threads, physics_preset=preset,
-                              tensorboard=False, checkpoint_every=1_000_000)
+                              tensorboard=False, checkpoint_every=1_000_000, rollout=rollout)
+    if steps_per_env is not None:
+        cfg = dataclasses.replace(cfg, steps_per_env=steps_per_env, minibatches=1)
     with tempfile.TemporaryDirectory() as tmp:
         trainer = Trainer(cfg, Path(tmp) / "run", quiet=True)
         trainer.n_updates = 1
@@ -145,8 +150,50 @@ def _recipe_samples_per_s(preset: str, updates: int, threads: int = 2) -> dict:
         trainer.run()
         wall = time.perf_counter() - t0
     samples = updates * cfg.batch_size
-    return {"preset": preset, "batch": cfg.batch_size, "updates": updates, "env_threads": threads,
-            "torch_threads": 1, "wall_s": wall, "samples_per_s": samples / wall}
+    return {"preset": preset, "rollout": rollout, "batch": cfg.batch_size, "updates": updates,
+            "env_threads": threads, "torch_threads": 1, "wall_s": wall, "samples_per_s": samples / wall}
+
+
+def _learning_env_steps_per_s(preset: str, n: int, threads: int, seconds: float, scenario: str = "b") -> float:
+    """Env steps per wall second of n envs on `threads` threads with zero residuals (the
+    baseline), stepped through the Python binding: what training could reach at most."""
+    from ..envs import BatchedEnv
+    env = BatchedEnv(scenario, n, threads, 0, physics_preset=preset)
+    env.reset(0)
+    actions = np.zeros((n, env.action_size), np.float32)
+    steps = max(int(round(seconds / env.control_period_s)), 1)
+    env.step(actions)  # first-step costs out of the timing
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        env.step(actions)
+    return n * steps / (time.perf_counter() - t0)
+
+
+def rollout_paths(preset: str, seconds: float, updates: int, steps_per_env: int | None = None) -> dict:
+    """The two rollout paths side by side in one run (issue 27): the env-only ceiling (8
+    envs, 2 threads, zero residuals) and training samples/s of the shipped recipe on 2
+    cores with the policy acting in torch (python) and in the C++ env (cpp), each against
+    the ceiling, and cpp over python. Take the figures on an idle machine."""
+    ceiling = _learning_env_steps_per_s(preset, 8, 2, seconds)
+    out: dict = {"preset": preset, "ceiling_env_steps_per_s_8_envs_2_threads": ceiling,
+                 "ceiling_seconds": seconds}
+    for path in ("python", "cpp"):
+        r = _recipe_samples_per_s(preset, updates, 2, rollout=path, steps_per_env=steps_per_env)
+        out[path] = dict(r, fraction_of_ceiling=r["samples_per_s"] / ceiling)
+    out["ratio_cpp_to_python"] = out["cpp"]["samples_per_s"] / out["python"]["samples_per_s"]
+    return out
+
+
+def format_rollout_paths(r: dict) -> str:
+    lines = [f"physics {r['preset']}: env-only ceiling, 8 envs on 2 threads, zero residuals: "
+             f"{r['ceiling_env_steps_per_s_8_envs_2_threads']:8.0f} env steps/s"]
+    for path in ("python", "cpp"):
+        v = r[path]
+        lines.append(f"training, rollout {path:6s}: {v['samples_per_s']:8.0f} samples/s "
+                     f"({100 * v['fraction_of_ceiling']:.0f}% of the ceiling; {v['updates']} updates of {v['batch']}, "
+                     f"env threads {v['env_threads']}, torch threads {v['torch_threads']})")
+    lines.append(f"cpp / python: {r['ratio_cpp_to_python']:.2f}x")
+    return "\n".join(lines)
 
 
 def compare_presets(presets: list[str], seconds: float, train_updates: int = 3) -> dict:

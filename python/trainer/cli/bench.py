@@ -15,6 +15,15 @@ def _bench(args: argparse.Namespace) -> int:
                  force_n=args.soak_force, noise=args.soak_noise, seed=args.soak_seed)
         print(json.dumps(r, indent=2) if args.json else format_soak(r))
         return 0
+    if args.rollout_paths:
+        from ..bench.benchmarks import format_rollout_paths, rollout_paths
+        if args.train_updates < 1:
+            raise ValueError(f"--train-updates {args.train_updates}: --rollout-paths times at least 1 update per path")
+        if args.steps_per_env is not None and args.steps_per_env < 1:
+            raise ValueError(f"--steps-per-env {args.steps_per_env}: must be >= 1")
+        r = rollout_paths(args.presets[-1], args.seconds, args.train_updates, steps_per_env=args.steps_per_env)
+        print(json.dumps(r, indent=2) if args.json else format_rollout_paths(r))
+        return 0
     from ..bench.benchmarks import format_table, run_benchmarks
 
     results = run_benchmarks(seconds=args.seconds, with_pybullet=not args.no_pybullet,
@@ -38,6 +47,13 @@ def add_commands(sub) -> None:
                         f"default: {PRE_PRESET_PHYSICS}, the settings before presets, then {DEFAULT_PHYSICS_PRESET})")
     b.add_argument("--train-updates", type=int, default=3,
                    help="timed updates of the shipped recipe per preset in the comparison (0: skip training)")
+    b.add_argument("--rollout-paths", action="store_true",
+                   help="instead: the env-only ceiling (8 envs, 2 threads, zero residuals) and training samples/s "
+                        "of the shipped recipe with the policy acting in torch and in C++ (--rollout), side by "
+                        "side under the last of --presets (e.g. --presets dt200_rows); --seconds per ceiling measurement, --train-updates "
+                        "timed updates per path")
+    b.add_argument("--steps-per-env", type=int, default=None,
+                   help="with --rollout-paths: a shorter rollout than the recipe's 1,024 (a quick check only)")
     b.add_argument("--soak", action="store_true",
                    help="instead: the soak run (all scenarios, pushes, noise, random residuals)")
     b.add_argument("--soak-steps", type=int, default=1_000_000, help="env steps of the soak, over all envs")
