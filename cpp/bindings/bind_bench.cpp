@@ -9,6 +9,7 @@
 #include "bind.h"
 #include "convert.h"
 #include "cpgwalk/sim/bench/benchmark.h"
+#include "cpgwalk/sim/bench/collision_census.h"
 #include "cpgwalk/sim/bench/engine_bench.h"
 
 namespace cpgwalk::bindings {
@@ -122,6 +123,47 @@ void bind_bench(py::module_& m) {
         py::arg("scenario"), py::arg("model_path"), py::arg("sim_seconds") = 10.0,
         py::arg("command") = bench_walk_command(), py::arg("physics_preset") = kDefaultPhysicsPreset,
         "WalkController.step (engine update + its physics steps) per second while walking.");
+
+  m.def("collision_census",
+        [](const std::string& scenario, const std::string& model_path, double sim_seconds, std::uint64_t seed,
+           double residual_amplitude, double push_force_n, double observation_noise, const std::string& physics_preset) {
+          check_seconds(sim_seconds);
+          EnvConfig c;
+          c.scenario = scenario;
+          c.model_path = model_path;
+          c.physics = sim::physics_preset(physics_preset);
+          c.push_force_n = push_force_n;
+          c.observation_noise = observation_noise;
+          CollisionCensusResult r;
+          {
+            py::gil_scoped_release release;
+            r = collision_census(c, sim_seconds, seed, residual_amplitude);
+          }
+          py::dict d;
+          d["control_steps"] = r.control_steps;
+          d["episodes_ended"] = r.episodes_ended;
+          d["ends"] = r.ends;
+          py::list pairs;
+          for (const CollisionPairTally& t : r.pairs) {
+            py::dict p;
+            p["a"] = t.a;
+            p["b"] = t.b;
+            p["overlapping"] = t.overlapping;
+            p["tested"] = t.tested;
+            p["touching"] = t.touching;
+            p["points"] = t.points;
+            p["at_contact_falls"] = t.at_contact_falls;
+            pairs.append(p);
+          }
+          d["pairs"] = pairs;
+          return d;
+        },
+        py::arg("scenario"), py::arg("model_path"), py::arg("sim_seconds") = 60.0, py::arg("seed") = 0,
+        py::arg("residual_amplitude") = 0.3, py::arg("push_force_n") = 0.0, py::arg("observation_noise") = 0.0,
+        py::arg("physics_preset") = kDefaultPhysicsPreset,
+        "Which collision pairs Bullet holds (broadphase), tests (narrow phase) and finds touching at every control "
+        "step of one learning env under random residuals, and which touch when an episode ends by a non-foot "
+        "contact (cpp/sim/bench/include/cpgwalk/sim/bench/collision_census.h). A diagnostic, not a speed figure.");
 }
 
 }  // namespace cpgwalk::bindings

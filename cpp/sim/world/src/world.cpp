@@ -303,6 +303,8 @@ void World::scan_contacts() {
   if (left_fn > 0.0) left_contact_.cop_world_m = left_cop / left_fn;
 }
 
+btCollisionWorld& World::collision_world() { return *dynamics_; }
+
 ContactCounts World::contact_counts() const {
   ContactCounts c;
   for (int m = 0; m < dispatcher_->getNumManifolds(); ++m) {

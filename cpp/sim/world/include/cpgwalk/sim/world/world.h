@@ -15,6 +15,7 @@
 #include "cpgwalk/sim/terrain/scenario.h"
 
 class btBroadphaseInterface;
+class btCollisionWorld;
 class btCollisionDispatcher;
 class btDefaultCollisionConfiguration;
 class btMultiBodyConstraintSolver;
@@ -114,6 +115,9 @@ class World {
   /// The contact points of the last step's manifolds, by kind (a diagnostic: not part of
   /// any observation).
   ContactCounts contact_counts() const;
+  /// Bullet's collision world (pairs, manifolds), for diagnostics that count what the
+  /// collision pipeline does (cpp/sim/bench/collision_census.h); never for stepping.
+  btCollisionWorld& collision_world();
 
   /// Ground height (m) below a point, by a downward ray; NaN if there is none.
   double terrain_height(double x, double y) const;
