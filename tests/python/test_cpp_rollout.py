@@ -173,3 +173,20 @@ def test_the_first_update_is_the_same_on_both_paths(tmp_path):
     apart = max((py[k] - cpp[k]).abs().max().item() for k in py)
     assert moved > 1e-4, moved  # the update did move the policy
     assert apart < 0.02 * moved, (apart, moved)
+
+
+def test_a_run_switches_to_the_cpp_path_by_a_recorded_fork(tmp_path):
+    """A run keeps its path on resume; the switch of a run to the C++ path is a fork, which
+    records it (`forked_from`: rollout python -> cpp) and trains on the new path from there."""
+    import subprocess
+    import sys
+    src = tmp_path / "source"
+    Trainer(TrainConfig.from_dict(dict(TINY, rollout="python", total_steps=2 * 2 * 64)), src, quiet=True).run()
+    r = subprocess.run([sys.executable, "-m", "cpgwalk", "train", "--quiet", "--fork-from", str(src), "--run-dir",
+                        str(tmp_path / "fork"), "--total-steps", str(4 * 2 * 64), "--rollout", "cpp"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    cfg = json.loads((tmp_path / "fork" / "config.json").read_text())
+    assert cfg["rollout"] == "cpp" and cfg["forked_from"][0]["changed"] == {"rollout": ["python", "cpp"]}
+    assert len(_learned(tmp_path / "fork")) == 1 + 4
+    assert _learned(tmp_path / "fork")[:3] == _learned(src)
