@@ -70,7 +70,8 @@ def read_curve(d: Path, field: str) -> tuple[np.ndarray, np.ndarray]:
 def compare(out: Path, field: str, points: int = 50) -> dict:
     runs = {p: sorted(out.glob(f"{p}-s*")) for p in PATHS}
     if any(len(v) < 2 for v in runs.values()):
-        raise ValueError(f"{out}: needs at least 2 seeds of each path ({', '.join(f'{p}: {len(v)}' for p, v in runs.items())})")
+        have = ", ".join(f"{p}: {len(v)}" for p, v in runs.items())
+        raise ValueError(f"{out}: needs at least 2 seeds of each path ({have})")
     curves = {p: [read_curve(d, field) for d in v] for p, v in runs.items()}
     end = min(s[-1] for v in curves.values() for s, _ in v)
     start = max(s[0] for v in curves.values() for s, _ in v)

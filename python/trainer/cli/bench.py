@@ -50,8 +50,8 @@ def add_commands(sub) -> None:
     b.add_argument("--rollout-paths", action="store_true",
                    help="instead: the env-only ceiling (8 envs, 2 threads, zero residuals) and training samples/s "
                         "of the shipped recipe with the policy acting in torch and in C++ (--rollout), side by "
-                        "side under the last of --presets (e.g. --presets dt200_rows); --seconds per ceiling measurement, --train-updates "
-                        "timed updates per path")
+                        "side under the last of --presets (e.g. --presets dt200_rows); --seconds per ceiling "
+                        "measurement, --train-updates timed updates per path")
     b.add_argument("--steps-per-env", type=int, default=None,
                    help="with --rollout-paths: a shorter rollout than the recipe's 1,024 (a quick check only)")
     b.add_argument("--soak", action="store_true",
