@@ -97,6 +97,7 @@ void bind_env(py::module_& m) {
     reasons.append(std::string(to_string(r)));
   }
   m.attr("FALL_REASONS") = reasons;
+  m.attr("PUSH_FALL_WINDOW_S") = EnvConfig{}.push_fall_window_s;
   m.attr("MAX_ENVS") = kMaxEnvs;
   m.attr("MAX_THREADS") = kMaxThreads;
   m.def("check_seed", [](const py::object& seed, const std::string& name) { return seed_arg(seed, name.c_str()); },

@@ -38,6 +38,7 @@ import numpy as np
 
 from ..envs import FALL_REASONS, BatchedEnv
 from ..progress import ProgressBar
+from .pushes import push_stats
 from .results import ResultsFile, ResultsMismatch
 from .settings import EvalSettings, PolicySpec, chunk_ranges, chunk_seed, force_label, short_names
 
@@ -122,7 +123,8 @@ def summarize(spec_name: str, scenario: str, force_n: float, settings: EvalSetti
             "mean_reward": float(np.mean([e["reward"] for e in episodes])),
             "mean_objectives_conquered": float(np.mean([e["conquered"] for e in episodes])),
             "capped": sum(1 for e in episodes if e["capped"]),
-            "fall_reasons": dict(sorted(reasons.items()))}
+            "fall_reasons": dict(sorted(reasons.items())),
+            **(push_stats(episodes, settings.push_interval_s) if force_n > 0 else {})}
 
 
 def _record_dir_check(record_dir: Optional[Path]):

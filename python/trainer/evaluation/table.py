@@ -4,6 +4,7 @@ from __future__ import annotations
 from typing import Optional
 
 from ..envs.registry import SCENARIO_LETTERS
+from .pushes import PUSH_FALL_WINDOW_S, paper_falls_per_push
 from .settings import force_label, short_names
 
 # Table I (label tb:results) of the paper, "Results comparison for each simulated
@@ -91,6 +92,41 @@ def falls_table(result: dict) -> str:
     return "\n".join(lines) + "\n\n" + legend + "\n"
 
 
+def pushes_table(result: dict) -> str:
+    """Per pushed policy x force x scenario: pushes survived per episode and the falls per
+    push (evaluation/pushes.py), with the paper's model's figure as far as its mean
+    durations tell it. Empty if nothing was pushed."""
+    scen = list(SCENARIO_LETTERS)
+    interval = result["settings"]["push_interval_s"]
+    lines = ["| | Force | " + " | ".join(f"({s}) survived/ep | ({s}) falls/push" for s in scen) + " |",
+             "|---|---|" + "---|---|" * len(scen)]
+    labels, shown = policy_labels(list(dict.fromkeys(r["policy"] for r in result["rows"]))), set()
+    for p, _, f, rows in _grid(result):
+        if f <= 0:
+            continue
+        label = "" if p in shown else labels[p]  # on the policy's first pushed row
+        shown.add(p)
+        kind = "baseline" if p == "baseline" else "ours"
+        paper = PAPER_TABLE_I.get((kind, int(f)) if float(f).is_integer() else (kind, f), {})
+        cells = []
+        for s, r in rows.items():
+            if r is None or r.get("falls_per_push") is None:
+                cells += ["–", "–"]
+                continue
+            pv = paper.get(s) if paper else None
+            pp = pv and paper_falls_per_push(pv[0], interval)
+            cells.append(f"{r['pushes_survived_per_episode']:.1f}")
+            cells.append(f"{100 * r['falls_per_push']:.1f} %" + (f" ({100 * pp:.1f} %)" if pp else " (–)"))
+        lines.append(f"| {label} | {force_label(f)} N | " + " | ".join(cells) + " |")
+    if len(lines) == 2:
+        return ""
+    legend = (f"Pushes survived per episode (mean) and falls per push: the falls within "
+              f"{PUSH_FALL_WINDOW_S:g} s of a push's start over the pushes the episodes met (one every "
+              f"{interval:g} s). In parentheses, the paper's model as its mean duration t tells it "
+              f"({interval:g} s / t, every episode falling to a push).")
+    return "\n".join(lines) + "\n\n" + legend + "\n"
+
+
 def markdown_table(result: dict) -> str:
     """Table I in the paper's layout: rows policy x force, per scenario t (s) and r/t;
     each cell is ours, with the paper's figure in parentheses."""
@@ -117,4 +153,5 @@ def markdown_table(result: dict) -> str:
             f"{st['cap_s']:g} s cap, pushes every {st['push_interval_s']:g} s for "
             f"{1000 * st['push_duration_s']:g} ms, observation noise ±{100 * st['noise']:g} %, seed {st['seed']}. "
             "– : not evaluated (ours) or left out of the paper's table.")
-    return "\n".join(lines) + "\n\n" + note + "\n\n" + falls_table(result)
+    pushes = pushes_table(result)
+    return "\n".join(lines) + "\n\n" + note + "\n\n" + falls_table(result) + ("\n" + pushes if pushes else "")
