@@ -3,7 +3,7 @@
 6 s after 1 s standing, seed 3), by scenario and physics preset: how many rows Bullet's
 solver gets (three per point). Writes the means as JSON to the path given (default stdout).
 
-    python tools/contact_counts.py docs/results/bench_2026-12-16/contact_counts.json
+    python tools/contact_counts.py docs/results/benchmarks/2026-12-16/contact_counts.json
 """
 import json
 import sys
