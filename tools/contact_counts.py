@@ -1,5 +1,6 @@
-#!/usr/bin/env python
-"""Contact points per physics step while COMAN walks forward (the engine alone, 0.15 m/s,
+"""One-off script (a measurement behind docs/physics_speed.md, not part of the package).
+
+Contact points per physics step while COMAN walks forward (the engine alone, 0.15 m/s,
 6 s after 1 s standing, seed 3), by scenario and physics preset: how many rows Bullet's
 solver gets (three per point). Writes the means as JSON to the path given (default stdout).
 

@@ -1,5 +1,5 @@
-#!/usr/bin/env python3
-"""Write assets/coman/coman.urdf from the published COMAN figures.
+"""One-off script (run once to write the model, not part of the package): write
+assets/coman/coman.urdf from the published COMAN figures.
 
 Usage: python tools/make_coman_urdf.py PATH/TO/coman_reference.json [OUT.urdf]
 

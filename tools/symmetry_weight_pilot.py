@@ -1,4 +1,5 @@
-"""How hard each symmetry loss pulls, per unit weight, at a given point of training.
+"""One-off script (the PSL study's weight pilot, not part of the package): how hard each
+symmetry loss pulls, per unit weight, at a given point of training.
 
 MSL's weight sets where its pull balances PPO's (its gradient grows with the asymmetry);
 PSL's weight scales a pull that does not depend on how asymmetric the policy is. To

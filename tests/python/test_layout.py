@@ -7,7 +7,7 @@ from pathlib import Path
 import cpgwalk
 
 # Lowest first. A module may import from its own layer and the layers below it.
-LAYERS = ["base", "envs", "viz", "rl", "evaluation", "bench", "cli"]
+LAYERS = ["base", "envs", "viz", "rl", "evaluation", "analysis", "bench", "cli"]
 PACKAGE = Path(cpgwalk.__file__).resolve().parent
 # The package's front door registers the Gymnasium ids, `python -m cpgwalk` runs the command.
 FRONT = {("__init__", "envs"), ("__main__", "cli")}

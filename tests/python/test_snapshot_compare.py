@@ -1,16 +1,12 @@
-"""tools/snapshot_compare.py, the tests behind the README's claims about issue 12's
-snapshots: Fisher's exact test against published examples, and the per-cell comparison
+"""cpgwalk.analysis.compare (`cpgwalk compare`), the tests behind the studies' claims about
+the long run's snapshots: Fisher's exact test against published examples, and the per-cell comparison
 of results files (each episode counted once, one reference, one set of settings)."""
-import importlib.util
 import json
 from pathlib import Path
 
 import pytest
 
-_PATH = Path(__file__).resolve().parents[2] / "tools" / "snapshot_compare.py"
-_spec = importlib.util.spec_from_file_location("snapshot_compare", _PATH)
-sc = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(sc)
+from cpgwalk.analysis import compare as sc
 
 
 # (8, 12, 0, 20): the tables as unlikely are x = 8 and x = 0, so p = 2 C(20, 8) / C(40, 8).

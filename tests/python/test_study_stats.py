@@ -1,54 +1,51 @@
-"""The statistics of issue 13's report (tools/psl_study_report.py): Student t intervals,
+"""The statistics of the studies' reports (cpgwalk.analysis.stats, scipy.stats behind them,
+and cpgwalk.analysis.study_report, `cpgwalk report`): Student t intervals,
 Welch's test, the value of a run at a step count and the steps to a threshold. They
 decide the study's conclusion, so they are checked against published t-table values and
 small hand-made logs."""
-import importlib.util
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-_PATH = Path(__file__).resolve().parents[2] / "tools" / "psl_study_report.py"
-_spec = importlib.util.spec_from_file_location("psl_study_report", _PATH)
-report = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(report)
+from cpgwalk.analysis import stats
+from cpgwalk.analysis import study_report as report
 
 
 @pytest.mark.parametrize("df, q", [(1, 12.706), (2, 4.303), (4, 2.776), (10, 2.228), (30, 2.042)])
 def test_t_quantiles_match_the_t_table(df, q):
-    assert report.t_quantile_975(df) == pytest.approx(q, abs=1e-3)
+    assert stats.t_quantile_975(df) == pytest.approx(q, abs=1e-3)
 
 
 def test_two_sided_tail_of_student_t():
-    assert report.t_sf_two_sided(0.0, 5) == pytest.approx(1.0)
-    assert report.t_sf_two_sided(2.228, 10) == pytest.approx(0.05, abs=1e-4)
+    assert stats.t_sf_two_sided(0.0, 5) == pytest.approx(1.0)
+    assert stats.t_sf_two_sided(2.228, 10) == pytest.approx(0.05, abs=1e-4)
     # df -> infinity: the normal distribution's 1.96.
-    assert report.t_sf_two_sided(1.96, 1e6) == pytest.approx(0.05, abs=1e-4)
+    assert stats.t_sf_two_sided(1.96, 1e6) == pytest.approx(0.05, abs=1e-4)
 
 
 def test_mean_ci_over_three_seeds():
-    m, h = report.mean_ci([1.0, 2.0, 3.0])
+    m, h = stats.mean_ci([1.0, 2.0, 3.0])
     assert m == 2.0 and h == pytest.approx(4.303 * 1.0 / math.sqrt(3), rel=1e-3)
-    m, h = report.mean_ci([5.0])
+    m, h = stats.mean_ci([5.0])
     assert m == 5.0 and math.isnan(h)  # one seed: no interval
 
 
 def test_welch_separates_distinct_means_and_not_equal_ones():
-    t, p = report.welch([1.0, 1.1, 0.9], [3.0, 3.2, 2.8])
+    t, p = stats.welch([1.0, 1.1, 0.9], [3.0, 3.2, 2.8])
     # Hand computed: t = -2 / sqrt(0.01/3 + 0.04/3) = -15.49, df = 2.94.
     assert t == pytest.approx(-15.49, abs=0.01) and p < 0.001
-    t, p = report.welch([1.0, 2.0, 3.0], [1.5, 2.0, 2.5])
+    t, p = stats.welch([1.0, 2.0, 3.0], [1.5, 2.0, 2.5])
     assert t == pytest.approx(0.0) and p == pytest.approx(1.0)
 
 
 def test_holm_multiplies_by_the_remaining_tests_and_stays_monotone():
     # m = 4; sorted p 0.01, 0.02, 0.03, 0.5 -> x4, x3, x2, x1 = 0.04, 0.06, 0.06, 0.5.
-    adjusted = report.holm([0.03, 0.5, 0.01, 0.02])
+    adjusted = stats.holm([0.03, 0.5, 0.01, 0.02])
     assert adjusted == pytest.approx([0.06, 0.5, 0.04, 0.06])
     # Monotone step: a larger raw p never gets a smaller adjusted p than a smaller raw p.
-    assert report.holm([0.010, 0.011]) == pytest.approx([0.02, 0.02])
-    assert report.holm([]) == []
+    assert stats.holm([0.010, 0.011]) == pytest.approx([0.02, 0.02])
+    assert stats.holm([]) == []
 
 
 def _log(rewards, batch=1000):

@@ -1,18 +1,15 @@
-"""Issue 12's long-run figure (tools/validation_curve.py) with branches: each validated
+"""The long run's figure (cpgwalk.analysis.validation_curve, `cpgwalk curve`) with branches: each validated
 snapshot is drawn with the run it belongs to (named by its folder), a branch's series
 starts at its source's policy at the fork, and the baseline belongs to no run."""
 import csv
-import importlib.util
 import json
 import subprocess
 import sys
 from pathlib import Path
 
+from cpgwalk.analysis import validation_curve as curve
 
-_PATH = Path(__file__).resolve().parents[2] / "tools" / "validation_curve.py"
-_spec = importlib.util.spec_from_file_location("validation_curve", _PATH)
-curve = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(curve)
+_COMMAND = [sys.executable, "-m", "cpgwalk", "curve"]
 
 
 def _row(policy, scenario, duration, preset="dt200_rows"):
@@ -68,7 +65,7 @@ def test_the_figure_and_its_table_are_written(tmp_path):
     val = tmp_path / "val.jsonl"
     val.write_text("".join(json.dumps({"type": "config", "row": r}) + "\n" for r in ROWS))
     out = tmp_path / "curve.png"
-    r = subprocess.run([sys.executable, str(_PATH), "--run", str(tmp_path / "src"), "--run", str(tmp_path / "kl"),
+    r = subprocess.run(_COMMAND + ["--run", str(tmp_path / "src"), "--run", str(tmp_path / "kl"),
                         "--validation", str(val), "--out", str(out)], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert out.stat().st_size > 10_000
@@ -81,7 +78,7 @@ def test_two_runs_with_one_folder_name_are_refused(tmp_path):
     _run(tmp_path / "y" / "run", [5000])
     val = tmp_path / "val.jsonl"
     val.write_text("")
-    r = subprocess.run([sys.executable, str(_PATH), "--run", str(tmp_path / "x" / "run"), "--run",
+    r = subprocess.run(_COMMAND + ["--run", str(tmp_path / "x" / "run"), "--run",
                         str(tmp_path / "y" / "run"), "--validation", str(val), "--out", str(tmp_path / "c.png")],
                        capture_output=True, text=True)
     assert r.returncode != 0 and "share a folder name" in r.stderr

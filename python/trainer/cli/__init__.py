@@ -7,7 +7,7 @@ import argparse
 import os
 import sys
 
-from . import bench, demo, evaluate, figure, play, train
+from . import analysis, bench, demo, evaluate, figure, play, study, train
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -20,6 +20,8 @@ def build_parser() -> argparse.ArgumentParser:
     play.add_commands(sub)
     train.add_sweep(sub)
     evaluate.add_commands(sub)
+    analysis.add_commands(sub)  # compare, compare-tables, report, symmetry, curve, manifest
+    study.add_commands(sub)
     return p
 
 

@@ -1,5 +1,5 @@
-"""Compare policies cell by cell from the episodes of `cpgwalk evaluate --results` files,
-with the tests behind the README's claims about issue 12's snapshots.
+"""`cpgwalk compare`: policies cell by cell from the episodes of `cpgwalk evaluate
+--results` files, with the tests behind the studies' claims about them.
 
 Every (scenario, force) cell found in the files gets one line per policy: episodes, mean
 duration +- 95 % (normal approximation, as Table I), median duration, reward per second
@@ -7,13 +7,13 @@ duration +- 95 % (normal approximation, as Table I), median duration, reward per
 the durations and on the reward rates, and of Fisher's exact test on falls against
 episodes that reached the cap (only where some episode of the two reached it).
 
-    python tools/snapshot_compare.py --reference policy_20070400 FILE.jsonl [FILE.jsonl ...]
+    cpgwalk compare --reference policy_20070400 FILE.jsonl [FILE.jsonl ...]
 
 Below the cells, one line per policy sums it up against the reference over the cells both
 were measured in: cells where it lasts longer / shorter on average (cells where both reach
 the cap in every episode count as ties), the two-sided sign test on those, the geometric mean
 of the ratio of mean durations, and its falls on flat ground (a) at 0 N. The shipping rule
-of issue 12 reads off it: no fall on (a) at 0 N (the engine alone walks all 20), then the
+of the long run reads off it: no fall on (a) at 0 N (the engine alone walks all 20), then the
 highest geometric mean over the full set of cells.
 
 --reference picks the policy whose name contains the string (one policy must match).
@@ -23,33 +23,16 @@ episodes of different settings are not samples of one cell.
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import json
 import math
 import sys
 from pathlib import Path
 
-_spec = importlib.util.spec_from_file_location("psl_study_report", Path(__file__).with_name("psl_study_report.py"))
-_report = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(_report)
-welch = _report.welch
+from .stats import fisher_exact, sign_test, welch
 
 Z95 = 1.96
 SETTINGS_THAT_MATTER = ("noise", "cap_s", "seed", "push_interval_s", "push_duration_s", "physics_preset",
                         "num_envs", "chunk_episodes")
-
-
-def fisher_exact(a: int, b: int, c: int, d: int) -> float:
-    """Two-sided p of Fisher's exact test on the table [[a, b], [c, d]]: the probability,
-    under the hypergeometric law of the margins, of a table no more likely than this one."""
-    row1, col1, n = a + b, a + c, a + b + c + d
-    lo, hi = max(0, col1 - (n - row1)), min(row1, col1)
-
-    def prob(x: int) -> float:
-        return math.comb(row1, x) * math.comb(n - row1, col1 - x) / math.comb(n, col1)
-
-    observed = prob(a)
-    return min(1.0, sum(p for p in map(prob, range(lo, hi + 1)) if p <= observed * (1 + 1e-9)))
 
 
 def read_episodes(paths: list[str]) -> tuple[dict, dict]:
@@ -136,15 +119,6 @@ def compare(cells: dict, reference: str) -> str:
     return "\n".join(lines)
 
 
-def sign_test(wins: int, losses: int) -> float:
-    """Two-sided p of the sign test: the binomial(wins + losses, 1/2) probability of a split
-    at least as uneven as this one."""
-    n, k = wins + losses, max(wins, losses)
-    if n == 0:
-        return float("nan")
-    return min(1.0, 2 * sum(math.comb(n, i) for i in range(k, n + 1)) / 2 ** n)
-
-
 def summarize(cells: dict, reference: str) -> str:
     """One line per policy against the reference (see the module's docstring)."""
     ref = _reference(cells, reference)
@@ -170,22 +144,25 @@ def summarize(cells: dict, reference: str) -> str:
     return "\n".join(lines)
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--reference", required=True, help="a string naming the reference policy, e.g. policy_20070400")
     ap.add_argument("files", nargs="+", help="`cpgwalk evaluate --results` files")
-    args = ap.parse_args(argv)
+
+
+def run(args: argparse.Namespace) -> int:
     try:
         cells, settings = read_episodes(args.files)
         print(compare(cells, args.reference))
         print()
         print(summarize(cells, args.reference))
     except (OSError, ValueError, KeyError, json.JSONDecodeError) as e:
-        print(f"snapshot_compare: {e}", file=sys.stderr)
+        print(f"cpgwalk compare: error: {e}", file=sys.stderr)
         return 2
     print(f"\nsettings: {settings}")
     return 0
 
 
-if __name__ == "__main__":
-    sys.exit(main())
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="cpgwalk compare", description=__doc__.split("\n\n")[0])
+    add_arguments(ap)
+    return run(ap.parse_args(argv))

@@ -1,4 +1,4 @@
-"""Compare two `cpgwalk evaluate --json` outputs cell by cell.
+"""`cpgwalk compare-tables`: two `cpgwalk evaluate --json` outputs compared cell by cell.
 
 For each (policy, scenario, force) present in both and each figure (mean duration,
 reward per second) it prints the cells where the second table's mean lies outside the
@@ -8,19 +8,20 @@ make any change of the physics a new sample of episodes, like another seed, so t
 two-sample count is the one to read; comparing two seeds of the same physics tells how
 many cells to expect by chance.
 
-    python tools/compare_tables.py A.json B.json [POLICY]
+    cpgwalk compare-tables A.json B.json [POLICY]
 """
 from __future__ import annotations
 
+import argparse
 import json
 import math
-import sys
 
 FIGURES = (("mean_duration_s", "ci95_duration_s"), ("reward_per_s", "ci95_reward_per_s"))
 
 
 def rows(path: str) -> dict:
-    d = json.load(open(path))
+    with open(path) as f:
+        d = json.load(f)
     d = d["rows"] if isinstance(d, dict) else d
     return {(r["policy"], r["scenario"], r["force_n"]): r for r in d}
 
@@ -45,9 +46,21 @@ def compare(a: dict, b: dict, policy: str | None = None) -> dict:
     return counts
 
 
-if __name__ == "__main__":
-    if len(sys.argv) not in (3, 4):
-        sys.exit(__doc__)
-    c = compare(rows(sys.argv[1]), rows(sys.argv[2]), sys.argv[3] if len(sys.argv) == 4 else None)
+def add_arguments(ap: argparse.ArgumentParser) -> None:
+    ap.add_argument("first", help="`cpgwalk evaluate --json` output: the reference")
+    ap.add_argument("second", help="`cpgwalk evaluate --json` output: compared with the first")
+    ap.add_argument("policy", nargs="?", help="only this policy's cells (e.g. baseline)")
+
+
+def run(args: argparse.Namespace) -> int:
+    a, b = rows(args.first), rows(args.second)  # both read before anything is printed
+    c = compare(a, b, args.policy)
     print(f"{c['numbers']} numbers: {c['identical']} identical, {c['outside_first_ci']} outside the first's "
           f"95 % interval, {c['two_sample_significant']} with |z| > 1.96 (two-sample)")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="cpgwalk compare-tables", description=__doc__.split("\n\n")[0])
+    add_arguments(ap)
+    return run(ap.parse_args(argv))

@@ -1,6 +1,6 @@
-"""Issue 12's long-run figure: the training curve beside the validation curve.
+"""`cpgwalk curve`: the long run's figure, the training curve beside the validation curve.
 
-    python tools/validation_curve.py --run docs/results/long_run/b_psl [--run BRANCH ...] \
+    cpgwalk curve --run docs/results/long_run/b_psl [--run BRANCH ...] \
         --validation docs/results/long_run/validation.jsonl \
         [--point 3006464=docs/results/recipe/gamma0995/policy.pt] --out docs/results/long_run/curve.png
 
@@ -57,7 +57,7 @@ def read_progress(run: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     with open(run / "progress.csv", newline="") as fh:
         prog = list(csv.DictReader(fh))
     if not prog:
-        raise SystemExit(f"--run {run}: progress.csv has no rows")
+        raise ValueError(f"--run {run}: progress.csv has no rows")
     col = lambda k: np.array([float(r[k]) for r in prog])  # noqa: E731
     return col("steps") / 1e6, col("reward_per_episode"), col("episode_s")
 
@@ -106,23 +106,24 @@ def series(rows: list[dict], runs: list[str], points: dict[str, int],
     return out
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--run", type=Path, action="append", required=True,
                     help="a run folder (progress.csv); several for branches of one run")
     ap.add_argument("--validation", type=Path, action="append", required=True)
     ap.add_argument("--point", action="append", default=[], metavar="STEPS=PATH")
     ap.add_argument("--out", type=Path, required=True)
-    args = ap.parse_args()
+
+
+def run(args: argparse.Namespace) -> int:
     points = {}
     for spec in args.point:
         steps, sep, path = spec.partition("=")
         if not sep or not steps.isdigit():
-            raise SystemExit(f"--point {spec!r}: expected STEPS=PATH")
+            raise ValueError(f"--point {spec!r}: expected STEPS=PATH")
         points[path] = int(steps)
     names = [r.name for r in args.run]
     if len(set(names)) != len(names):
-        raise SystemExit(f"--run: two runs share a folder name ({names}); the validation rows name runs by folder")
+        raise ValueError(f"--run: two runs share a folder name ({names}); the validation rows name runs by folder")
     progress = {r.name: read_progress(r) for r in args.run}
     forks = {r.name: f for r in args.run if (f := fork_points(r, names))}
     rows = [r for path in args.validation for r in read_rows(path)]
@@ -190,7 +191,11 @@ def main() -> None:
         for p, r in pts:
             print(f"{name:>10s} ({scen}) {preset:>10s} {p:>10d} steps: {r['mean_duration_s']:.1f} +- "
                   f"{r['ci95_duration_s']:.1f} s, r/t {r['reward_per_s']:.2f}, capped {r['capped']}/{r['episodes']}")
+    return 0
 
 
-if __name__ == "__main__":
-    main()
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="cpgwalk curve", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    add_arguments(ap)
+    return run(ap.parse_args(argv))

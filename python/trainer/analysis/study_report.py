@@ -1,6 +1,7 @@
-"""Issue 13's report: PPO, PPO+MSL and PPO+PSL runs compared on their training logs.
+"""`cpgwalk report`: a study's runs (PPO, PPO+MSL, PPO+PSL, or recipes) compared on their
+training logs.
 
-    python tools/psl_study_report.py --run ppo=DIR --run ppo=DIR ... --run ppo+psl=DIR \
+    cpgwalk report --run ppo=DIR --run ppo=DIR ... --run ppo+psl=DIR \
         --steps 5000000 --out-dir docs/results/psl_study
 
 Reads each run's progress.csv (a run longer than --steps is cut there, e.g. the long run
@@ -11,7 +12,7 @@ whose first 5M steps are PPO+PSL seed 1) and writes, into --out-dir:
   interval over seeds; Welch's t-test between methods, with Holm-Bonferroni adjusted p over
   all of them), the steps each run needs to reach --threshold (the reward per episode
   averaged over --smooth updates), the PSL z shares per million steps; with --symmetry
-  (tools/symmetry_measures.py's --out file), the symmetry measures per method, mean and
+  (`cpgwalk symmetry`'s --out file), the symmetry measures per method, mean and
   95 % interval over the seeds' final policies; with --evaluation (a `cpgwalk evaluate
   --results` file of the final policies), their evaluated episode duration and reward per
   method (each policy is matched to the --run folder its path starts with).
@@ -31,85 +32,11 @@ from pathlib import Path
 
 import numpy as np
 
+from .stats import holm, mean_ci, t_quantile_975, welch
+
 COLOURS = {"ppo": "tab:green", "ppo+msl": "tab:red", "ppo+psl": "tab:blue"}
 CHECKPOINTS = (1_000_000, 2_000_000, 3_000_000, 5_000_000)
 Z_FIELDS = ("psl_z_below_1", "psl_z_1_to_cap", "psl_z_above_cap", "psl_active")
-
-
-def _betacf(a: float, b: float, x: float) -> float:
-    """Continued fraction of the regularized incomplete beta function (modified Lentz)."""
-    tiny, qab, qap, qam = 1e-300, a + b, a + 1.0, a - 1.0
-    c, d = 1.0, 1.0 - qab * x / qap
-    d = 1.0 / (d if abs(d) > tiny else tiny)
-    h = d
-    for m in range(1, 300):
-        m2 = 2 * m
-        for num in (m * (b - m) * x / ((qam + m2) * (a + m2)), -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2))):
-            d = 1.0 + num * d
-            d = 1.0 / (d if abs(d) > tiny else tiny)
-            c = 1.0 + num / c
-            c = c if abs(c) > tiny else tiny
-            h *= d * c
-        if abs(d * c - 1.0) < 1e-14:
-            break
-    return h
-
-
-def betainc(a: float, b: float, x: float) -> float:
-    if x <= 0.0:
-        return 0.0
-    if x >= 1.0:
-        return 1.0
-    front = math.exp(math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) + a * math.log(x) + b * math.log1p(-x))
-    if x < (a + 1.0) / (a + b + 2.0):
-        return front * _betacf(a, b, x) / a
-    return 1.0 - front * _betacf(b, a, 1.0 - x) / b
-
-
-def t_sf_two_sided(t: float, df: float) -> float:
-    """P(|T| >= |t|) for Student's t with df degrees of freedom."""
-    return betainc(df / 2.0, 0.5, df / (df + t * t))
-
-
-def t_quantile_975(df: float) -> float:
-    """The 97.5 % quantile of Student's t, by bisection on the two-sided tail."""
-    lo, hi = 0.0, 100.0
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if t_sf_two_sided(mid, df) > 0.05 else (lo, mid)
-    return 0.5 * (lo + hi)
-
-
-def mean_ci(values: list[float]) -> tuple[float, float]:
-    """Mean and the half-width of its 95 % interval (Student t over seeds)."""
-    v = np.asarray(values, float)
-    if v.size < 2:
-        return float(v.mean()), float("nan")
-    return float(v.mean()), t_quantile_975(v.size - 1) * float(v.std(ddof=1)) / math.sqrt(v.size)
-
-
-def welch(a: list[float], b: list[float]) -> tuple[float, float]:
-    """Welch's t statistic and two-sided p-value for mean(a) != mean(b)."""
-    a, b = np.asarray(a, float), np.asarray(b, float)
-    va, vb = a.var(ddof=1) / a.size, b.var(ddof=1) / b.size
-    if va + vb == 0.0:
-        return float("nan"), float("nan")
-    t = (a.mean() - b.mean()) / math.sqrt(va + vb)
-    df = (va + vb) ** 2 / (va ** 2 / (a.size - 1) + vb ** 2 / (b.size - 1))
-    return float(t), t_sf_two_sided(float(t), df)
-
-
-def holm(p_values: list[float]) -> list[float]:
-    """Holm-Bonferroni adjusted p-values (same order): a family of m tests, the k-th smallest
-    p multiplied by m - k + 1, made monotone, capped at 1. Rejecting where the adjusted p
-    is below alpha keeps the family-wise error rate at alpha, under any dependence between
-    the tests (ours are dependent: the same runs at 1, 2, 3 and 5M)."""
-    order = sorted(range(len(p_values)), key=lambda i: p_values[i])
-    adjusted, running = [1.0] * len(p_values), 0.0
-    for rank, i in enumerate(order):
-        running = max(running, min(1.0, (len(p_values) - rank) * p_values[i]))
-        adjusted[i] = running
-    return adjusted
 
 
 def symmetry_table(measures: dict) -> tuple[list[str], dict]:
@@ -127,7 +54,7 @@ def symmetry_table(measures: dict) -> tuple[list[str], dict]:
     by_method: dict[str, list[dict]] = defaultdict(list)
     for row in measures["rows"]:
         by_method[row.get("algorithm", row["policy"])].append(row)
-    lines = [f"Symmetry of the final policies (tools/symmetry_measures.py, seed {measures['seed']}; "
+    lines = [f"Symmetry of the final policies (cpgwalk symmetry, seed {measures['seed']}; "
              "mean +- 95 % interval over seeds):", "",
              "| method | policies | " + " | ".join(fields) + " |", "|---|---|" + "---|" * len(fields)]
     summary: dict = {}
@@ -250,28 +177,29 @@ def evolution_figure(runs: dict[str, list[tuple[str, dict]]], out: Path, title: 
     plt.close(fig)
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--run", action="append", required=True, metavar="METHOD=DIR",
                     help="one run: its method (ppo, ppo+msl, ppo+psl) and its folder; repeat")
     ap.add_argument("--steps", type=int, default=5_000_000, help="cut every run here")
     ap.add_argument("--threshold", type=float, default=4.0, help="reward per episode for the samples-needed column")
     ap.add_argument("--smooth", type=int, default=10, help="updates averaged for 'at S steps' and the threshold")
     ap.add_argument("--title", default="PPO, PPO+MSL, PPO+PSL on (b), 8 envs x 1,024 steps per update")
-    ap.add_argument("--symmetry", type=Path, help="tools/symmetry_measures.py --out file: a table per method")
+    ap.add_argument("--symmetry", type=Path, help="`cpgwalk symmetry --out` file: a table per method")
     ap.add_argument("--evaluation", type=Path, help="a cpgwalk evaluate --results file of the final policies")
     ap.add_argument("--out-dir", type=Path, required=True)
-    args = ap.parse_args()
+
+
+def run(args: argparse.Namespace) -> int:
     runs: dict[str, list[tuple[str, dict]]] = defaultdict(list)
     for spec in args.run:
         method, sep, folder = spec.partition("=")
         if not sep:
-            raise SystemExit(f"--run {spec!r}: expected METHOD=DIR")
+            raise ValueError(f"--run {spec!r}: expected METHOD=DIR")
         runs[method].append((folder, read_progress(Path(folder), args.steps)))
     for method, items in runs.items():
         grids = {float(p["steps"][1] - p["steps"][0]) for _, p in items if len(p["steps"]) > 1}
         if len(grids) > 1:
-            raise SystemExit(f"{method}: its runs collect different batches ({sorted(grids)} steps per update); "
+            raise ValueError(f"{method}: its runs collect different batches ({sorted(grids)} steps per update); "
                              "the mean over seeds needs one batch size per method")
     args.out_dir.mkdir(parents=True, exist_ok=True)
     evolution_figure(runs, args.out_dir / "evolution.png", args.title)
@@ -349,7 +277,11 @@ def main() -> None:
     (args.out_dir / "report.md").write_text("\n".join(lines) + "\n")
     (args.out_dir / "report.json").write_text(json.dumps(report, indent=1, default=float) + "\n")
     print("\n".join(lines))
+    return 0
 
 
-if __name__ == "__main__":
-    main()
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="cpgwalk report", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    add_arguments(ap)
+    return run(ap.parse_args(argv))

@@ -1,6 +1,7 @@
-"""How symmetric a trained policy's behaviour is (issue 13's symmetry measures).
+"""`cpgwalk symmetry`: how symmetric a trained policy's behaviour is (the PSL study's
+symmetry measures).
 
-    python tools/symmetry_measures.py POLICY.pt [POLICY.pt ...] --out F.json
+    cpgwalk symmetry POLICY.pt [POLICY.pt ...] --out F.json
 
 Two measures per policy:
 - action asymmetry: || mu(s) - g(mu(f(s))) || (L2 over the 32 actions) on the states of
@@ -23,11 +24,10 @@ import math
 from pathlib import Path
 
 import numpy as np
-import torch
 
-from cpgwalk.envs import ACTION_SIZE, OBSERVATION_BLOCKS, BatchedEnv
-from cpgwalk.rl.mirror import env_mirrors
-from cpgwalk.rl.policy_file import LoadedPolicy
+from ..envs import ACTION_SIZE, OBSERVATION_BLOCKS, BatchedEnv
+# torch and the policy files (rl) are imported where a policy is run, so that the console
+# parser, which declares this command's flags, does not load torch.
 
 NUM_ENVS = 8
 
@@ -43,7 +43,9 @@ def collect_states(act, seconds: float, seed: int, scenario: str = "b") -> np.nd
     return out
 
 
-def action_asymmetry(policy: LoadedPolicy, states: np.ndarray, mirrors) -> dict:
+def action_asymmetry(policy, states: np.ndarray, mirrors) -> dict:
+    """|| mu(s) - g(mu(f(s))) || over the states, for a LoadedPolicy."""
+    import torch
     T, N, O = states.shape
     flat = torch.as_tensor(states.reshape(T * N, O))
     with torch.no_grad():
@@ -98,18 +100,25 @@ def gait_asymmetry(act, seconds: float, seed: int) -> dict:
     return out
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("policies", nargs="+", type=Path)
     ap.add_argument("--seconds", type=float, default=30.0, help="per env, for the action asymmetry")
     ap.add_argument("--gait-seconds", type=float, default=120.0)
     ap.add_argument("--seed", type=int, default=123)
     ap.add_argument("--out", type=Path)
-    args = ap.parse_args()
-    torch.set_num_threads(1)
+
+
+def run(args: argparse.Namespace) -> int:
+    import torch
+
+    from ..rl.mirror import env_mirrors
+    from ..rl.policy_file import LoadedPolicy
     for p in args.policies:
         if not p.is_file():
-            raise SystemExit(f"{p}: no such policy file")
+            raise FileNotFoundError(f"{p}: no such policy file")
+    if args.out is not None and not args.out.parent.is_dir():
+        raise FileNotFoundError(f"--out {args.out}: no such folder {args.out.parent}")
+    torch.set_num_threads(1)
     mirrors = env_mirrors()
     zero = lambda o: np.zeros((o.shape[0], ACTION_SIZE), np.float32)  # noqa: E731  (the baseline)
     baseline_states = collect_states(zero, args.seconds, args.seed)
@@ -128,7 +137,11 @@ def main() -> None:
     if args.out:
         args.out.write_text(json.dumps({"seed": args.seed, "seconds": args.seconds,
                                         "gait_seconds": args.gait_seconds, "rows": rows}, indent=1) + "\n")
+    return 0
 
 
-if __name__ == "__main__":
-    main()
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="cpgwalk symmetry", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    add_arguments(ap)
+    return run(ap.parse_args(argv))
