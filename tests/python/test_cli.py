@@ -3,6 +3,8 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 
 def run(*args):
     return subprocess.run([sys.executable, "-m", "cpgwalk", *args], capture_output=True, text=True)
@@ -21,6 +23,7 @@ def test_demo_rejects_bad_scenario():
     assert r.returncode == 2 and "unknown scenario" in r.stderr
 
 
+@pytest.mark.slow
 def test_bench_json_has_the_figures():
     r = run("bench", "--json", "--seconds", "0.5", "--no-pybullet", "--train-updates", "0")
     assert r.returncode == 0, r.stderr

@@ -78,6 +78,7 @@ def assert_same_run(a, b):
 
 
 @pytest.mark.parametrize("workers", [2, 1])
+@pytest.mark.slow
 def test_ray_workers_equal_the_local_trainer_bit_for_bit(cluster, reference, tmp_path, workers):
     from cpgwalk.rl.distributed import DistributedTrainer
     run = tmp_path / "dist"
@@ -104,6 +105,7 @@ def _wait_for(path, rows=None, timeout=180.0):
     return False
 
 
+@pytest.mark.slow
 def test_a_learner_killed_with_sigkill_resumes_exactly(cluster, reference, tmp_path):
     """The real command, as a second driver on the test's cluster: killed after its first
     checkpoint, resumed with the same workers, it ends where the local run ends."""
@@ -126,6 +128,7 @@ def test_a_learner_killed_with_sigkill_resumes_exactly(cluster, reference, tmp_p
     assert_same_run(reference["run"], run)
 
 
+@pytest.mark.slow
 def test_a_run_resumes_with_another_number_of_workers(cluster, reference, tmp_path):
     """Half the run locally, the rest on 2 Ray workers (the flags of --resume): the same run."""
     from cpgwalk.rl.distributed import DistributedTrainer, make_trainer
@@ -143,6 +146,7 @@ def test_a_run_resumes_with_another_number_of_workers(cluster, reference, tmp_pa
     assert type(make_trainer(None, run, resume=True, quiet=True, changes={"ray": "none"})) is Trainer
 
 
+@pytest.mark.slow
 def test_a_killed_worker_is_replaced_and_the_run_goes_on(cluster, reference, tmp_path):
     from cpgwalk.rl.distributed import WORKERS_LOG, DistributedTrainer
     cfg = TrainConfig(**dict(TINY, total_steps=14 * 4 * 64, ray=cluster, workers=2))
@@ -176,6 +180,7 @@ def test_a_killed_worker_is_replaced_and_the_run_goes_on(cluster, reference, tmp
     assert upto >= 2 and rows[:upto] == ref[:upto]
 
 
+@pytest.mark.slow
 def test_too_few_cpus_for_the_workers_is_a_clear_error(cluster, tmp_path):
     from cpgwalk.rl.distributed import make_trainer
     cfg = TrainConfig(**dict(TINY, num_threads=2, ray=cluster, workers=2))
@@ -196,6 +201,7 @@ def _evaluate(capsys, *args):
     return json.loads(out)
 
 
+@pytest.mark.slow
 def test_ray_evaluation_equals_the_local_one_row_for_row(cluster, reference, tmp_path, capsys):
     policies = ["--policy", "baseline", str(reference["run"] / "policy.pt")]
     local = _evaluate(capsys, *policies, "--results", str(tmp_path / "local.jsonl"),
@@ -215,6 +221,7 @@ def test_ray_evaluation_equals_the_local_one_row_for_row(cluster, reference, tmp
     assert local[0]["physics_preset"] == "iterations20" and local[0] != remote["rows"][3]
 
 
+@pytest.mark.slow
 def test_ray_tops_up_short_configurations_as_the_local_evaluator_does(cluster, tmp_path, capsys):
     """The paper protocol's top-up on Ray: (b) is short for the baseline and gets the extra
     episodes, (a) is not; the same rows and the same results file as locally."""
@@ -225,6 +232,7 @@ def test_ray_tops_up_short_configurations_as_the_local_evaluator_does(cluster, t
     assert (tmp_path / "ray.jsonl").read_bytes() == (tmp_path / "local.jsonl").read_bytes()
 
 
+@pytest.mark.slow
 def test_ray_and_local_evaluations_resume_each_other(cluster, tmp_path, capsys):
     """A results file begun on Ray is completed locally, and the other way round."""
     whole = _evaluate(capsys, "--policy", "baseline")["rows"]
@@ -252,6 +260,7 @@ def replay_content(path):
     return BLOB.sub('""', text), blobs
 
 
+@pytest.mark.slow
 def test_ray_evaluation_writes_the_same_replays(cluster, tmp_path, capsys):
     args = ["--policy", "baseline", "--scenarios", "a", "--forces", "0"]
     local = _evaluate(capsys, *args, "--record", str(tmp_path / "local"))
@@ -293,6 +302,7 @@ def test_ray_flag_without_ray_installed_is_a_clear_error(tmp_path, args):
     assert not (tmp_path / "r").exists() and not (tmp_path / "runs").exists()
 
 
+@pytest.mark.slow
 def test_without_ray_flag_ray_is_never_imported(tmp_path):
     code = ("import sys; from cpgwalk.cli import main; "
             f"assert main(['train', '--scenario', 'a', '--num-envs', '2', '--steps-per-env', '16', "
@@ -311,6 +321,7 @@ NICENESS = ("import os, ray; from cpgwalk.rl.distributed import connect; "
 
 
 @pytest.mark.parametrize("setting, increment", [(None, 0), ("7", 7)])
+@pytest.mark.slow
 def test_a_local_cluster_runs_its_workers_at_the_drivers_priority(ray_module, tmp_path, setting, increment):
     # Ray's default is nice 15, where beside any other process the rollouts all but stop;
     # a user's RAY_worker_niceness is kept.

@@ -98,6 +98,7 @@ def test_baseline_policy_is_the_zero_action_and_walks_to_objectives():
     assert total > 0.0 and (now < start or r.conquered[0] > 0)
 
 
+@pytest.mark.slow
 def test_stable_baselines3_ppo_trains_on_it():
     sb3 = pytest.importorskip("stable_baselines3")
     import torch

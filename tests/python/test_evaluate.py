@@ -45,6 +45,7 @@ def counting_env(monkeypatch, interrupt_at_reset=None):
     return stats
 
 
+@pytest.mark.slow
 def test_tiny_evaluation_rows_capped_and_markdown(tmp_path, capsys):
     md, res = tmp_path / "table.md", tmp_path / "results.jsonl"
     rc, out, err = run(capsys, *TINY, "--forces", "0", "300", "--markdown", str(md), "--results", str(res))
@@ -87,6 +88,7 @@ def test_tiny_evaluation_rows_capped_and_markdown(tmp_path, capsys):
     assert "1.96" in table  # the CI is stated
 
 
+@pytest.mark.slow
 def test_interrupted_evaluation_resumes_without_rerunning(tmp_path, capsys, monkeypatch):
     common = [*TINY, "--chunk-episodes", "2"]  # chunks: episodes [0, 1] and [2]
     rc, out, err = run(capsys, *common, "--forces", "0", "300", "--threads", "1")
@@ -192,6 +194,7 @@ def test_replays_of_policy_files_sharing_a_name_go_to_distinct_files(tmp_path):
                      "runs/b/policy.pt": "b_policy_b_300N.html", "c/step_1M.pt": "step_1M_b_300N.html"}
 
 
+@pytest.mark.slow
 def test_the_paper_protocol_tops_up_short_configurations_and_keeps_the_first_episodes(tmp_path, capsys):
     """--episodes-short: a configuration whose first --episodes average under --short-s
     runs on to --episodes-short episodes; the first ones are those of the plain run, and a

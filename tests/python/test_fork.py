@@ -13,6 +13,8 @@ torch = pytest.importorskip("torch")
 from cpgwalk.rl.config import TrainConfig  # noqa: E402
 from cpgwalk.rl.trainer import Trainer  # noqa: E402
 
+pytestmark = pytest.mark.slow  # every test here trains, soaks or needs a trained run (docs/testing.md)
+
 TINY = dict(scenario="b", total_steps=4 * 2 * 64, num_envs=2, num_threads=1, steps_per_env=64, epochs=2,
             minibatches=2, checkpoint_every=2, hidden=[16, 16], tensorboard=False, seed=3)
 STEPS = 2 * 64  # per update

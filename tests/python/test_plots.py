@@ -25,6 +25,7 @@ def test_episode_figure_from_the_gait_binary_csv(tmp_path):
     assert out.stat().st_size > 20_000
 
 
+@pytest.mark.slow
 def test_training_figure_from_a_real_run(tmp_path):
     pytest.importorskip("torch")
     from cpgwalk.rl.config import TrainConfig

@@ -18,6 +18,8 @@ from cpgwalk.rl.export import export_mlp_text  # noqa: E402
 from cpgwalk.rl.policy_file import LoadedPolicy  # noqa: E402
 from cpgwalk.rl.trainer import Trainer  # noqa: E402
 
+pytestmark = pytest.mark.slow  # every test here trains, soaks or needs a trained run (docs/testing.md)
+
 
 @pytest.fixture(scope="module")
 def trained(tmp_path_factory):

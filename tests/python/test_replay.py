@@ -227,6 +227,7 @@ def test_size_stays_small(tmp_path):
     assert size < 4e6 and viewer + 30 * per_s < 15e6, (size, per_s)
 
 
+@pytest.mark.slow
 def test_play_command_writes_a_replay(tmp_path):
     out = tmp_path / "out.html"
     r = subprocess.run([sys.executable, "-m", "cpgwalk", "play", "--policy", "baseline", "--scenario", "d",
@@ -267,6 +268,7 @@ def page_state(dom):
 
 
 @pytest.mark.parametrize("scenario", ["c", "d"])
+@pytest.mark.slow
 def test_replay_loads_in_headless_chromium(tmp_path, scenario):
     chromium()
     _, rec, _, _ = run_episode(scenario, 2.0, push_force_n=60.0, push_interval_s=1.0)
@@ -286,6 +288,7 @@ def test_replay_loads_in_headless_chromium(tmp_path, scenario):
     assert attrs.get("data-replay-status") == "loaded" and errors.strip() == "", errors
 
 
+@pytest.mark.slow
 def test_a_broken_replay_is_reported_by_the_browser_check(tmp_path):
     chromium()
     _, rec, _, _ = run_episode("a", 1.0)

@@ -4,6 +4,10 @@ import json
 import subprocess
 import sys
 
+import pytest
+
+pytestmark = pytest.mark.slow  # every test here trains, soaks or measures (docs/testing.md)
+
 
 def soak(*extra):
     return subprocess.run([sys.executable, "-m", "cpgwalk", "bench", "--soak", "--soak-steps", "2000",

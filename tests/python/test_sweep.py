@@ -17,6 +17,7 @@ def progress(run_dir):
 TINY = dict(steps_per_env=[64], seeds=[0], total_steps=256, scenario="a", num_envs=2)
 
 
+@pytest.mark.slow
 def test_local_sweep_trains_each_run_and_plots(tmp_path):
     result = run_sweep(tmp_path, algorithms=["ppo", "ppo+psl"], **TINY)
     assert len(result["runs"]) == 2
@@ -27,6 +28,7 @@ def test_local_sweep_trains_each_run_and_plots(tmp_path):
     assert {s["config"]["algorithm"] for s in specs} == {"ppo", "ppo+psl"}
 
 
+@pytest.mark.slow
 def test_parallel_processes_give_the_same_curves(tmp_path):
     a = run_sweep(tmp_path / "seq", algorithms=["ppo+msl"], **dict(TINY, seeds=[0, 1]))
     b = run_sweep(tmp_path / "par", algorithms=["ppo+msl"], parallel=2, **dict(TINY, seeds=[0, 1]))
@@ -35,6 +37,7 @@ def test_parallel_processes_give_the_same_curves(tmp_path):
         assert learned(progress(ra["run_dir"])) == learned(progress(rb["run_dir"]))
 
 
+@pytest.mark.slow
 def test_ray_sweep(tmp_path, ray_module):
     ray = ray_module
     try:

@@ -23,6 +23,7 @@ TINY = dict(scenario="a", total_steps=6 * 2 * 64, num_envs=2, num_threads=1, ste
 
 
 @pytest.mark.parametrize("algorithm", ["ppo", "ppo+msl", "ppo+psl"])
+@pytest.mark.slow
 def test_a_short_run_trains_and_writes_its_files(tmp_path, algorithm):
     cfg = TrainConfig(algorithm=algorithm, symmetry_weight=0.1, **TINY)
     trainer = Trainer(cfg, tmp_path / "run", quiet=True)
@@ -94,6 +95,7 @@ def _train(*args):
     return subprocess.run([sys.executable, "-m", "cpgwalk", "train", *map(str, args)], capture_output=True, text=True)
 
 
+@pytest.mark.slow
 def test_resume_applies_total_steps_and_rejects_what_it_would_ignore(tmp_path):
     run = tmp_path / "run"
     (tmp_path / "cfg.json").write_text(json.dumps(dict(TINY, total_steps=2 * 2 * 64)))
@@ -142,6 +144,7 @@ def whole_run(tmp_path_factory):
 
 
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGINT, signal.SIGUSR1])
+@pytest.mark.slow
 def test_a_killed_run_resumes_to_the_same_result(tmp_path, whole_run, sig):
     """SIGKILL: nothing runs after it; SIGINT (Ctrl-C): a tidy message, exit 130; SIGUSR1:
     the run goes on to its next checkpoint and stops there, exit 0. Either way the resumed
@@ -186,6 +189,7 @@ def test_a_killed_run_resumes_to_the_same_result(tmp_path, whole_run, sig):
     assert strip(rows_a) == strip(rows_b)
 
 
+@pytest.mark.slow
 def test_a_run_resumed_on_more_threads_continues_bit_for_bit(tmp_path):
     """num_threads is resumable: a run that shared the machine on one thread can take both
     cores once it is alone. Each env is stepped by one thread and depends on no other."""
@@ -204,6 +208,7 @@ def test_a_run_resumed_on_more_threads_continues_bit_for_bit(tmp_path):
     assert strip(tmp_path / "whole") == strip(tmp_path / "split")
 
 
+@pytest.mark.slow
 def test_a_run_switches_its_physics_at_a_checkpoint_and_records_where(tmp_path):
     """--switch-physics: the rest of a long run under a faster preset. Up to the checkpoint
     the run is the one it was; from it on it trains under the new physics, and its
@@ -249,6 +254,7 @@ def test_a_run_switches_its_physics_at_a_checkpoint_and_records_where(tmp_path):
         Trainer(None, switched, resume=True, quiet=True)
 
 
+@pytest.mark.slow
 def test_a_mixed_batch_trains_and_a_ray_share_gets_its_envs(tmp_path):
     """scenario and push_force_n may list one entry per env; the run is named after the
     scenarios, and envs(first, count) is the config of a worker's share."""
@@ -262,6 +268,7 @@ def test_a_mixed_batch_trains_and_a_ray_share_gets_its_envs(tmp_path):
     assert row["steps"] == cfg.total_steps and np.isfinite(row["reward_per_episode"])
 
 
+@pytest.mark.slow
 def test_snapshots_every_n_steps_for_validation_curves(tmp_path):
     # 8 updates of 128 steps, checkpoints every 2 (256 steps): snapshots past 300 and 600 and 900.
     cfg = TrainConfig.from_dict(dict(TINY, total_steps=8 * 2 * 64, snapshot_every_steps=300))
@@ -271,6 +278,7 @@ def test_snapshots_every_n_steps_for_validation_curves(tmp_path):
     assert LoadedPolicy(tmp_path / "run" / "snapshots" / "policy_512.pt").config == cfg
 
 
+@pytest.mark.slow
 def test_snapshots_are_not_repeated_at_a_final_checkpoint_off_the_period(tmp_path):
     # 7 updates of 128 steps, checkpoints at updates 5 and 7: one snapshot, past 512 steps.
     cfg = TrainConfig.from_dict(dict(TINY, total_steps=7 * 2 * 64, checkpoint_every=5, snapshot_every_steps=512))
@@ -278,6 +286,7 @@ def test_snapshots_are_not_repeated_at_a_final_checkpoint_off_the_period(tmp_pat
     assert sorted(p.name for p in (tmp_path / "run" / "snapshots").iterdir()) == ["policy_640.pt"]
 
 
+@pytest.mark.slow
 def test_a_run_from_before_physics_presets_resumes_under_its_own_physics(tmp_path):
     """config.json and checkpoint written before presets existed (no physics_preset): the
     run continues under iterations20, the settings it was trained in, and says so in its
