@@ -49,6 +49,7 @@ def _error(r, message):
     assert "Traceback" not in r.stderr and "incompatible function arguments" not in r.stderr, r.stderr
 
 
+@pytest.mark.slow  # many console processes, each paying the imports
 def test_unwritable_outputs_fail_before_any_work(tmp_path):
     a_file = tmp_path / "a_file"
     a_file.write_text("x")
@@ -66,6 +67,7 @@ def test_unwritable_outputs_fail_before_any_work(tmp_path):
     _error(run("figure", "trajectories", "--out", str(tmp_path)), f"--out {tmp_path}: is a directory")
 
 
+@pytest.mark.slow  # many console processes, each paying the imports
 def test_a_results_file_that_is_not_ours_is_left_alone(tmp_path):
     other = tmp_path / "notes.txt"
     other.write_text("my notes, one line, no newline")
@@ -82,6 +84,7 @@ def test_seeds_and_counts_out_of_range():
     _error(run("evaluate", "--threads", "100000"), "--threads must be in [1, 64], got 100000")
 
 
+@pytest.mark.slow  # many console processes, each paying the imports
 def test_bad_policy_files(tmp_path):
     garbage = tmp_path / "garbage.pt"
     garbage.write_bytes(b"not a policy" * 50)

@@ -293,6 +293,7 @@ NO_RAY = "import sys; sys.modules['ray'] = None; from cpgwalk.cli import main; s
     ["train", "--scenario", "a", "--num-envs", "2", "--workers", "2", "--ray", "auto"],
     ["evaluate", "--policy", "baseline", "--scenarios", "a", "--episodes", "1", "--ray", "auto"],
 ])
+@pytest.mark.slow  # many console processes, each paying the imports
 def test_ray_flag_without_ray_installed_is_a_clear_error(tmp_path, args):
     r = subprocess.run([sys.executable, "-c", NO_RAY, *args, *(["--run-dir", str(tmp_path / "r")]
                                                                if args[0] == "train" else [])],

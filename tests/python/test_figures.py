@@ -33,6 +33,7 @@ def test_trace_rejects_velocities_beyond_the_command_limits():
         trace_walk(2.0, 0.0, 0.0)
 
 
+@pytest.mark.slow  # draws the trajectories figure in a console process (50 s on a loaded machine)
 def test_figure_command_writes_a_png(tmp_path):
     out = tmp_path / "sub" / "trajectories.png"
     r = subprocess.run([sys.executable, "-m", "cpgwalk", "figure", "trajectories", "--out", str(out)],

@@ -38,6 +38,7 @@ def test_a_short_run_trains_and_writes_its_files(tmp_path, algorithm):
     assert policy(np.zeros((3, policy.obs_size), np.float32)).shape == (3, policy.act_size)
 
 
+@pytest.mark.slow  # many console processes, each paying the imports
 def test_bad_configs_fail_before_any_work(tmp_path):
     with pytest.raises(ConfigError, match="'algorithm'"):
         TrainConfig(algorithm="sac").validate()
@@ -79,6 +80,7 @@ def test_config_values_are_checked_for_type_range_and_finiteness(field, value, w
         TrainConfig.from_dict({field: value})
 
 
+@pytest.mark.slow  # many console processes, each paying the imports
 def test_config_file_with_infinity_and_flags_name_the_field(tmp_path):
     cfg = tmp_path / "cfg.json"
     cfg.write_text('{"learning_rate": Infinity}')  # Python's json reads it
