@@ -3,6 +3,8 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 
 def run(*args):
     return subprocess.run([sys.executable, "-m", "cpgwalk", *args], capture_output=True, text=True)
@@ -21,6 +23,7 @@ def test_demo_rejects_bad_scenario():
     assert r.returncode == 2 and "unknown scenario" in r.stderr
 
 
+@pytest.mark.slow
 def test_bench_json_has_the_figures():
     r = run("bench", "--json", "--seconds", "0.5", "--no-pybullet", "--train-updates", "0")
     assert r.returncode == 0, r.stderr
@@ -63,6 +66,7 @@ def _error(r, message):
     assert "Traceback" not in r.stderr and "incompatible function arguments" not in r.stderr, r.stderr
 
 
+@pytest.mark.slow  # many console processes, each paying the imports
 def test_unwritable_outputs_fail_before_any_work(tmp_path):
     a_file = tmp_path / "a_file"
     a_file.write_text("x")
@@ -80,6 +84,7 @@ def test_unwritable_outputs_fail_before_any_work(tmp_path):
     _error(run("figure", "trajectories", "--out", str(tmp_path)), f"--out {tmp_path}: is a directory")
 
 
+@pytest.mark.slow  # many console processes, each paying the imports
 def test_a_results_file_that_is_not_ours_is_left_alone(tmp_path):
     other = tmp_path / "notes.txt"
     other.write_text("my notes, one line, no newline")
@@ -96,6 +101,7 @@ def test_seeds_and_counts_out_of_range():
     _error(run("evaluate", "--threads", "100000"), "--threads must be in [1, 64], got 100000")
 
 
+@pytest.mark.slow  # many console processes, each paying the imports
 def test_bad_policy_files(tmp_path):
     garbage = tmp_path / "garbage.pt"
     garbage.write_bytes(b"not a policy" * 50)
