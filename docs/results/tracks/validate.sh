@@ -4,7 +4,7 @@
 # 0 N on (a)-(d) and 300 N on (a) and (b), in two results files (resumable: run it again
 # after an interruption).
 #   ./validate.sh paper_b32k 40009728     the snapshot paper_b32k/snapshots/policy_40009728.pt
-# Compare: python ../../../tools/snapshot_compare.py --reference policy_30064640 \
+# Compare: cpgwalk compare --reference policy_30064640 \
 #   validation_<run>_*.jsonl ../long_run/validation_g999_30M_dt200_rows.jsonl ...
 set -euo pipefail
 cd "$(dirname "$0")"
