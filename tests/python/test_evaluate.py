@@ -133,7 +133,7 @@ def test_interrupted_evaluation_resumes_without_rerunning(tmp_path, capsys, monk
 
 @pytest.mark.parametrize("args, message", [
     (["--policy", "baseline", "--scenarios", "q"], "unknown scenario 'q'"),
-    (["--policy", "baseline", "--episodes", "-3"], "--episodes must be an integer >= 1"),
+    (["--policy", "baseline", "--episodes", "-3"], "--episodes must be an integer in [1, 100000]"),
     (["--policy", "baseline", "--forces", "-300"], "--forces"),
     (["--policy", "baseline", "--cap", "0"], "--cap"),
     (["--policy", "/nonexistent/policy.pt", "--scenarios", "a"], "no policy file"),

@@ -89,7 +89,8 @@ def test_a_short_walk_writes_a_summary_and_a_csv(tmp_path):
     assert float(last["time_s"]) == pytest.approx(5.0)
     assert last["state"] in {"InitSingleSupport", "SingleSupport", "InitDoubleSupport", "DoubleSupport"}
     assert float(last["base_x_m"]) > 0.3
-    assert not list(tmp_path.glob("*.tmp.*"))  # written atomically: no temporary left over
+    # Written atomically: no temporary left over.
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["summary.json", "traj.csv"]
 
 
 def test_summary_goes_to_stdout_without_summary_flag():

@@ -6,6 +6,8 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "asset_locator.h"
 #include "atomic_file.h"
@@ -52,6 +54,28 @@ int run(int argc, char** argv) {
   } else {
     std::ifstream probe(model);
     if (!is_regular_file(model) || !probe) throw UsageError("--model: cannot read '" + model + "'");
+  }
+
+  // An output that is also an input (or another output) would be destroyed: refuse it first.
+  const std::vector<std::pair<std::string, std::string>> inputs = {
+      {"--policy", o.policy_path}, {"--schedule", o.schedule_path}, {"--model", model}};
+  const std::vector<std::pair<std::string, std::string>> outputs = {{"--csv", o.csv_path},
+                                                                    {"--summary", o.summary_path}};
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const auto& [flag, path] = outputs[i];
+    if (path.empty()) continue;
+    for (const auto& [in_flag, in_path] : inputs) {
+      if (!in_path.empty() && same_file(path, in_path)) {
+        throw UsageError(flag + " " + path + ": is the input " + in_flag + " " + in_path +
+                         "; writing it would destroy it (give another output file)");
+      }
+    }
+    for (std::size_t j = i + 1; j < outputs.size(); ++j) {
+      if (!outputs[j].second.empty() && same_file(path, outputs[j].second)) {
+        throw UsageError(flag + " " + path + " and " + outputs[j].first + " " + outputs[j].second +
+                         ": the same file for two outputs");
+      }
+    }
   }
 
   // Open the outputs before the run, so that a bad path fails in a second, not after it.

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 SEED_MAX = 2 ** 64 - 1  # the simulator's RNGs take 64-bit seeds
 
@@ -15,3 +16,14 @@ def seed_type(text: str) -> int:
     if not 0 <= v <= SEED_MAX:
         raise argparse.ArgumentTypeError(f"{v} is outside [0, 2**64 - 1]")
     return v
+
+
+def policy_file(name: str) -> Path | None:
+    """The file a --policy value names ('shipped': the package's; 'baseline': none), for
+    checking outputs against inputs (files.check_distinct)."""
+    if name == "baseline":
+        return None
+    if name == "shipped":
+        from ..paths import SHIPPED_POLICY
+        return SHIPPED_POLICY
+    return Path(name)

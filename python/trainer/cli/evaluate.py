@@ -10,7 +10,8 @@ from pathlib import Path
 
 from ..envs import MAX_THREADS
 from ..evaluation.settings import EvalSettings
-from ..files import check_output_dir, check_output_file, write_atomic
+from ..files import check_distinct, check_output_dir, check_output_file, write_atomic
+from .common import policy_file
 from .flags import add_settings_flags, given_settings
 
 
@@ -24,6 +25,8 @@ def _evaluate(args: argparse.Namespace) -> int:
     if not 1 <= threads <= MAX_THREADS:
         raise ValueError(f"--threads must be in [1, {MAX_THREADS}], got {threads}")
     # Fail before any policy is loaded or episode run, not after the evaluation.
+    check_distinct({"--markdown": args.markdown, "--results": args.results},
+                   {"--policy": [policy_file(p) for p in args.policy]})
     if args.markdown:
         check_output_file(args.markdown, "--markdown")
     if args.results:
@@ -52,8 +55,13 @@ def _evaluate(args: argparse.Namespace) -> int:
         return 130
     table = markdown_table(result)
     if args.markdown:
-        Path(args.markdown).parent.mkdir(parents=True, exist_ok=True)
-        write_atomic(args.markdown, "# Table I: ours against the paper\n\n" + table)
+        try:
+            Path(args.markdown).parent.mkdir(parents=True, exist_ok=True)
+            write_atomic(args.markdown, "# Table I: ours against the paper\n\n" + table)
+        except OSError:
+            if not args.results:  # the table is all there is of the evaluation: not lost
+                print(table)
+            raise
         result["markdown"] = str(args.markdown)
     if args.json:
         print(json.dumps(result, indent=2))

@@ -5,13 +5,14 @@ import argparse
 import json
 
 from ..envs.registry import DEFAULT_PHYSICS_PRESET, PHYSICS_PRESETS
-from ..files import check_output_file
-from .common import seed_type
+from ..files import check_distinct, check_output_file
+from .common import policy_file, seed_type
 
 
 def _play(args: argparse.Namespace) -> int:
     from ..rl.policy_file import load_policy, trained_physics
     from ..viz.play import play_episode
+    check_distinct({"--replay": args.replay}, {"--policy": policy_file(args.policy)})
     if args.replay:
         check_output_file(args.replay, "--replay")  # before the episode, not after it
     policy, label = load_policy(args.policy)

@@ -9,7 +9,7 @@ import signal
 import sys
 from pathlib import Path
 
-from ..files import check_output_dir, check_output_file
+from ..files import check_distinct, check_output_dir, check_output_file
 from ..paths import SHIPPED_POLICY
 from ..envs.registry import PHYSICS_PRESETS
 from ..rl.config import ALGORITHMS, RESUMABLE, ConfigError, TrainConfig
@@ -117,6 +117,7 @@ def _train(args: argparse.Namespace) -> int:
         else:
             cfg = _config_from_args(args)
             run = Path(args.run_dir) if args.run_dir else Path("runs") / f"{cfg.scenario_label}-{cfg.algorithm}-s{cfg.seed}"
+            check_distinct({"--run-dir (its config.json)": run / "config.json"}, {"--config": args.config})
             # The trainer refuses --switch-physics here: a fresh run starts under its preset.
             trainer = make_trainer(cfg, check_output_dir(run, "--run-dir"), quiet=args.quiet,
                                    switch_physics_to=args.switch_physics)
@@ -164,6 +165,7 @@ def _sweep(args: argparse.Namespace) -> int:
 def _export(args: argparse.Namespace) -> int:
     from ..rl.export import export_mlp_text
     src = SHIPPED_POLICY if args.policy == "shipped" else Path(args.policy)
+    check_distinct({"--out": args.out}, {"policy": src})
     out = export_mlp_text(src, check_output_file(args.out, "--out"))
     print(json.dumps({"policy": str(src), "exported": str(out)}))
     return 0

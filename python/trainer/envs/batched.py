@@ -7,6 +7,8 @@ Layouts, scales and the symmetry maps come from the C++ side (`OBSERVATION_BLOCK
 """
 from __future__ import annotations
 
+import contextlib
+import threading
 from dataclasses import dataclass
 from typing import Any, Optional
 
@@ -61,12 +63,27 @@ class BatchedEnv:
         self.observation_size = OBSERVATION_SIZE
         self.action_size = ACTION_SIZE
         self.control_period_s: float = self._env.control_period_s
+        # The C++ env refuses a second reset/step at once; this also covers the copy of
+        # its output buffers, which another thread's step would overwrite.
+        self._busy = threading.Lock()
+
+    @contextlib.contextmanager
+    def _exclusive(self):
+        if not self._busy.acquire(blocking=False):
+            raise RuntimeError("BatchedEnv used from two threads at once (reset/step of one env must not "
+                               "overlap; give each thread its own env)")
+        try:
+            yield
+        finally:
+            self._busy.release()
 
     def reset(self, seed: Optional[int] = None) -> np.ndarray:
-        return self._env.reset(seed).copy()
+        with self._exclusive():
+            return self._env.reset(seed).copy()
 
     def step(self, actions: np.ndarray) -> StepResult:
-        return StepResult(*(np.array(x, copy=True) for x in self._env.step(actions)))
+        with self._exclusive():
+            return StepResult(*(np.array(x, copy=True) for x in self._env.step(actions)))
 
     def robot_xy_yaw(self, i: int = 0) -> np.ndarray:
         return np.asarray(self._env.robot_xy_yaw(i))

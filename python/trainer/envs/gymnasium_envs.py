@@ -8,7 +8,24 @@ import gymnasium as _gym
 import numpy as np
 
 from .. import _core
-from .batched import ACTION_SIZE, FALL_REASONS, OBSERVATION_SIZE, BatchedEnv
+from .batched import ACTION_SIZE, FALL_REASONS, MAX_ENVS, OBSERVATION_SIZE, BatchedEnv
+
+
+RENDER_MODES: list = []  # no renderer: `cpgwalk play --replay` writes an HTML replay instead
+
+
+def _check_render_mode(where: str, render_mode) -> None:
+    if render_mode is not None and render_mode not in RENDER_MODES:
+        raise ValueError(f"{where}: render_mode {render_mode!r} is not supported (accepted: None; this env "
+                         "has no renderer: `cpgwalk play --replay FILE.html` writes a 3D replay of an episode)")
+
+
+def _check_options(where: str, options) -> None:
+    """reset() takes no options: any given are refused, not ignored."""
+    if options:
+        keys = sorted(options) if isinstance(options, dict) else options
+        raise ValueError(f"{where}.reset: unknown options {keys}; this env takes none (its settings are "
+                         "keywords of the constructor or gymnasium.make)")
 
 
 def _spaces():
@@ -22,9 +39,11 @@ class ComanEnv(_gym.Env):
     """One COMAN environment (Gymnasium API). `reset(seed=...)` rebuilds the terrain from
     the seed; without a seed the terrain is kept and the episode RNG continues."""
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": RENDER_MODES}
 
-    def __init__(self, scenario: str = "b", **kwargs: Any):
+    def __init__(self, scenario: str = "b", render_mode: Optional[str] = None, **kwargs: Any):
+        _check_render_mode("ComanEnv", render_mode)
+        self.render_mode = render_mode
         self.observation_space, self.action_space = _spaces()
         self._kwargs = kwargs
         self._env: Optional[BatchedEnv] = BatchedEnv(scenario, 1, 1, 0, **kwargs)
@@ -41,6 +60,7 @@ class ComanEnv(_gym.Env):
 
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
         env = self._open_env()
+        _check_options("ComanEnv", options)
         if seed is not None:
             _core.check_seed(seed)  # before Gymnasium's own seeding, whose message is less clear
         super().reset(seed=seed)
@@ -66,10 +86,15 @@ class ComanVectorEnv(_gym.vector.VectorEnv):
     """N COMAN environments stepped in C++ threads; same-step auto-reset: an ended
     episode's last observation is in infos["final_obs"] (mask infos["_final_obs"])."""
 
-    metadata = {"autoreset_mode": _gym.vector.AutoresetMode.SAME_STEP}
+    metadata = {"autoreset_mode": _gym.vector.AutoresetMode.SAME_STEP, "render_modes": RENDER_MODES}
 
-    def __init__(self, scenario: str = "b", num_envs: int = 1, num_threads: int = 1, **kwargs: Any):
-        self.num_envs = num_envs
+    def __init__(self, scenario: str = "b", num_envs: int = 1, num_threads: int = 1,
+                 render_mode: Optional[str] = None, **kwargs: Any):
+        _check_render_mode("ComanVectorEnv", render_mode)
+        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or not 1 <= num_envs <= MAX_ENVS:
+            raise ValueError(f"ComanVectorEnv: num_envs must be an integer in [1, {MAX_ENVS}], got {num_envs!r}")
+        self.render_mode = render_mode
+        self.num_envs = int(num_envs)
         self.single_observation_space, self.single_action_space = _spaces()
         self.observation_space = _gym.vector.utils.batch_space(self.single_observation_space, num_envs)
         self.action_space = _gym.vector.utils.batch_space(self.single_action_space, num_envs)
@@ -84,14 +109,35 @@ class ComanVectorEnv(_gym.vector.VectorEnv):
     def close_extras(self, **kwargs):
         self._env = None  # frees the worlds; step() and reset() now raise
 
-    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+    def _base_seed(self, seed):
+        """The C++ batch seeds env i with seed + i, as Gymnasium's own vector envs do with an
+        int; a list of seeds is taken if it says the same ([s, s+1, ...] or all None)."""
+        if not isinstance(seed, (list, tuple)):
+            return seed
+        if len(seed) != self.num_envs:
+            raise ValueError(f"ComanVectorEnv.reset: a list of seeds needs one per env ({self.num_envs}), "
+                             f"got {len(seed)}")
+        if all(s is None for s in seed):
+            return None
+        first = seed[0]
+        if first is None or any(s is None or s != first + i for i, s in enumerate(seed)):
+            raise ValueError(f"ComanVectorEnv.reset: seeds {list(seed)}: env i is seeded with seed + i, so a list "
+                             f"must be [s, s+1, ..., s+{self.num_envs - 1}] (or all None); pass the int s")
+        return first
+
+    def reset(self, *, seed=None, options: Optional[dict] = None):
         env = self._open_env()
+        _check_options("ComanVectorEnv", options)
+        seed = self._base_seed(seed)
         if seed is None and not self._seeded:
             seed = int(np.random.default_rng().integers(0, 2 ** 62))
+        obs = env.reset(seed)
         self._seeded = True
-        return env.reset(seed), {}
+        return obs, {}
 
     def step(self, actions):
+        if not self._seeded:
+            raise RuntimeError("ComanVectorEnv: step() before reset(); call reset() first")
         r = self._open_env().step(np.asarray(actions, dtype=np.float32))
         done = r.terminated | r.truncated
         infos = {"final_obs": r.final_observations, "_final_obs": done,

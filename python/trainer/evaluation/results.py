@@ -4,11 +4,13 @@ configuration (its row). Rerunning the same command reads finished chunks back."
 from __future__ import annotations
 
 import json
+import math
 import os
 from pathlib import Path
 from typing import Optional
 
 from ..envs.registry import PRE_PRESET_PHYSICS
+from ..files import WriterLock
 from .settings import EvalSettings, PolicySpec, force_label
 
 RESULTS_FORMAT = "cpgwalk-evaluation-1"
@@ -16,6 +18,62 @@ RESULTS_FORMAT = "cpgwalk-evaluation-1"
 
 class ResultsMismatch(ValueError):
     """The results file was written with other settings (or is not a results file)."""
+
+
+# A chunk record's fields and episode fields, with their types (a results file is read back
+# into the table: an edited or damaged one must not go in silently).
+_CHUNK_FIELDS = {"policy": str, "policy_sha256": str, "scenario": str, "force_n": (int, float), "chunk": int,
+                 "seed": int, "episodes": list}
+_EPISODE_FIELDS = {"index": int, "duration_s": (int, float), "reward": (int, float), "capped": bool,
+                   "fall_reason": (str, type(None)), "conquered": int}
+# An episode's duration is counted in control steps: it may pass the cap by less than one.
+_CAP_SLACK_S = 0.5
+
+
+def _typed(value, types) -> bool:
+    if isinstance(value, bool) and bool not in (types if isinstance(types, tuple) else (types,)):
+        return False  # JSON true is not a number here
+    return isinstance(value, types)
+
+
+def check_record(rec: dict, where: str, cap_s: float) -> None:
+    """ResultsMismatch naming the line and field of a record that is not what evaluate
+    writes: missing fields, wrong types, non-finite numbers, out-of-range values (a
+    duration longer than the cap, a negative one, a negative force or chunk)."""
+    kind = rec.get("type")
+    if kind == "config":
+        if not isinstance(rec.get("row"), dict):
+            raise ResultsMismatch(f"{where}: config record without its row")
+        return
+    if kind != "chunk":
+        raise ResultsMismatch(f"{where}: unknown record type {kind!r} (expected 'chunk' or 'config')")
+    for field, types in _CHUNK_FIELDS.items():
+        if field not in rec:
+            raise ResultsMismatch(f"{where}: chunk record without the field '{field}'")
+        if not _typed(rec[field], types):
+            raise ResultsMismatch(f"{where}: '{field}' = {rec[field]!r} has the wrong type")
+    if not (math.isfinite(rec["force_n"]) and rec["force_n"] >= 0):
+        raise ResultsMismatch(f"{where}: 'force_n' = {rec['force_n']!r} must be a finite number >= 0")
+    if rec["chunk"] < 0 or rec["seed"] < 0:
+        raise ResultsMismatch(f"{where}: 'chunk' and 'seed' must be >= 0")
+    if not rec["episodes"]:
+        raise ResultsMismatch(f"{where}: a chunk record without episodes")
+    for i, ep in enumerate(rec["episodes"]):
+        at = f"{where}: episode {i}"
+        if not isinstance(ep, dict):
+            raise ResultsMismatch(f"{at}: not an object")
+        for field, types in _EPISODE_FIELDS.items():
+            if field not in ep:
+                raise ResultsMismatch(f"{at}: without the field '{field}'")
+            if not _typed(ep[field], types):
+                raise ResultsMismatch(f"{at}: '{field}' = {ep[field]!r} has the wrong type")
+        d = ep["duration_s"]
+        if not (math.isfinite(d) and 0 <= d <= cap_s + _CAP_SLACK_S):
+            raise ResultsMismatch(f"{at}: duration_s = {d!r} is outside [0, the cap {cap_s:g} s]")
+        if not math.isfinite(ep["reward"]):
+            raise ResultsMismatch(f"{at}: reward = {ep['reward']!r} is not finite")
+        if ep["index"] < 0 or ep["conquered"] < 0:
+            raise ResultsMismatch(f"{at}: 'index' and 'conquered' must be >= 0")
 
 
 class ResultsFile:
@@ -27,6 +85,9 @@ class ResultsFile:
         self.chunks: dict[tuple[str, str, float, int], list[dict]] = {}
         self.digests: dict[str, str] = {}
         self.rows: set[str] = set()  # the config rows in the file, so that a rerun adds none twice
+        # One writer at a time: a second evaluation on this file is refused, naming the first.
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self.lock = WriterLock(self.path, f"--results {self.path}", per_process=False)
         lines = self._read_good_lines()
         if lines:
             header = lines[0]
@@ -38,7 +99,8 @@ class ResultsFile:
             if diff:
                 raise ResultsMismatch(f"{self.path} was written with other settings ({'; '.join(diff)}); "
                                       "rerun with the same settings to resume, or use another --results file")
-            for rec in lines[1:]:
+            for line_no, rec in enumerate(lines[1:], start=2):
+                check_record(rec, f"{self.path}: line {line_no}", float(theirs["cap_s"]))
                 if rec.get("type") == "chunk":
                     k = (rec["policy"], rec["scenario"], float(rec["force_n"]), int(rec["chunk"]))
                     self.chunks[k] = rec["episodes"]
@@ -77,10 +139,13 @@ class ResultsFile:
 
     def _append(self, record: dict) -> None:
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        with open(self.path, "a") as fh:
-            fh.write(json.dumps(record) + "\n")
-            fh.flush()
-            os.fsync(fh.fileno())
+        try:
+            with open(self.path, "a") as fh:
+                fh.write(json.dumps(record) + "\n")
+                fh.flush()
+                os.fsync(fh.fileno())
+        except OSError as e:  # disk full: say which file (the finished chunks before it are kept)
+            raise OSError(e.errno, f"writing {self.path} failed: {e.strerror or e}") from None
 
     def check_policy(self, spec: PolicySpec) -> None:
         seen = self.digests.get(spec.name)

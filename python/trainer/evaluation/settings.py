@@ -16,6 +16,11 @@ from ..envs.registry import DEFAULT_PHYSICS_PRESET, PHYSICS_PRESETS, PRE_PRESET_
 from ..settings import setting
 
 
+# Bounds that keep an evaluation finite (the paper: 1000 episodes, a 1000 s cap).
+MAX_EPISODES = 100_000
+MAX_CAP_S = 100_000.0
+
+
 @dataclass
 class EvalSettings:
     """Everything that decides the results (threads do not: the envs are deterministic
@@ -55,22 +60,27 @@ class EvalSettings:
                 raise ValueError(f"--forces: a push force must be finite and >= 0 N, got {f}")
         if not (math.isfinite(self.noise) and 0 <= self.noise < 1):
             raise ValueError(f"--noise must be in [0, 1) (0.1 = +-10 %), got {self.noise}")
-        if not isinstance(self.episodes, int) or self.episodes < 1:
-            raise ValueError(f"--episodes must be an integer >= 1, got {self.episodes}")
+        if isinstance(self.episodes, bool) or not isinstance(self.episodes, int) or not 1 <= self.episodes <= MAX_EPISODES:
+            raise ValueError(f"--episodes must be an integer in [1, {MAX_EPISODES}], got {self.episodes}")
         if not isinstance(self.episodes_short, int) or not (self.episodes_short == 0
-                                                            or self.episodes_short >= self.episodes):
-            raise ValueError(f"--episodes-short must be 0 (off) or an integer >= --episodes ({self.episodes}), "
-                             f"got {self.episodes_short}")
+                                                            or self.episodes <= self.episodes_short <= MAX_EPISODES):
+            raise ValueError(f"--episodes-short must be 0 (off) or an integer >= --episodes ({self.episodes}) "
+                             f"and <= {MAX_EPISODES}, got {self.episodes_short}")
         if not (math.isfinite(self.short_s) and self.short_s > 0):
             raise ValueError(f"--short-s must be a positive number of seconds, got {self.short_s}")
-        if not (math.isfinite(self.cap_s) and self.cap_s > 0):
-            raise ValueError(f"--cap must be a positive number of seconds, got {self.cap_s}")
+        if not (math.isfinite(self.cap_s) and 0 < self.cap_s <= MAX_CAP_S):
+            raise ValueError(f"--cap must be in (0, {MAX_CAP_S:g}] seconds, got {self.cap_s}")
+        if not (math.isfinite(self.push_interval_s) and 0 < self.push_interval_s <= MAX_CAP_S):
+            raise ValueError(f"--push-interval-s must be in (0, {MAX_CAP_S:g}] seconds, got {self.push_interval_s}")
+        if not (math.isfinite(self.push_duration_s) and 0 < self.push_duration_s <= self.push_interval_s):
+            raise ValueError(f"--push-duration-s must be in (0, --push-interval-s ({self.push_interval_s:g})] "
+                             f"seconds, got {self.push_duration_s}")
         if not 1 <= self.num_envs <= MAX_ENVS:
             raise ValueError(f"--num-envs must be in [1, {MAX_ENVS}], got {self.num_envs}")
         if self.chunk_episodes == 0:
             self.chunk_episodes = 2 * self.num_envs
-        if self.chunk_episodes < 1:
-            raise ValueError(f"--chunk-episodes must be >= 1, got {self.chunk_episodes}")
+        if not 1 <= self.chunk_episodes <= MAX_EPISODES:
+            raise ValueError(f"--chunk-episodes must be in [1, {MAX_EPISODES}], got {self.chunk_episodes}")
         if self.seed < 0:
             raise ValueError(f"--seed must be >= 0, got {self.seed}")
         # Order kept, duplicates dropped.

@@ -17,6 +17,13 @@ LR_SCHEDULES = ("constant", "linear", "kl")
 ACTIVATIONS = ("tanh", "elu", "relu")  # rl/networks.py builds them
 
 
+# Resource bounds of a run's settings (validate says why).
+MAX_STEPS_PER_ENV = 1 << 16
+MAX_BATCH = 1 << 21
+MAX_EPOCHS = 1000
+MAX_EPISODE_S = 100_000.0
+
+
 class ConfigError(ValueError):
     """A bad training configuration; the message names the field (also in `.field`)."""
 
@@ -144,8 +151,14 @@ class TrainConfig:
         choice("activation", ACTIVATIONS)
         integer("seed", 0, 2 ** 64 - 1)
         integer("num_threads", 1, MAX_THREADS)
-        for name in ("total_steps", "steps_per_env", "epochs", "minibatches", "checkpoint_every"):
-            integer(name, 1, 10 ** 12)
+        # Bounds that keep a run's memory and time finite (a rollout holds num_envs x
+        # steps_per_env samples; an update passes over it epochs times).
+        for name, hi in (("total_steps", 10 ** 12), ("steps_per_env", MAX_STEPS_PER_ENV), ("epochs", MAX_EPOCHS),
+                         ("minibatches", MAX_BATCH), ("checkpoint_every", 10 ** 12)):
+            integer(name, 1, hi)
+        if self.num_envs * self.steps_per_env > MAX_BATCH:
+            bad("steps_per_env", f"num_envs x steps_per_env = {self.num_envs * self.steps_per_env} samples per "
+                f"update; at most {MAX_BATCH}")
         integer("snapshot_every_steps", 0, 10 ** 12)
         for name in ("learning_rate", "clip_eps"):
             number(name, 0, 1, open_lo=True)
@@ -153,8 +166,9 @@ class TrainConfig:
             number(name, 0, open_lo=True)
         for name in ("gamma", "gae_lambda"):
             number(name, 0, 1, open_lo=True)
-        for name in ("symmetry_weight", "entropy_coef", "value_coef", "max_episode_s"):
+        for name in ("symmetry_weight", "entropy_coef", "value_coef"):
             number(name, 0)
+        number("max_episode_s", 0, MAX_EPISODE_S)
         number("observation_noise", 0, 1)
         if self.observation_noise == 1:
             bad("observation_noise", "must be in [0, 1)")

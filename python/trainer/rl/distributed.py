@@ -96,6 +96,12 @@ def connect(ray, address: str) -> bool:
         # docs/cluster.md). A cluster this call starts runs them at the driver's priority
         # unless the user set RAY_worker_niceness; a joined cluster keeps its own setting.
         os.environ.setdefault("RAY_worker_niceness", "0")
+        # Anyone who reaches a Ray cluster's ports can run code on it (Ray has no
+        # authentication): the cluster this call starts listens on 127.0.0.1 only (Ray's
+        # gRPC servers bind to the loopback when the node's address is 127.0.0.1), and
+        # without the dashboard (a web server that submits jobs). docs/cluster.md.
+        ray.init(address="local", log_to_driver=True, include_dashboard=False, _node_ip_address="127.0.0.1")
+        return True
     ray.init(address=address, log_to_driver=True)
     return True
 

@@ -20,7 +20,7 @@ from pathlib import Path
 from . import checkpoint as ckpt
 from .config import RESUMABLE, ConfigError, TrainConfig
 from .trainer import CONFIG_JSON, PROGRESS_CSV
-from ..files import write_atomic
+from ..files import claim_run_folder, write_atomic
 
 # Not settings of the branch but of its history: the fork carries them over as they were.
 CARRIED = ("physics_switches", "forked_from")
@@ -82,11 +82,12 @@ def fork_run(path: Path, state: dict, base: TrainConfig, config: TrainConfig, ru
         if isinstance(optimizer, dict):
             agent["optimizer"] = {**optimizer, "param_groups": [{**g, "lr": config.learning_rate}
                                                                 for g in optimizer.get("param_groups", [])]}
-    run_dir.mkdir(parents=True, exist_ok=True)
+    lock = claim_run_folder(run_dir, new=True)  # refuses a folder no run made, or one in use
     ckpt.save_atomic({**state, "agent": agent, "config": json.loads(config.to_json())}, run_dir / ckpt.CHECKPOINT)
     source_log = path.parent / PROGRESS_CSV
     if source_log.is_file():
         # Whole: the rows after the checkpoint are dropped when the fork runs, as on any resume.
         shutil.copyfile(source_log, run_dir / PROGRESS_CSV)
     write_atomic(run_dir / CONFIG_JSON, config.to_json())
+    lock.release()  # the trainer that resumes the fork takes it again
     return record

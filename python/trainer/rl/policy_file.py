@@ -54,8 +54,30 @@ class LoadedPolicy:
             raise ValueError(f"{path}: weights do not fit the policy it declares ({self.obs_size} observations, "
                              f"{self.act_size} actions, hidden {self.config.hidden}): "
                              f"{str(e).strip().splitlines()[-1] if str(e).strip() else e!r}") from None
+        self._check_values()
         self.policy.eval()
         self.note = d.get("note", "")
+
+    def _check_values(self) -> None:
+        """Numbers a trained policy can hold, checked once here (where the file is named),
+        not found mid-run: finite weights and normalizer, variances >= 0, clip > 0, epsilon > 0
+        (the C++ reader of the export holds the same rules)."""
+        for name, t in self.policy.state_dict().items():
+            if not torch.isfinite(t).all():
+                raise ValueError(f"{self.path}: policy weight {name} holds NaN or infinite values")
+        n = self.normalizer
+        if n.var.shape != n.mean.shape:
+            raise ValueError(f"{self.path}: the observation normalizer's var has shape {n.var.shape}, its mean "
+                             f"{n.mean.shape}")
+        if not (np.isfinite(n.mean).all() and np.isfinite(n.var).all()):
+            raise ValueError(f"{self.path}: the observation normalizer's mean or var holds NaN or infinite values")
+        if (n.var < 0).any():
+            raise ValueError(f"{self.path}: the observation normalizer's var[{int(np.flatnonzero(n.var < 0)[0])}] "
+                             "is negative")
+        if not (np.isfinite(n.clip) and n.clip > 0):
+            raise ValueError(f"{self.path}: the observation normalizer's clip must be > 0, got {n.clip!r}")
+        if not (np.isfinite(n.epsilon) and n.epsilon > 0):
+            raise ValueError(f"{self.path}: the observation normalizer's epsilon must be > 0, got {n.epsilon!r}")
 
     @torch.no_grad()
     def __call__(self, raw_obs: np.ndarray) -> np.ndarray:

@@ -25,7 +25,7 @@ import torch
 from . import checkpoint as ckpt
 from .agent import Batch, PpoAgent, gae
 from ..envs.registry import PHYSICS_PRESETS, PRE_PRESET_PHYSICS
-from ..files import atomic_open, write_atomic
+from ..files import atomic_open, claim_run_folder, write_atomic
 from .config import RESUMABLE, ConfigError, TrainConfig
 from .mirror import env_mirrors
 from .policy_file import export_policy
@@ -188,6 +188,7 @@ class Trainer:
         if resume:
             if not config_path.is_file():
                 raise ConfigError(f"{self.run_dir}: not a run folder (no config.json) to resume")
+            self.lock = claim_run_folder(self.run_dir, new=False)  # held while this process writes it
             config = TrainConfig.load(config_path)
             if "physics_preset" not in json.loads(config_path.read_text()):
                 # A run started before presets existed keeps the physics it was trained in.
@@ -217,7 +218,7 @@ class Trainer:
             config.validate()
             if (self.run_dir / ckpt.CHECKPOINT).exists():
                 raise ConfigError(f"{self.run_dir}: already holds a run; use --resume to continue it")
-            self.run_dir.mkdir(parents=True, exist_ok=True)
+            self.lock = claim_run_folder(self.run_dir, new=True)  # refuses a folder no run made
             write_atomic(config_path, config.to_json())
         self.config = config
         self.quiet = quiet

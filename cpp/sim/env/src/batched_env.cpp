@@ -39,7 +39,29 @@ BatchedEnv::BatchedEnv(const std::vector<EnvConfig>& configs, int num_threads, s
   pool_.parallel_for(n, [&](int i) { envs_[i] = std::make_unique<LocomotionEnv>(configs[i], seed + i); });
 }
 
+namespace {
+
+// Marks a BatchedEnv busy for one reset() or step(); refuses a concurrent second one.
+class BusyScope {
+ public:
+  explicit BusyScope(std::atomic<bool>& busy) : busy_(busy) {
+    if (busy_.exchange(true, std::memory_order_acquire)) {
+      throw std::runtime_error("BatchedEnv used from two threads at once (reset/step of one env must not "
+                               "overlap; give each thread its own env)");
+    }
+  }
+  ~BusyScope() { busy_.store(false, std::memory_order_release); }
+  BusyScope(const BusyScope&) = delete;
+  BusyScope& operator=(const BusyScope&) = delete;
+
+ private:
+  std::atomic<bool>& busy_;
+};
+
+}  // namespace
+
 void BatchedEnv::reset(std::optional<std::uint64_t> seed, float* observations) {
+  const BusyScope scope(busy_);
   pool_.parallel_for(num_envs(), [&](int i) {
     envs_[i]->reset(seed ? std::optional<std::uint64_t>(*seed + i) : std::nullopt,
                     observations + static_cast<std::size_t>(i) * kObservationSize);
@@ -47,6 +69,7 @@ void BatchedEnv::reset(std::optional<std::uint64_t> seed, float* observations) {
 }
 
 void BatchedEnv::step(const float* actions, const BatchOutputs& out) {
+  const BusyScope scope(busy_);
   const std::size_t total = static_cast<std::size_t>(num_envs()) * kActionSize;
   for (std::size_t k = 0; k < total; ++k) {
     if (!std::isfinite(actions[k])) {

@@ -107,6 +107,8 @@ MlpPolicy::MlpPolicy(const std::string& path) : path_(path) {
   const int n_layers = r.count("layers");
   r.expect("clip");
   clip_ = r.number("clip");
+  // clip 0 would zero every observation: a policy blind to its inputs, not a policy.
+  if (!(clip_ > 0.0)) r.fail_here("clip must be > 0, got " + std::to_string(clip_));
   r.expect("epsilon");
   const double eps = r.number("epsilon");
   if (!(eps > 0.0)) r.fail_here("epsilon must be > 0, got " + std::to_string(eps));

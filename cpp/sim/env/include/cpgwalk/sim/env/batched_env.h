@@ -3,6 +3,7 @@
 // so a step allocates nothing.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -49,10 +50,14 @@ class BatchedEnv {
   /// its final observation goes to `final_observations`, the first one of the next
   /// episode to `observations`. Non-finite actions throw before any env is stepped.
   void step(const float* actions, const BatchOutputs& out);
+  // reset() and step() throw std::runtime_error if another thread is in either of them.
 
  private:
   std::vector<std::unique_ptr<LocomotionEnv>> envs_;
   ThreadPool pool_;
+  // Set while reset() or step() runs: a second caller at once (another thread) gets a
+  // std::runtime_error instead of stepping the same worlds and buffers concurrently.
+  std::atomic<bool> busy_{false};
 };
 
 }  // namespace cpgwalk::sim
