@@ -290,6 +290,7 @@ def test_a_run_from_before_physics_presets_resumes_under_its_own_physics(tmp_pat
     (run / "config.json").write_text(json.dumps(old))
     state = torch.load(run / "checkpoint.pt", weights_only=False)
     del state["config"]["physics_preset"]
+    del state["content_sha256"]  # a checkpoint from then carried no checksum either
     torch.save(state, run / "checkpoint.pt")
     t = Trainer(None, run, resume=True, quiet=True, changes={"total_steps": 4 * 2 * 64})
     assert t.config.physics_preset == "iterations20"
