@@ -7,6 +7,8 @@ Layouts, scales and the symmetry maps come from the C++ side (`OBSERVATION_BLOCK
 """
 from __future__ import annotations
 
+import contextlib
+import threading
 from dataclasses import dataclass
 from typing import Any, Optional
 
@@ -64,18 +66,34 @@ class BatchedEnv:
         self.observation_size = OBSERVATION_SIZE
         self.action_size = ACTION_SIZE
         self.control_period_s: float = self._env.control_period_s
+        # The C++ env refuses a second reset/step at once; this also covers the copy of
+        # its output buffers, which another thread's step would overwrite.
+        self._busy = threading.Lock()
+
+    @contextlib.contextmanager
+    def _exclusive(self):
+        if not self._busy.acquire(blocking=False):
+            raise RuntimeError("BatchedEnv used from two threads at once (reset/step of one env must not "
+                               "overlap; give each thread its own env)")
+        try:
+            yield
+        finally:
+            self._busy.release()
 
     def reset(self, seed: Optional[int] = None) -> np.ndarray:
-        return self._env.reset(seed).copy()
+        with self._exclusive():
+            return self._env.reset(seed).copy()
 
     def step(self, actions: np.ndarray) -> StepResult:
-        return StepResult(*(np.array(x, copy=True) for x in self._env.step(actions)))
+        with self._exclusive():
+            return StepResult(*(np.array(x, copy=True) for x in self._env.step(actions)))
 
     def rollout(self, policy: "_core.RolloutPolicy", observations: np.ndarray, noise: np.ndarray) -> dict:
         """noise.shape[0] steps of every env with `policy` acting in C++ on the standard
         normals `noise` [T, N, A], from `observations` (those of the last reset or step).
         A dict of new arrays (`_core.BatchedEnv.rollout` lists them)."""
-        return self._env.rollout(policy, observations, noise)
+        with self._exclusive():
+            return self._env.rollout(policy, observations, noise)
 
     def robot_xy_yaw(self, i: int = 0) -> np.ndarray:
         return np.asarray(self._env.robot_xy_yaw(i))
@@ -85,12 +103,14 @@ class BatchedEnv:
 
     def set_push_force_n(self, force_n) -> None:
         """The push magnitude (N) from each env's next push on: one value or one per env."""
-        self._env.set_push_force_n(force_n)
+        with self._exclusive():
+            self._env.set_push_force_n(force_n)
 
     def push_counts(self) -> tuple[np.ndarray, np.ndarray]:
         """(pushes, push_falls) per env since it was built: pushes started, and falls within
         push_fall_window_s of a push's start."""
-        pushes, falls = self._env.push_counts()
+        with self._exclusive():
+            pushes, falls = self._env.push_counts()
         return np.asarray(pushes), np.asarray(falls)
 
 

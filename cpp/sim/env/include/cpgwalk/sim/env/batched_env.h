@@ -3,6 +3,7 @@
 // so a step allocates nothing.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -55,11 +56,16 @@ class BatchedEnv {
   /// different envs on different threads (policy_rollout.h runs each env on its own).
   void step_env(int i, const float* action, const BatchOutputs& out);
   /// task(i) for every env index, on the pool's threads (each takes the next index).
-  void for_each_env(const std::function<void(int)>& task) { pool_.parallel_for(num_envs(), task); }
+  void for_each_env(const std::function<void(int)>& task);
+  // reset(), step() and for_each_env() throw std::runtime_error if another thread is in
+  // any of them.
 
  private:
   std::vector<std::unique_ptr<LocomotionEnv>> envs_;
   ThreadPool pool_;
+  // Set while reset(), step() or for_each_env() runs: a second caller at once (another thread) gets a
+  // std::runtime_error instead of stepping the same worlds and buffers concurrently.
+  std::atomic<bool> busy_{false};
 };
 
 }  // namespace cpgwalk::sim
