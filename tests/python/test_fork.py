@@ -90,6 +90,11 @@ def test_a_fork_with_a_larger_batch_trains_to_its_step_budget(source, tmp_path):
     assert [(int(u), int(s)) for u, s, *_ in rows] == [(1, STEPS), (2, 2 * STEPS), (3, 6 * STEPS)]
     state = torch.load(f / "checkpoint.pt", weights_only=False)
     assert state["updates_done"] == 3 and state["steps_done"] == 6 * STEPS
+    # Snapshots follow the steps too (update x batch would put this checkpoint at 3 x 512).
+    r = _train("--fork-from", src / "checkpoint.pt", "--run-dir", tmp_path / "snap", "--total-steps", 6 * STEPS,
+               "--steps-per-env", 4 * 64, "--snapshot-every-steps", 5 * STEPS)
+    assert r.returncode == 0, r.stderr
+    assert sorted(p.name for p in (tmp_path / "snap" / "snapshots").iterdir()) == [f"policy_{6 * STEPS}.pt"]
 
 
 def test_what_cannot_fork_is_refused_before_any_file_is_written(source, tmp_path):

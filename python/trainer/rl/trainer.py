@@ -240,6 +240,7 @@ class Trainer:
         self.best_reward = -math.inf
         self.recent = collections.deque(maxlen=100)  # (episode reward, episode seconds)
         self.checkpoint_update: int | None = None  # the update of the last checkpoint on disk
+        self.checkpoint_steps = 0  # and its steps (not update x batch: a fork may change the batch)
         self.curriculum = PushCurriculum.of(config)
         if state is not None:
             try:
@@ -248,6 +249,7 @@ class Trainer:
                 raise ConfigError(f"{self.run_dir / ckpt.CHECKPOINT}: does not fit the run's config.json "
                                   f"({str(e).strip().splitlines()[-1] if str(e).strip() else e!r})") from None
             self.checkpoint_update = self.updates_done
+            self.checkpoint_steps = self.steps_done
         # The budget is in steps: the updates left are those the remaining steps need at this
         # run's batch (a fork may have changed the batch; otherwise this is
         # ceil(total_steps / batch_size), as the update and step counters agree).
@@ -369,14 +371,14 @@ class Trainer:
                     export_policy(self.agent, cfg, self.run_dir / "best_policy.pt",
                                   note=f"update {self.updates_done}, reward/episode {self.best_reward:.3f}")
                 every = cfg.snapshot_every_steps
-                previous = (self.checkpoint_update or 0) * cfg.batch_size  # the last checkpoint's steps
-                if every and self.steps_done // every > max(previous, 0) // every:
+                if every and self.steps_done // every > self.checkpoint_steps // every:
                     (self.run_dir / "snapshots").mkdir(exist_ok=True)
                     export_policy(self.agent, cfg, self.run_dir / "snapshots" / f"policy_{self.steps_done}.pt",
                                   note=f"snapshot, update {self.updates_done}, {self.steps_done} steps")
                 judged = self._judge_pushes() if self.curriculum is not None else None
                 ckpt.save_atomic(self._state(), self.run_dir / ckpt.CHECKPOINT)
                 self.checkpoint_update = self.updates_done
+                self.checkpoint_steps = self.steps_done
                 if judged is not None:
                     append_csv_row(self.run_dir / CURRICULUM_CSV, CURRICULUM_FIELDS, judged)
                     if self.writer is not None:
