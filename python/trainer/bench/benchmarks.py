@@ -154,9 +154,11 @@ def _recipe_samples_per_s(preset: str, updates: int, threads: int = 2, rollout: 
             "env_threads": threads, "torch_threads": 1, "wall_s": wall, "samples_per_s": samples / wall}
 
 
-def _learning_env_steps_per_s(preset: str, n: int, threads: int, seconds: float, scenario: str = "b") -> float:
+def _learning_env_steps_per_s(preset: str, n: int, threads: int, seconds: float,
+                              scenario: str = "b") -> tuple[float, float]:
     """Env steps per wall second of n envs on `threads` threads with zero residuals (the
-    baseline), stepped through the Python binding: what training could reach at most."""
+    baseline), stepped through the Python binding: what training could reach at most; and
+    the control period (s), which turns it into simulated seconds."""
     from ..envs import BatchedEnv
     env = BatchedEnv(scenario, n, threads, 0, physics_preset=preset)
     env.reset(0)
@@ -166,7 +168,7 @@ def _learning_env_steps_per_s(preset: str, n: int, threads: int, seconds: float,
     t0 = time.perf_counter()
     for _ in range(steps):
         env.step(actions)
-    return n * steps / (time.perf_counter() - t0)
+    return n * steps / (time.perf_counter() - t0), env.control_period_s
 
 
 def rollout_paths(preset: str, seconds: float, updates: int, steps_per_env: int | None = None) -> dict:
@@ -174,7 +176,7 @@ def rollout_paths(preset: str, seconds: float, updates: int, steps_per_env: int 
     envs, 2 threads, zero residuals) and training samples/s of the shipped recipe on 2
     cores with the policy acting in torch (python) and in the C++ env (cpp), each against
     the ceiling, and cpp over python. Take the figures on an idle machine."""
-    ceiling = _learning_env_steps_per_s(preset, 8, 2, seconds)
+    ceiling, _ = _learning_env_steps_per_s(preset, 8, 2, seconds)
     out: dict = {"preset": preset, "ceiling_env_steps_per_s_8_envs_2_threads": ceiling,
                  "ceiling_seconds": seconds}
     for path in ("python", "cpp"):
@@ -244,22 +246,9 @@ def compare_presets(presets: list[str], seconds: float, train_updates: int = 3) 
 def env_throughput(seconds: float, num_envs: int = 8, scenario: str = "b") -> dict:
     """BatchedEnv.step through the Python binding, baseline (zero) actions, `seconds` of
     simulated time per env: 1 env on 1 thread, `num_envs` envs on 1 and on 2 threads."""
-    import numpy as np
-
-    from ..envs import BatchedEnv
-
     def measure(n: int, threads: int) -> dict:
-        env = BatchedEnv(scenario, n, threads, 0)
-        env.reset(0)
-        actions = np.zeros((n, env.action_size), np.float32)
-        steps = max(int(round(seconds / env.control_period_s)), 1)
-        env.step(actions)  # first-step costs out of the timing
-        t0 = time.perf_counter()
-        for _ in range(steps):
-            env.step(actions)
-        wall = time.perf_counter() - t0
-        return {"envs": n, "threads": threads, "env_steps_per_s": n * steps / wall,
-                "sim_s_per_wall_s": n * steps * env.control_period_s / wall}
+        rate, period_s = _learning_env_steps_per_s(DEFAULT_PHYSICS_PRESET, n, threads, seconds, scenario)
+        return {"envs": n, "threads": threads, "env_steps_per_s": rate, "sim_s_per_wall_s": rate * period_s}
 
     one = measure(1, 1)
     n1 = measure(num_envs, 1)
