@@ -9,10 +9,11 @@
 #   ./launch.sh robust   beyond the paper: trained on what Table I tests (the `robust` case below),
 #                        to at least 60M steps beyond the fork (100M in all by default).
 # The first call forks (cpgwalk train --fork-from, the source checkpoint taken from git,
-# its sha256 recorded in config.json); later calls resume exactly.
+# its sha256 recorded in config.json) into TRACK's folder; once that leg has a checkpoint,
+# the next call forks it into TRACK_cpp (the C++ rollout); later calls resume TRACK_cpp exactly.
 # Environment: CPGWALK (the command, default cpgwalk), THREADS (env threads, default 1: the
 # two tracks share the machine's 2 cores), TOTAL_STEPS.
-# Stop losslessly at the next checkpoint: pkill -USR1 -f "cpgwalk train --(resume|fork-from) .*tracks/TRACK( |$)"
+# Stop losslessly at the next checkpoint: pkill -USR1 -f "cpgwalk train --(resume|fork-from) .*tracks/TRACK"
 set -euo pipefail
 cd "$(dirname "$0")"
 track="${1:?usage: launch.sh paper|robust}"
@@ -32,9 +33,18 @@ case "$track" in
   *) echo "launch.sh: unknown track '$track' (paper, robust)" >&2; exit 2 ;;
 esac
 here="$(pwd)"
-if [ -f "$name/checkpoint.pt" ]; then
-  nohup "$CPGWALK" train --resume "$here/$name" --total-steps "${TOTAL_STEPS:-100000000}" \
-    --threads "${THREADS:-1}" --ray none --quiet >> "$name.log" 2>&1 &
+# Second leg: the policy acts in C++ (--rollout cpp, 1.4x the samples/s on this machine, the
+# same learning within tolerance: tests/python/test_cpp_rollout.py). Not resumable across the
+# switch, so the leg is a fork of the first leg's last checkpoint, recorded in its config.
+live="${name}_cpp"
+if [ -f "$live/checkpoint.pt" ]; then
+  nohup "$CPGWALK" train --resume "$here/$live" --total-steps "${TOTAL_STEPS:-100000000}" \
+    --threads "${THREADS:-1}" --ray none --quiet >> "$live.log" 2>&1 &
+  name="$live"
+elif [ -f "$name/checkpoint.pt" ]; then
+  nohup "$CPGWALK" train --fork-from "$here/$name" --run-dir "$here/$live" --rollout cpp \
+    --total-steps "${TOTAL_STEPS:-100000000}" --threads "${THREADS:-1}" --ray none --quiet >> "$live.log" 2>&1 &
+  name="$live"
 else
   src="$(mktemp -d)"
   git -C "$(git rev-parse --show-toplevel)" archive "$SOURCE_COMMIT" "$SOURCE/checkpoint.pt" "$SOURCE/progress.csv" \
