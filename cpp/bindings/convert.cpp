@@ -68,6 +68,8 @@ pybind11::dict physics_dict(const sim::PhysicsSettings& p) {
   d["articulated_warmstarting_factor"] = p.articulated_warmstarting_factor;
   d["global_cfm"] = p.global_cfm;
   d["servo_rows_on_legs"] = p.servo_rows_on_legs;
+  d["self_collision_below_knees_only"] = p.self_collision_below_knees_only;
+  d["robot_ignores_floor_under_terrain"] = p.robot_ignores_floor_under_terrain;
   d["servo"] = gains(p.servo);
   d["ankle_servo"] = gains(p.ankle_servo);
   return d;

@@ -24,7 +24,7 @@ def test_a_world_accepts_letter_and_name(entry):
 
 
 def test_physics_presets_carry_every_setting():
-    assert list(_core.PHYSICS_PRESETS) == ["default", "iterations20", "anchor", "dt200_rows"]
+    assert list(_core.PHYSICS_PRESETS) == ["default", "iterations20", "anchor", "dt200_rows", "dt200_pruned"]
     d = _core.physics_settings()
     assert not d["friction_anchor"] and not d["servo_rows_on_legs"]
     assert d["articulated_warmstarting_factor"] == 0.0 and d["global_cfm"] == 0.0
@@ -43,6 +43,8 @@ def test_physics_presets_carry_every_setting():
     assert differs("anchor", "default") == {"friction_anchor"}
     assert differs("dt200_rows", "anchor") == {"time_step_s", "solver_iterations", "servo_rows_on_legs",
                                                "articulated_warmstarting_factor", "global_cfm"}
+    assert differs("dt200_pruned", "dt200_rows") == {"self_collision_below_knees_only",
+                                                     "robot_ignores_floor_under_terrain"}
     with pytest.raises(ValueError, match="accepted: default, iterations20, anchor"):
         _core.physics_settings("moon")
 

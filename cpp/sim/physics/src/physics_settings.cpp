@@ -22,10 +22,14 @@ const std::vector<std::pair<std::string, PhysicsSettings>>& presets() {
     dt200_rows.articulated_warmstarting_factor = 0.85;
     dt200_rows.global_cfm = 1e-4;
     dt200_rows.friction_anchor = true;
+    PhysicsSettings dt200_pruned = dt200_rows;
+    dt200_pruned.self_collision_below_knees_only = true;
+    dt200_pruned.robot_ignores_floor_under_terrain = true;
     return std::vector<std::pair<std::string, PhysicsSettings>>{{kDefaultPhysicsPreset, PhysicsSettings{}},
                                                                 {"iterations20", iterations20},
                                                                 {"anchor", anchor},
-                                                                {"dt200_rows", dt200_rows}};
+                                                                {"dt200_rows", dt200_rows},
+                                                                {"dt200_pruned", dt200_pruned}};
   }();
   return table;
 }

@@ -17,7 +17,7 @@ constexpr int kRobotGroups = kGroupBody | kGroupRightLeg | kGroupLeftLeg;
 btRigidBody* TerrainParts::add_body(btMultiBodyDynamicsWorld& w,
                                     std::unique_ptr<btCollisionShape> shape,
                                     const Eigen::Isometry3d& pose, double mass_kg, double friction,
-                                    bool kinematic) {
+                                    bool kinematic, int group) {
   btVector3 inertia(0, 0, 0);
   if (mass_kg > 0.0) shape->calculateLocalInertia(mass_kg, inertia);
   btRigidBody::btRigidBodyConstructionInfo info(mass_kg, nullptr, shape.get(), inertia);
@@ -30,7 +30,7 @@ btRigidBody* TerrainParts::add_body(btMultiBodyDynamicsWorld& w,
   }
   if (kinematic || mass_kg > 0.0) body->setActivationState(DISABLE_DEACTIVATION);
   btRigidBody* raw = body.get();
-  w.addRigidBody(raw, kGroupTerrain, kRobotGroups);
+  w.addRigidBody(raw, group, group == kGroupFloorGuard ? kGroupTerrain : kRobotGroups);
   shapes_.push_back(std::move(shape));
   objects_.push_back(std::move(body));
   return raw;
@@ -39,15 +39,15 @@ btRigidBody* TerrainParts::add_body(btMultiBodyDynamicsWorld& w,
 btRigidBody* TerrainParts::add_static(btMultiBodyDynamicsWorld& w,
                                       std::unique_ptr<btCollisionShape> shape,
                                       const Eigen::Isometry3d& pose, double friction,
-                                      bool kinematic) {
-  return add_body(w, std::move(shape), pose, 0.0, friction, kinematic);
+                                      bool kinematic, int group) {
+  return add_body(w, std::move(shape), pose, 0.0, friction, kinematic, group);
 }
 
 btRigidBody* TerrainParts::add_dynamic(btMultiBodyDynamicsWorld& w,
                                        std::unique_ptr<btCollisionShape> shape,
                                        const Eigen::Isometry3d& pose, double mass_kg,
                                        double friction) {
-  return add_body(w, std::move(shape), pose, mass_kg, friction, false);
+  return add_body(w, std::move(shape), pose, mass_kg, friction, false, kGroupTerrain);
 }
 
 btCollisionObject* TerrainParts::add_sensor_volume(btMultiBodyDynamicsWorld& w,

@@ -50,8 +50,11 @@ MultiBodyRobot::Options robot_options(const WorldConfig& c) {
   o.fixed_base = c.fixed_base;
   if (c.coman) {
     for (auto name : kJointNames) o.joint_order.emplace_back(name);
-    o.right_leg_roots = {"RHipSag"};
-    o.left_leg_roots = {"LHipSag"};
+    // The leg groups start at the hips, or at the knees when only the shanks and feet
+    // self-collide (the thighs then join the body's group, which meets only the terrain).
+    const bool knees = c.physics.self_collision_below_knees_only;
+    o.right_leg_roots = {knees ? "RKneeSag" : "RHipSag"};
+    o.left_leg_roots = {knees ? "LKneeSag" : "LHipSag"};
   }
   return o;
 }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "cpgwalk/sim/model/articulated_model.h"
+#include "cpgwalk/sim/physics/collision_groups.h"
 #include "cpgwalk/sim/physics/physics_settings.h"
 #include "cpgwalk/sim/physics/stable_pd.h"
 #include "cpgwalk/sim/physics/tree_dynamics.h"
@@ -27,15 +28,6 @@ class btCollisionObject;
 namespace cpgwalk::sim {
 
 class ServoRows;
-
-/// Collision filter groups shared by the robot and the scenarios.
-enum CollisionGroup : int {
-  kGroupTerrain = 1 << 0,
-  kGroupBody = 1 << 1,      // waist, torso, arms, head
-  kGroupRightLeg = 1 << 2,
-  kGroupLeftLeg = 1 << 3,
-  kGroupWater = 1 << 4,     // no contact response; touching it is detected
-};
 
 class MultiBodyRobot {
  public:

@@ -71,6 +71,17 @@ struct PhysicsSettings {
   /// predicted ones: what lets the servos run at 1/200 s.
   bool servo_rows_on_legs = false;
 
+  // Collision pairs (docs/physics_speed.md, the census of docs/results/collision_pairs):
+  // the pairs below never touched in the census, yet Bullet tests them every step.
+  /// Self-collision only between the two legs' bodies from the knees down (shank, ankle,
+  /// foot): the only leg pairs that ever touched. Off: every body from the hips down.
+  bool self_collision_below_knees_only = false;
+  /// The floor plane that (b) and (d) keep 0.5 m below their terrain, so that loose parts
+  /// never fall forever, is not tested against the robot: the fall rule ends an episode
+  /// long before a link could reach it (a plane's box is infinite, so otherwise every link
+  /// is tested against it every step).
+  bool robot_ignores_floor_under_terrain = false;
+
   /// COMAN's servo gains, tuned together with `time_step_s`: stiff everywhere, the four
   /// ankle joints softer (an ankle torque beyond what the sole carries tips the foot).
   ServoGains servo{1000.0, 20.0};
@@ -81,7 +92,8 @@ struct PhysicsSettings {
 /// iterations, the previous default: policies trained under it are evaluated and resumed
 /// with it); "anchor" (the defaults with friction anchors on the feet); "dt200_rows"
 /// (1/200 s, the leg servos as solver rows, articulated warm starting 0.85, global CFM
-/// 1e-4, anchors, 12 iterations). A run records its preset by name, so a preset's settings
+/// 1e-4, anchors, 12 iterations); "dt200_pruned" (dt200_rows testing only the collision
+/// pairs that can matter: the two switches above). A run records its preset by name, so a preset's settings
 /// never change once runs use it. Measured in docs/physics_anchor.md.
 /// Throws std::invalid_argument naming the accepted presets.
 PhysicsSettings physics_preset(const std::string& name);

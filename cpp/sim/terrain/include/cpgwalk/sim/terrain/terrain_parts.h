@@ -11,15 +11,18 @@
 #include <BulletDynamics/Dynamics/btRigidBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 
+#include "cpgwalk/sim/physics/collision_groups.h"
 #include "cpgwalk/sim/physics/physics_settings.h"
 
 namespace cpgwalk::sim {
 
 class TerrainParts {
  public:
-  /// Static (or kinematic, with `kinematic`) body; returns it for later posing.
+  /// Static (or kinematic, with `kinematic`) body; returns it for later posing. `group`:
+  /// its collision group (multibody_robot.h), the terrain's unless told.
   btRigidBody* add_static(btMultiBodyDynamicsWorld& w, std::unique_ptr<btCollisionShape> shape,
-                          const Eigen::Isometry3d& pose, double friction, bool kinematic = false);
+                          const Eigen::Isometry3d& pose, double friction, bool kinematic = false,
+                          int group = kGroupTerrain);
   /// Dynamic rigid body of a given mass (kg).
   btRigidBody* add_dynamic(btMultiBodyDynamicsWorld& w, std::unique_ptr<btCollisionShape> shape,
                            const Eigen::Isometry3d& pose, double mass_kg, double friction);
@@ -43,7 +46,7 @@ class TerrainParts {
  private:
   btRigidBody* add_body(btMultiBodyDynamicsWorld& w, std::unique_ptr<btCollisionShape> shape,
                         const Eigen::Isometry3d& pose, double mass_kg, double friction,
-                        bool kinematic);
+                        bool kinematic, int group);
   btRigidBody& ground_anchor();  // created on first use
 
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
