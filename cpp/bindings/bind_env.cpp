@@ -98,6 +98,16 @@ void bind_env(py::module_& m) {
   }
   m.attr("FALL_REASONS") = reasons;
   m.attr("PUSH_FALL_WINDOW_S") = EnvConfig{}.push_fall_window_s;
+  // Index -> name of take_push_events()'s coded columns.
+  py::list walk_states, outcomes;
+  for (engine::WalkState s : {engine::WalkState::kIdle, engine::WalkState::kInitSingleSupport,
+                              engine::WalkState::kSingleSupport, engine::WalkState::kInitDoubleSupport,
+                              engine::WalkState::kDoubleSupport}) {
+    walk_states.append(std::string(engine::to_string(s)));
+  }
+  for (const char* o : {"pending", "survived", "fell", "cut"}) outcomes.append(o);
+  m.attr("WALK_STATES") = walk_states;
+  m.attr("PUSH_OUTCOMES") = outcomes;
   m.attr("MAX_ENVS") = kMaxEnvs;
   m.attr("MAX_THREADS") = kMaxThreads;
   m.def("check_seed", [](const py::object& seed, const std::string& name) { return seed_arg(seed, name.c_str()); },
@@ -113,7 +123,8 @@ void bind_env(py::module_& m) {
                        const py::object& push_interval_s, const py::object& push_duration_s,
                        const py::object& engine_updates_per_step, const py::object& residual_cutoff_hz,
                        const std::string& physics_preset, const py::object& push_interval_jitter_s,
-                       const py::object& push_force_min_fraction, const py::object& push_fall_window_s) {
+                       const py::object& push_force_min_fraction, const py::object& push_fall_window_s,
+                       bool record_pushes) {
              // Bounds before any thread starts or world is built (the C++ side checks them too).
              const int n = static_cast<int>(integer_arg(num_envs, "num_envs", 1, kMaxEnvs));
              const int threads = static_cast<int>(integer_arg(num_threads, "num_threads", 1, kMaxThreads));
@@ -128,6 +139,7 @@ void bind_env(py::module_& m) {
              c.push_interval_jitter_s = number_arg(push_interval_jitter_s, "push_interval_jitter_s");
              c.push_force_min_fraction = number_arg(push_force_min_fraction, "push_force_min_fraction");
              c.push_fall_window_s = number_arg(push_fall_window_s, "push_fall_window_s");
+             c.record_pushes = record_pushes;
              c.engine_updates_per_step = static_cast<int>(integer_arg(engine_updates_per_step,
                                                                       "engine_updates_per_step", 1, 100));
              c.residual_cutoff_hz = number_arg(residual_cutoff_hz, "residual_cutoff_hz");
@@ -149,7 +161,7 @@ void bind_env(py::module_& m) {
            py::arg("residual_cutoff_hz") = d.residual_cutoff_hz, py::arg("physics_preset") = kDefaultPhysicsPreset,
            py::arg("push_interval_jitter_s") = d.push_interval_jitter_s,
            py::arg("push_force_min_fraction") = d.push_force_min_fraction,
-           py::arg("push_fall_window_s") = d.push_fall_window_s)
+           py::arg("push_fall_window_s") = d.push_fall_window_s, py::arg("record_pushes") = d.record_pushes)
       .def_property_readonly("num_envs", [](const PyBatchedEnv& e) { return e.env->num_envs(); })
       .def_property_readonly("num_threads", [](const PyBatchedEnv& e) { return e.env->num_threads(); })
       .def_property_readonly("control_period_s", [](PyBatchedEnv& e) { return e.env->env(0).control_period_s(); })
@@ -219,6 +231,42 @@ void bind_env(py::module_& m) {
            },
            py::arg("push_force_n"),
            "The push magnitude (N) of every env from its next push on: one value, or one per env.")
+      .def("take_push_events",
+           [](PyBatchedEnv& e) {
+             std::vector<std::pair<int, PushEvent>> events;
+             {
+               py::gil_scoped_release release;
+               events = e.env->take_push_events();
+             }
+             const auto n = static_cast<py::ssize_t>(events.size());
+             py::array_t<std::int64_t> env(n), state(n), support(n), outcome(n), fall(n);
+             py::array_t<double> at(n), force(n), direction(n), phase(n), step_time(n), fall_after(n);
+             for (py::ssize_t k = 0; k < n; ++k) {
+               const auto& [i, p] = events[static_cast<std::size_t>(k)];
+               env.mutable_at(k) = i;
+               at.mutable_at(k) = p.episode_s;
+               force.mutable_at(k) = p.force_n;
+               direction.mutable_at(k) = p.direction_rad;
+               state.mutable_at(k) = static_cast<int>(p.walk_state);
+               support.mutable_at(k) = static_cast<int>(p.support_foot);
+               phase.mutable_at(k) = p.phase;
+               step_time.mutable_at(k) = p.step_time_s;
+               outcome.mutable_at(k) = static_cast<int>(p.outcome);
+               fall.mutable_at(k) = static_cast<int>(p.fall);
+               fall_after.mutable_at(k) = p.fall_after_s;
+             }
+             py::dict d;
+             d["env"] = env; d["episode_s"] = at; d["force_n"] = force; d["direction_rad"] = direction;
+             d["walk_state"] = state; d["support_foot"] = support; d["phase"] = phase;
+             d["step_time_s"] = step_time; d["outcome"] = outcome; d["fall_reason"] = fall;
+             d["fall_after_s"] = fall_after;
+             return d;
+           },
+           "The pushes settled since the last call in every env (record_pushes=True; empty otherwise): "
+           "a dict of arrays, one entry per push: env, episode_s, force_n, direction_rad (of the force in the "
+           "robot's heading frame: 0 forward, +pi/2 to its left), walk_state (index into WALK_STATES), "
+           "support_foot (0 right, 1 left), phase (through the step, [0, 1)), step_time_s, outcome (index into "
+           "PUSH_OUTCOMES), fall_reason (index into FALL_REASONS), fall_after_s (-1 unless it fell).")
       .def("push_counts",
            [](PyBatchedEnv& e) {
              const int n = e.env->num_envs();

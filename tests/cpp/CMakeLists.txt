@@ -24,6 +24,7 @@ if(CPGWALK_WITH_SIM)
     test_walking.cpp
     test_env.cpp
     test_policy_rollout.cpp
+    test_push_log.cpp
   )
   target_link_libraries(cpgwalk_tests PRIVATE cpgwalk_sim GTest::gtest_main Threads::Threads)
   target_compile_definitions(cpgwalk_tests PRIVATE

@@ -31,7 +31,7 @@ RolloutPolicy = _core.RolloutPolicy
 # The keyword options of BatchedEnv (and of the Gymnasium envs, which pass them on).
 ENV_OPTIONS = ("model_path", "max_episode_s", "observation_noise", "push_force_n", "push_interval_s",
                "push_duration_s", "engine_updates_per_step", "residual_cutoff_hz", "physics_preset",
-               "push_interval_jitter_s", "push_force_min_fraction", "push_fall_window_s")
+               "push_interval_jitter_s", "push_force_min_fraction", "push_fall_window_s", "record_pushes")
 
 
 def check_options(where: str, options: dict) -> None:
@@ -105,6 +105,12 @@ class BatchedEnv:
         """The push magnitude (N) from each env's next push on: one value or one per env."""
         with self._exclusive():
             self._env.set_push_force_n(force_n)
+
+    def take_push_events(self) -> dict[str, np.ndarray]:
+        """The pushes settled since the last call, one entry per push in every array (with
+        record_pushes=True; empty otherwise): `_core.BatchedEnv.take_push_events` names them."""
+        with self._exclusive():
+            return {k: np.asarray(v) for k, v in self._env.take_push_events().items()}
 
     def push_counts(self) -> tuple[np.ndarray, np.ndarray]:
         """(pushes, push_falls) per env since it was built: pushes started, and falls within

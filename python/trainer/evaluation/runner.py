@@ -60,10 +60,13 @@ def load_policies(names: Sequence[str]) -> list[PolicySpec]:
 
 def run_chunk(env, policy: Callable[[np.ndarray], np.ndarray], seed: int, first: int, count: int,
               on_episode: Callable[[dict], None] = lambda e: None,
-              make_recorder: Optional[Callable[[], object]] = None) -> tuple[list[dict], object]:
+              make_recorder: Optional[Callable[[], object]] = None,
+              after_step: Optional[Callable[[np.ndarray], None]] = None) -> tuple[list[dict], object]:
     """Episodes first .. first+count-1 in the envs of `env`, reset from `seed` (see the
     module docstring for the assignment of indices to envs). `make_recorder()`, called
-    right after the reset, gives a recorder of env 0's first episode (index `first`)."""
+    right after the reset, gives a recorder of env 0's first episode (index `first`).
+    `after_step(episodes)`, after every step: the episode index each env ran during it
+    (-1: an env past its last episode), e.g. to attribute what the env recorded."""
     n = env.num_envs
     obs = env.reset(seed)
     recorder = make_recorder() if make_recorder else None
@@ -79,6 +82,8 @@ def run_chunk(env, policy: Callable[[np.ndarray], np.ndarray], seed: int, first:
         ret += r.rewards
         if recording:
             recorder.record(r)
+        if after_step is not None:
+            after_step(np.where(slot >= 0, first + slot, -1))
         ended = np.flatnonzero(r.terminated | r.truncated)
         for i in ended:  # ascending env index: the deterministic tie-break
             k = int(slot[i])
@@ -162,13 +167,16 @@ def prepare(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads:
     return Recorder, store, ranges, configs
 
 
-def make_env(settings: EvalSettings, scenario: str, force_n: float, num_threads: int) -> BatchedEnv:
+def make_env(settings: EvalSettings, scenario: str, force_n: float, num_threads: int,
+             record_pushes: bool = False) -> BatchedEnv:
     """The envs of one configuration's chunks, built alike by the local and the Ray evaluator
-    (the construction seed does not matter: every chunk starts with a seeded reset)."""
+    and the push forensics (the construction seed does not matter: every chunk starts with a
+    seeded reset; recording the pushes changes nothing in the episodes)."""
     n = settings.envs_per_chunk
     return BatchedEnv(scenario, n, min(num_threads, n), 0, max_episode_s=settings.cap_s, push_force_n=force_n,
                       observation_noise=settings.noise, push_interval_s=settings.push_interval_s,
-                      push_duration_s=settings.push_duration_s, physics_preset=settings.physics_preset)
+                      push_duration_s=settings.push_duration_s, physics_preset=settings.physics_preset,
+                      record_pushes=record_pushes)
 
 
 def reused_chunks(store: Optional[ResultsFile], configs: list, ranges: list,

@@ -69,6 +69,15 @@ void BatchedEnv::reset(std::optional<std::uint64_t> seed, float* observations) {
   });
 }
 
+std::vector<std::pair<int, PushEvent>> BatchedEnv::take_push_events() {
+  const BusyScope scope(busy_);
+  std::vector<std::pair<int, PushEvent>> all;
+  for (int i = 0; i < num_envs(); ++i) {
+    for (const PushEvent& e : envs_[i]->take_push_events()) all.emplace_back(i, e);
+  }
+  return all;
+}
+
 void BatchedEnv::step(const float* actions, const BatchOutputs& out) {
   const BusyScope scope(busy_);
   const std::size_t total = static_cast<std::size_t>(num_envs()) * kActionSize;

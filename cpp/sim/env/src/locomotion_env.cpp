@@ -33,6 +33,7 @@ LocomotionEnv::LocomotionEnv(const EnvConfig& config, std::uint64_t seed) : conf
           "push_fall_window_s must be >= 0");
   require(config_.observation_noise >= 0.0 && config_.observation_noise < 1.0, "observation_noise must be in [0, 1)");
   require(config_.nominal_step_duration_s > 0.0, "nominal_step_duration_s must be > 0");
+  if (config_.record_pushes) push_log_ = std::make_unique<PushLog>(config_.push_fall_window_s);
   build_world(seed);
   std::array<float, kObservationSize> scratch{};
   reset(std::nullopt, scratch.data());
@@ -71,12 +72,30 @@ Eigen::Vector3d LocomotionEnv::robot_xy_yaw() const {
 }
 
 void LocomotionEnv::begin_episode(engine::Foot first_support) {
+  if (push_log_) push_log_->on_step(episode_s_, false, true, FallReason::kNone);  // a reset cuts a push's window
   controller_->reset(first_support);
   controller_->engine().set_walking(true);  // the learning task always walks
   previous_action_.fill(0.0f);
   episode_s_ = 0.0;
   last_push_s_ = -1.0;
   next_push_s_ = next_push_interval_s();
+}
+
+void LocomotionEnv::record_push(double force_n, double world_direction_rad) {
+  const engine::EngineOutput& o = controller_->last_output();
+  PushEvent e;
+  e.episode_s = episode_s_;
+  e.force_n = force_n;
+  e.direction_rad = std::remainder(world_direction_rad - robot_xy_yaw().z(), 2 * M_PI);
+  e.walk_state = o.state;
+  e.support_foot = o.support_foot;
+  e.phase = o.phase;
+  e.step_time_s = o.step_time_s;
+  push_log_->on_push(e);
+}
+
+std::vector<PushEvent> LocomotionEnv::take_push_events() {
+  return push_log_ ? push_log_->take() : std::vector<PushEvent>{};
 }
 
 double LocomotionEnv::next_push_interval_s() {
@@ -165,6 +184,7 @@ double LocomotionEnv::step(const float* action, float* obs_out, bool& terminated
       }
       world_->push(magnitude * Eigen::Vector3d(std::cos(phi), std::sin(phi), 0.0), config_.push_duration_s,
                    Eigen::Vector3d::Zero());
+      if (push_log_) record_push(magnitude, phi);
       last_push_s_ = episode_s_;
       next_push_s_ += next_push_interval_s();
       info.pushed = true;
@@ -184,6 +204,7 @@ double LocomotionEnv::step(const float* action, float* obs_out, bool& terminated
   info.since_push_s = last_push_s_ < 0.0 ? -1.0 : episode_s_ - last_push_s_;
   if (terminated && last_push_s_ >= 0.0 && info.since_push_s <= config_.push_fall_window_s + 1e-9) ++push_falls_;
   truncated = !terminated && config_.max_episode_s > 0.0 && episode_s_ + 1e-9 >= config_.max_episode_s;
+  if (push_log_) push_log_->on_step(episode_s_, terminated, truncated, info.fall);
   info.conquered = task_->conquered();
   info.episode_s = episode_s_;
   observe(obs_out);

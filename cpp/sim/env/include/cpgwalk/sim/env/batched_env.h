@@ -57,7 +57,9 @@ class BatchedEnv {
   void step_env(int i, const float* action, const BatchOutputs& out);
   /// task(i) for every env index, on the pool's threads (each takes the next index).
   void for_each_env(const std::function<void(int)>& task);
-  // reset(), step() and for_each_env() throw std::runtime_error if another thread is in
+  /// Every env's settled pushes since the last call, with the env's index (record_pushes).
+  std::vector<std::pair<int, PushEvent>> take_push_events();
+  // reset(), step(), for_each_env() and take_push_events() throw std::runtime_error if another thread is in
   // any of them.
 
  private:

@@ -19,6 +19,7 @@
 #include "cpgwalk/sim/env/env_layout.h"
 #include "cpgwalk/sim/env/objective_task.h"
 #include "cpgwalk/sim/env/observation_terms.h"
+#include "cpgwalk/sim/env/push_log.h"
 #include "cpgwalk/sim/env/steering.h"
 #include "cpgwalk/sim/world/world.h"
 
@@ -44,6 +45,8 @@ struct EnvConfig {
   double push_force_min_fraction = 1.0;
   /// A fall within this time of a push's start is counted as that push's (push_falls()).
   double push_fall_window_s = 2.0;
+  /// Keep a PushEvent of every push (take_push_events()): evaluation's forensics.
+  bool record_pushes = false;
   /// Multiplicative observation noise U[1 - n, 1 + n], drawn every step for every
   /// sensor-derived observation (and the engine's own sensor readings).
   double observation_noise = 0.0;
@@ -94,6 +97,8 @@ class LocomotionEnv {
   /// one (what a push curriculum or a failure-per-push figure counts).
   std::int64_t push_count() const { return push_count_; }
   std::int64_t push_falls() const { return push_falls_; }
+  /// The pushes settled since the last call (record_pushes; empty without it).
+  std::vector<PushEvent> take_push_events();
   /// The push magnitude (N) from the next push on (a curriculum's level); >= 0, finite.
   void set_push_force_n(double force_n);
   /// Robot position (m) and heading (rad) on the ground plane, from the base.
@@ -115,8 +120,10 @@ class LocomotionEnv {
   std::array<NamedFrame, 2> sole_frames_;  // right, left: looked up once per world
   std::array<float, kActionSize> previous_action_{};
   double next_push_interval_s();
+  void record_push(double force_n, double world_direction_rad);
   double episode_s_ = 0.0, next_push_s_ = 0.0, last_push_s_ = -1.0;
   std::int64_t push_count_ = 0, push_falls_ = 0;
+  std::unique_ptr<PushLog> push_log_;  // only with record_pushes
 };
 
 }  // namespace cpgwalk::sim
