@@ -13,6 +13,7 @@ import numpy as np
 
 from ..envs import MAX_ENVS
 from ..envs.registry import DEFAULT_PHYSICS_PRESET, PHYSICS_PRESETS, PRE_PRESET_PHYSICS, SCENARIO_HELP, SCENARIO_LETTERS
+from ..paths import POLICY_NAMES
 from ..settings import setting
 
 
@@ -134,7 +135,7 @@ def chunk_ranges(episodes: int, chunk_episodes: int) -> list[tuple[int, int]]:
 
 @dataclass
 class PolicySpec:
-    name: str            # as given: 'baseline', 'shipped' or a path
+    name: str            # as given: 'baseline', a shipped policy's name or a path
     policy: Callable[[np.ndarray], np.ndarray]
     source: str          # the file it came from, or 'baseline'
     digest: str          # sha256 of the file ('baseline' for the baseline)
@@ -161,12 +162,12 @@ def policies_physics(policies: Sequence[PolicySpec]) -> str:
 
 def short_names(policies: Sequence[str]) -> dict[str, str]:
     """Each policy's shortest trailing part of its path that tells it from the other
-    policy files ("baseline" and "shipped" stay as they are): runs/a/policy.pt and
-    runs/b/policy.pt become a/policy.pt and b/policy.pt. Table rows and replay file
-    names both use it, so two files of the same name never share a row or a file."""
-    files = [p for p in policies if p not in ("baseline", "shipped")]
+    policy files (the named ones, "baseline" and the shipped policies, stay as they are):
+    runs/a/policy.pt and runs/b/policy.pt become a/policy.pt and b/policy.pt. Table rows and
+    replay file names both use it, so two files of the same name never share a row or a file."""
+    files = [p for p in policies if p not in POLICY_NAMES]
     parts = {p: Path(p).parts for p in files}
-    names = {p: p for p in policies if p in ("baseline", "shipped")}
+    names = {p: p for p in policies if p in POLICY_NAMES}
     for p in files:
         k = 1
         while k < len(parts[p]) and any(q != p and parts[q][-k:] == parts[p][-k:] for q in files):

@@ -4,6 +4,7 @@ from __future__ import annotations
 from typing import Optional
 
 from ..envs.registry import SCENARIO_LETTERS
+from ..paths import BASELINE, POLICY_NAMES, SHIPPED_POLICIES
 from .pushes import PUSH_FALL_WINDOW_S, paper_falls_per_push
 from .settings import force_label, short_names
 
@@ -48,9 +49,9 @@ def policy_labels(policies: list[str]) -> dict[str, str]:
     """Row labels: "Baseline", "Ours (shipped)", else "Ours (<path>)" with the shortest
     trailing part of each policy file's path that tells it from the other files
     (runs/a/policy.pt and runs/b/policy.pt become a/policy.pt and b/policy.pt)."""
-    labels = {"baseline": "Baseline", "shipped": "Ours (shipped)"}
+    labels = {BASELINE: "Baseline", **{n: p.label for n, p in SHIPPED_POLICIES.items()}}
     labels.update({p: f"Ours ({short})" for p, short in short_names(policies).items()
-                   if p not in ("baseline", "shipped")})
+                   if p not in POLICY_NAMES})
     return labels
 
 

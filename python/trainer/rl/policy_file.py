@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from ..paths import SHIPPED_POLICY
+from ..paths import BASELINE, SHIPPED_POLICIES, named_policy_file
 from .checkpoint import read_torch_file, save_atomic
 from .config import TrainConfig
 from .networks import GaussianPolicy
@@ -96,14 +96,15 @@ def trained_physics(policy) -> str | None:
 
 
 def load_policy(name: str):
-    """A policy by name: 'baseline' (the walk engine alone), 'shipped' (the trained policy
-    of this package) or a policy file's path. Returns (policy, where it came from)."""
+    """A policy by name: 'baseline' (the walk engine alone), a shipped policy's name
+    (paths.SHIPPED_POLICIES) or a policy file's path. Returns (policy, where it came from)."""
     from ..envs import ACTION_SIZE, OBSERVATION_SIZE, BaselinePolicy
-    if name == "baseline":
-        return BaselinePolicy(), "baseline"
-    path = SHIPPED_POLICY if name == "shipped" else Path(name)
-    if name == "shipped" and not path.is_file():
-        raise FileNotFoundError(f"no shipped policy in this installation ({path}); pass --policy baseline or a file")
+    path = named_policy_file(name)
+    if path is None:
+        return BaselinePolicy(), BASELINE
+    if name in SHIPPED_POLICIES and not path.is_file():
+        raise FileNotFoundError(f"no shipped policy '{name}' in this installation ({path}); pass --policy "
+                                f"baseline or a file")
     policy = LoadedPolicy(path)
     if (policy.obs_size, policy.act_size) != (OBSERVATION_SIZE, ACTION_SIZE):
         raise ValueError(f"{path}: the policy takes {policy.obs_size} observations and gives {policy.act_size} "
