@@ -12,7 +12,7 @@ from typing import Any, Callable, Optional, Sequence
 
 def setting(default: Any = dataclasses.MISSING, *, help: str, factory: Optional[Callable[[], Any]] = None,
             aliases: Sequence[str] = (), choices: Optional[Sequence[str]] = None, resumable: bool = False,
-            kind: Optional[str] = None, metavar: Optional[str] = None) -> Any:
+            kind: Optional[str] = None, metavar: Optional[str] = None, name: Optional[str] = None) -> Any:
     """A dataclass field with its documentation.
 
     help: the flag's help text (and the field's documentation).
@@ -21,9 +21,12 @@ def setting(default: Any = dataclasses.MISSING, *, help: str, factory: Optional[
     resumable: a training run resumed with another value continues exactly (its results do
         not depend on it): such fields may be given with ``cpgwalk train --resume``.
     kind: "seed" for a 64-bit seed (its flag takes integers in [0, 2**64 - 1]).
+    name: the setting's name on the command line (its flag and argparse dest), where it is
+        not the field's: a field that keeps an older name in files already written (an
+        evaluation's `noise` is `--observation-noise`, the name every command gives it).
     """
     metadata = {"help": help, "aliases": tuple(aliases), "choices": tuple(choices) if choices else None,
-                "resumable": resumable, "kind": kind, "metavar": metavar}
+                "resumable": resumable, "kind": kind, "metavar": metavar, "name": name}
     if factory is not None:
         return dataclasses.field(default_factory=factory, metadata=metadata)
     return dataclasses.field(default=default, metadata=metadata)
@@ -36,3 +39,8 @@ def documented_fields(cls) -> list[dataclasses.Field]:
 
 def default_of(f: dataclasses.Field) -> Any:
     return f.default_factory() if f.default is dataclasses.MISSING else f.default
+
+
+def setting_name(f: dataclasses.Field) -> str:
+    """The setting's name on the command line: `name`, else the field's."""
+    return f.metadata.get("name") or f.name

@@ -27,7 +27,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    if getattr(args, "seconds", 1.0) <= 0:
+    seconds = getattr(args, "seconds", None)  # None: not given, the command's default
+    if seconds is not None and seconds <= 0:
         print("cpgwalk: error: --seconds must be positive", file=sys.stderr)
         return 2
     try:

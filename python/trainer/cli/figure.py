@@ -3,16 +3,32 @@ from __future__ import annotations
 
 import argparse
 import json
+from dataclasses import dataclass
+from typing import Optional
 
 from ..files import check_output_file
+from ..settings import setting
 from ..viz.walk_trace import WARMUP_STEPS
+from .flags import add_settings_flags, apply_defaults
+
+
+@dataclass
+class FigureCommand:
+    out: str = setting(help="PNG file to write")
+    csv: Optional[str] = setting(None, help="episode: the CSV written by cpgwalk-gait --csv")
+    runs: Optional[list[str]] = setting(None, help="training: run folders (with progress.csv)")
+    # Walk steps, not environment steps (`--steps` of `cpgwalk report`): hence not --steps.
+    walk_steps: int = setting(4, help="trajectories: walk steps to draw")
+    warmup_steps: int = setting(WARMUP_STEPS, help="trajectories: walk steps walked first so that the command "
+                                "filter reaches the command")
 
 
 def _figure(args: argparse.Namespace) -> int:
+    apply_defaults(args, FigureCommand)
     check_output_file(args.out, "--out")
     if args.name == "trajectories":
         from ..viz.figures import trajectories_figure
-        summary = trajectories_figure(args.out, steps=args.steps, warmup_steps=args.warmup_steps)
+        summary = trajectories_figure(args.out, steps=args.walk_steps, warmup_steps=args.warmup_steps)
     elif args.name == "episode":
         from ..viz.plots import episode_figure
         if not args.csv:
@@ -33,10 +49,5 @@ def add_commands(sub) -> None:
                    help="trajectories: the walk engine's oscillators for a four-step walk (Fig. traj); "
                         "episode: COM/ZMP/feet and joint tracking from a cpgwalk-gait CSV; "
                         "training: reward and losses of training runs")
-    f.add_argument("--csv", help="episode: the CSV written by cpgwalk-gait --csv")
-    f.add_argument("--runs", nargs="+", help="training: run folders (with progress.csv)")
-    f.add_argument("--out", required=True, help="PNG file to write")
-    f.add_argument("--steps", type=int, default=4, help="steps to draw")
-    f.add_argument("--warmup-steps", type=int, default=WARMUP_STEPS,
-                   help="steps walked first so that the command filter reaches the command")
+    add_settings_flags(f, FigureCommand)
     f.set_defaults(func=_figure)

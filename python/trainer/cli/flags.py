@@ -1,8 +1,10 @@
 """Command-line flags generated from a settings dataclass (`cpgwalk.settings`): one flag
-per field, named after it (`learning_rate` -> `--learning-rate`), plus the field's aliases
-(`--lr`), its type, choices and help text, the dataclass default shown in the help. A flag
-not given leaves the field to the dataclass (or to a config file): its value is None.
-Each flag remembers how it was typed, so that an error can name the flag the user gave."""
+per field, named after its setting (`learning_rate` -> `--learning-rate`), plus the field's
+aliases (`--lr`, older names kept for a release), its type, choices and help text, the
+dataclass default shown in the help. The argparse dest is the setting's name, so that an
+alias lands where its flag does. A flag not given leaves the field to the dataclass (or to
+a config file): its value is None. Each flag remembers how it was typed, so that an error
+can name the flag the user gave."""
 from __future__ import annotations
 
 import argparse
@@ -11,7 +13,7 @@ import types
 import typing
 from typing import Any, Optional
 
-from ..settings import default_of, documented_fields
+from ..settings import default_of, documented_fields, setting_name
 from .common import seed_type
 
 GIVEN = "given_flags"  # Namespace attribute: {field: the flag as typed}
@@ -58,6 +60,9 @@ def flag_name(field_name: str) -> str:
 def _element(t) -> tuple[type, bool, bool]:
     """(argparse type, takes several values, one value means a scalar) of a field type."""
     origin = typing.get_origin(t)
+    if origin in (typing.Union, types.UnionType) and type(None) in typing.get_args(t):  # `X | None`: X
+        rest = [a for a in typing.get_args(t) if a is not type(None)]
+        return _element(rest[0] if len(rest) == 1 else typing.Union[tuple(rest)])
     if origin in (typing.Union, types.UnionType):  # `str | list`: one value, or one per env
         scalar = [a for a in typing.get_args(t) if a is not list and typing.get_origin(a) is not list][0]
         return scalar, True, True
@@ -67,6 +72,8 @@ def _element(t) -> tuple[type, bool, bool]:
 
 
 def _show(v: Any) -> str:
+    if v is None:
+        return "none"
     if isinstance(v, list):
         return " ".join(map(str, v)) if v else "none"
     if isinstance(v, bool):
@@ -74,21 +81,35 @@ def _show(v: Any) -> str:
     return repr(v) if v == "" else str(v)
 
 
+def _has_default(f: dataclasses.Field) -> bool:
+    return f.default is not dataclasses.MISSING or f.default_factory is not dataclasses.MISSING
+
+
+def alias_note(canonical: str, aliases) -> str:
+    return "".join(f"; {a}: alias of {canonical}, to be removed in a release" for a in aliases)
+
+
 def add_settings_flags(parser, cls) -> None:
-    """One flag per documented field of the dataclass `cls`."""
+    """One flag per documented field of the dataclass `cls` (a field without a default is a
+    required flag)."""
     hints = typing.get_type_hints(cls)
     for f in documented_fields(cls):
         md = f.metadata
-        names = [flag_name(f.name), *md["aliases"]]
-        help_text = f"{md['help']} (default: {_show(default_of(f))})"
+        name = setting_name(f)
+        canonical = flag_name(name)
+        names = [canonical, *md["aliases"]]
+        shown = f"default: {_show(default_of(f))}" if _has_default(f) else "required"
+        help_text = f"{md['help']} ({shown}{alias_note(canonical, md['aliases'])})"
         t = hints[f.name]
         if t is bool:
-            parser.add_argument(*names, f"--no-{f.name.replace('_', '-')}", dest=f.name, action=_Switch,
+            parser.add_argument(*names, f"--no-{name.replace('_', '-')}", dest=name, action=_Switch,
                                 default=None, help=help_text)
             continue
         element, several, scalar_or_list = _element(t)
-        kwargs: dict = {"dest": f.name, "default": None, "help": help_text, "action": _Store,
+        kwargs: dict = {"dest": name, "default": None, "help": help_text, "action": _Store,
                         "type": seed_type if md["kind"] == "seed" else element}
+        if not _has_default(f):
+            kwargs["required"] = True
         if several:
             kwargs["nargs"] = "+"
             kwargs["scalar_or_list"] = scalar_or_list
@@ -101,10 +122,29 @@ def add_settings_flags(parser, cls) -> None:
 
 def given_settings(args: argparse.Namespace, cls) -> dict[str, Any]:
     """{field: value} of the flags given, in the dataclass's field order."""
-    return {f.name: getattr(args, f.name) for f in dataclasses.fields(cls)
-            if getattr(args, f.name, None) is not None}
+    return {f.name: getattr(args, setting_name(f)) for f in dataclasses.fields(cls)
+            if getattr(args, setting_name(f), None) is not None}
 
 
-def typed_flag(args: argparse.Namespace, field_name: str) -> str:
-    """The flag as the user typed it (`--lr`), else the field's own flag."""
-    return (getattr(args, GIVEN, None) or {}).get(field_name) or flag_name(field_name)
+def settings_from_args(args: argparse.Namespace, cls):
+    """The dataclass `cls` of the flags given, its defaults for the others."""
+    return cls(**given_settings(args, cls))
+
+
+def typed_flag(args: argparse.Namespace, field_name: str, cls=None) -> str:
+    """The flag as the user typed it (`--lr`), else the setting's own flag (of the field
+    `field_name` of `cls`, whose setting may have another name)."""
+    name = field_name
+    if cls is not None:
+        name = next(setting_name(f) for f in dataclasses.fields(cls) if f.name == field_name)
+    return (getattr(args, GIVEN, None) or {}).get(name) or flag_name(name)
+
+
+def apply_defaults(args: argparse.Namespace, cls) -> argparse.Namespace:
+    """The flags of `cls` not given set to its defaults, in place: for a command's own
+    settings, read as `args.<setting>` (not for TrainConfig or EvalSettings, whose flags
+    not given leave the field to a config file or the dataclass)."""
+    for f in documented_fields(cls):
+        if getattr(args, setting_name(f), None) is None:
+            setattr(args, setting_name(f), default_of(f))
+    return args

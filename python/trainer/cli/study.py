@@ -22,8 +22,17 @@ import subprocess
 import sys
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Optional
 
 from ..rl.config import TrainConfig
+from ..settings import setting
+from .flags import add_settings_flags, apply_defaults
+
+
+@dataclass
+class StudyRunCommand:
+    only: Optional[list[str]] = setting(None, help="only these runs", metavar="NAME")
+    dry_run: bool = setting(False, help="print the commands, start nothing")
 
 
 @dataclass(frozen=True)
@@ -83,6 +92,7 @@ def _status(args: argparse.Namespace) -> int:
 
 
 def _run(args: argparse.Namespace) -> int:
+    apply_defaults(args, StudyRunCommand)
     runs = study_runs(args.folder)
     if args.only:
         unknown = sorted(set(args.only) - {r.name for r in runs})
@@ -115,6 +125,5 @@ def add_commands(sub) -> None:
     s.set_defaults(func=_status)
     r = actions.add_parser("run", help="start or resume every unfinished run, one process each")
     r.add_argument("folder", type=Path)
-    r.add_argument("--only", nargs="+", metavar="NAME", help="only these runs")
-    r.add_argument("--dry-run", action="store_true", help="print the commands, start nothing")
+    add_settings_flags(r, StudyRunCommand)
     r.set_defaults(func=_run)

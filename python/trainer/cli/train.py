@@ -7,18 +7,46 @@ import dataclasses
 import json
 import signal
 import sys
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Optional
 
 from ..files import check_distinct, check_output_dir, check_output_file
 from ..paths import SHIPPED_POLICY
 from ..envs.registry import PHYSICS_PRESETS
-from ..rl.config import ALGORITHMS, RESUMABLE, ConfigError, TrainConfig
-from .common import seed_type
-from .flags import add_settings_flags, flag_name, given_settings, typed_flag
+from ..rl.config import RESUMABLE, ConfigError, TrainConfig
+from ..rl.sweep import SweepSettings
+from ..settings import setting
+from ..shared_settings import quiet
+from .flags import add_settings_flags, apply_defaults, flag_name, given_settings, typed_flag
 
 
 # The flags that apply with --resume: the resumable fields' (config.RESUMABLE).
 RESUME_FLAGS = ", ".join(flag_name(f) for f in RESUMABLE) + " and --quiet"
+
+
+@dataclass
+class TrainCommand:
+    """Where a training run is and how it starts (TrainConfig is what it is)."""
+    config: Optional[str] = setting(None, help="JSON file with TrainConfig fields (flags override it)")
+    run_dir: Optional[str] = setting(None, help="where to write the run (not given: runs/<scenario>-<algo>-s<seed>)")
+    resume: Optional[str] = setting(None, metavar="RUN", help="continue the run in this folder where it stopped, "
+                                    f"with its own config; only {RESUME_FLAGS} (and --switch-physics) may be "
+                                    "given with it")
+    fork_from: Optional[str] = setting(None, metavar="RUN_OR_CHECKPOINT", help="start a new run (--run-dir) "
+                                       "from this run's checkpoint (or a checkpoint file): its whole state and "
+                                       "config, with the flags given changing the config; a fork that changes "
+                                       "nothing continues the source exactly; the new run records what it came "
+                                       "from and changed")
+    switch_physics: Optional[str] = setting(None, metavar="PRESET", choices=PHYSICS_PRESETS,
+                                            help="with --resume: train under this physics preset from the run's "
+                                            "checkpoint on; the run records where it switched")
+    quiet: bool = quiet()
+
+
+@dataclass
+class ExportCommand:
+    out: str = setting(help="text file to write")
 
 
 def _config_from_args(args: argparse.Namespace, base: TrainConfig | None = None) -> TrainConfig:
@@ -99,6 +127,7 @@ class _StopRequest:
 def _train(args: argparse.Namespace) -> int:
     # The local Trainer, or with --ray (or 'ray' in the config) the distributed one.
     stop = _StopRequest()
+    apply_defaults(args, TrainCommand)
     from ..rl.distributed import make_trainer
     trainer = None
     try:
@@ -154,16 +183,20 @@ def _train(args: argparse.Namespace) -> int:
 
 def _sweep(args: argparse.Namespace) -> int:
     from ..rl.sweep import run_sweep
-    result = run_sweep(out_dir=check_output_dir(args.out_dir, "--out-dir"), algorithms=args.algorithms, steps_per_env=args.steps_per_env,
-                       seeds=args.seeds, total_steps=args.total_steps, scenario=args.scenario,
-                       num_envs=args.num_envs, parallel=args.parallel, ray_address=args.ray,
-                       weight_msl=args.weight_msl, weight_psl=args.weight_psl)
+    from ..rl.sweep_grid import grid
+    apply_defaults(args, SweepSettings)
+    axes = grid(args.set)  # before the folder is made: a bad --set writes nothing
+    result = run_sweep(out_dir=check_output_dir(args.out_dir, "--out-dir"), algorithms=args.algorithm,
+                       steps_per_env=args.steps_per_env, seeds=args.seed, total_steps=args.total_steps,
+                       scenario=args.scenario, num_envs=args.num_envs, parallel=args.parallel, ray_address=args.ray,
+                       weight_msl=args.weight_msl, weight_psl=args.weight_psl, axes=axes)
     print(json.dumps(result, indent=2))
     return 0
 
 
 def _export(args: argparse.Namespace) -> int:
     from ..rl.export import export_mlp_text
+    apply_defaults(args, ExportCommand)
     src = SHIPPED_POLICY if args.policy == "shipped" else Path(args.policy)
     check_distinct({"--out": args.out}, {"policy": src})
     out = export_mlp_text(src, check_output_file(args.out, "--out"))
@@ -174,38 +207,17 @@ def _export(args: argparse.Namespace) -> int:
 def add_commands(sub) -> None:
     x = sub.add_parser("export-policy", help="write a policy as plain text for the C++ binary (cpgwalk-gait --policy)")
     x.add_argument("policy", help="policy .pt file, or 'shipped'")
-    x.add_argument("--out", required=True, help="text file to write")
+    add_settings_flags(x, ExportCommand)
     x.set_defaults(func=_export)
 
     t = sub.add_parser("train", help="train a residual policy with PPO, PPO+MSL or PPO+PSL")
-    t.add_argument("--config", help="JSON file with TrainConfig fields (flags override it)")
+    add_settings_flags(t, TrainCommand)
     add_settings_flags(t, TrainConfig)
-    t.add_argument("--run-dir", help="where to write the run (default runs/<scenario>-<algo>-s<seed>)")
-    t.add_argument("--resume", metavar="RUN", help="continue the run in this folder where it stopped, with its "
-                   f"own config; only {RESUME_FLAGS} (and --switch-physics) may be given with it")
-    t.add_argument("--fork-from", metavar="RUN_OR_CHECKPOINT",
-                   help="start a new run (--run-dir) from this run's checkpoint (or a checkpoint file): its "
-                   "whole state and config, with the flags given changing the config; a fork that changes "
-                   "nothing continues the source exactly; the new run records what it came from and changed")
-    t.add_argument("--switch-physics", metavar="PRESET", choices=PHYSICS_PRESETS,
-                   help="with --resume: train under this physics preset from the run's checkpoint on "
-                   f"({', '.join(PHYSICS_PRESETS)}); the run records where it switched")
-    t.add_argument("--quiet", action="store_true", help="no progress bar")
     t.set_defaults(func=_train)
 
 
 def add_sweep(sub) -> None:
-    s = sub.add_parser("sweep", help="PPO vs PPO+MSL vs PPO+PSL over batch sizes and seeds (the evolution figure)")
-    s.add_argument("--out-dir", default="runs/sweep")
-    s.add_argument("--algorithms", nargs="+", default=list(ALGORITHMS))
-    s.add_argument("--steps-per-env", type=int, nargs="+", default=[256, 128, 64],
-                   help="batch sizes per env (the paper: 16k 8k 4k per thread)")
-    s.add_argument("--seeds", type=seed_type, nargs="+", default=[0, 1])
-    s.add_argument("--total-steps", type=int, default=100_000)
-    s.add_argument("--scenario", default="b")
-    s.add_argument("--num-envs", type=int, default=8)
-    s.add_argument("--parallel", type=int, default=1, help="local worker processes")
-    s.add_argument("--ray", metavar="ADDRESS", help="distribute the runs over this Ray cluster")
-    s.add_argument("--weight-msl", type=float, default=0.1)
-    s.add_argument("--weight-psl", type=float, default=0.01)
+    s = sub.add_parser("sweep", help="PPO vs PPO+MSL vs PPO+PSL over batch sizes and seeds (the evolution figure), "
+                       "and any training setting (--set)")
+    add_settings_flags(s, SweepSettings)
     s.set_defaults(func=_sweep)

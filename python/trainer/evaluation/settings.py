@@ -14,6 +14,7 @@ import numpy as np
 from ..envs import MAX_ENVS
 from ..envs.registry import DEFAULT_PHYSICS_PRESET, PHYSICS_PRESETS, PRE_PRESET_PHYSICS, SCENARIO_HELP, SCENARIO_LETTERS
 from ..settings import setting
+from ..shared_settings import observation_noise
 
 
 # Bounds that keep an evaluation finite (the paper: 1000 episodes, a 1000 s cap).
@@ -25,10 +26,15 @@ MAX_CAP_S = 100_000.0
 class EvalSettings:
     """Everything that decides the results (threads do not: the envs are deterministic
     whatever thread steps them). Each field is one flag of `cpgwalk evaluate`."""
-    scenarios: list[str] = setting(help=SCENARIO_HELP, factory=lambda: list(SCENARIO_LETTERS), metavar="LETTER")
+    # scenarios, forces and noise keep their names in results files (`key`, the header); on
+    # the command line they are the settings every command names so (shared_settings.py).
+    scenarios: list[str] = setting(help=SCENARIO_HELP + "; several: a table row each", metavar="LETTER",
+                                   factory=lambda: list(SCENARIO_LETTERS), name="scenario", aliases=["--scenarios"])
     forces: list[float] = setting(help="push forces (N), every push_interval_s for push_duration_s in a random "
-                                  "horizontal direction", factory=lambda: [0.0, 300.0, 400.0], metavar="N")
-    noise: float = setting(0.1, help="multiplicative observation noise half-width (0.1 = U[0.9, 1.1])")
+                                  "horizontal direction; several: a table column each",
+                                  factory=lambda: [0.0, 300.0, 400.0], metavar="N", name="push_force_n",
+                                  aliases=["--forces"])
+    noise: float = observation_noise(0.1, aliases=["--noise"], name="observation_noise")
     episodes: int = setting(20, help="episodes per configuration (the paper: 1000)")
     episodes_short: int = setting(0, help="the paper-protocol top-up: a configuration whose mean duration over its "
                                   "first --episodes is under --short-s runs this many episodes in all (0: off)")
@@ -47,19 +53,19 @@ class EvalSettings:
 
     def validate(self) -> "EvalSettings":
         if not self.scenarios:
-            raise ValueError("--scenarios: give at least one scenario")
+            raise ValueError("--scenario: give at least one scenario")
         if self.physics_preset not in PHYSICS_PRESETS:
-            raise ValueError(f"--physics must be one of {', '.join(PHYSICS_PRESETS)}, got '{self.physics_preset}'")
+            raise ValueError(f"--physics-preset must be one of {', '.join(PHYSICS_PRESETS)}, got '{self.physics_preset}'")
         for s in self.scenarios:
             if s not in SCENARIO_LETTERS:
                 raise ValueError(f"unknown scenario '{s}' (choose from {', '.join(SCENARIO_LETTERS)})")
         if not self.forces:
-            raise ValueError("--forces: give at least one force")
+            raise ValueError("--push-force-n: give at least one force")
         for f in self.forces:
             if not (math.isfinite(f) and f >= 0):
-                raise ValueError(f"--forces: a push force must be finite and >= 0 N, got {f}")
+                raise ValueError(f"--push-force-n: a push force must be finite and >= 0 N, got {f}")
         if not (math.isfinite(self.noise) and 0 <= self.noise < 1):
-            raise ValueError(f"--noise must be in [0, 1) (0.1 = +-10 %), got {self.noise}")
+            raise ValueError(f"--observation-noise must be in [0, 1) (0.1 = +-10 %), got {self.noise}")
         if isinstance(self.episodes, bool) or not isinstance(self.episodes, int) or not 1 <= self.episodes <= MAX_EPISODES:
             raise ValueError(f"--episodes must be an integer in [1, {MAX_EPISODES}], got {self.episodes}")
         if not isinstance(self.episodes_short, int) or not (self.episodes_short == 0
@@ -153,7 +159,7 @@ def policies_physics(policies: Sequence[PolicySpec]) -> str:
     trained = {p.name: p.trained_physics for p in policies if p.trained_physics is not None}
     presets = set(trained.values())
     if len(presets) > 1:
-        raise ValueError("--physics: the policies were trained under different physics presets ("
+        raise ValueError("--physics-preset: the policies were trained under different physics presets ("
                          + ", ".join(f"{n}: {t}" for n, t in trained.items())
                          + f"); name the one to evaluate under (one of {', '.join(PHYSICS_PRESETS)})")
     return presets.pop() if presets else DEFAULT_PHYSICS_PRESET

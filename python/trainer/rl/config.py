@@ -11,6 +11,7 @@ from pathlib import Path
 from ..envs import MAX_ENVS, MAX_THREADS
 from ..envs.registry import DEFAULT_PHYSICS_PRESET, PHYSICS_PRESETS, SCENARIO_HELP, SCENARIO_LETTERS
 from ..settings import setting
+from ..shared_settings import observation_noise
 
 ALGORITHMS = ("ppo", "ppo+msl", "ppo+psl")
 LR_SCHEDULES = ("constant", "linear", "kl")
@@ -52,7 +53,7 @@ class TrainConfig:
                               aliases=["--threads"], resumable=True)
     steps_per_env: int = setting(256, help="batch size per env per update (the paper: 16k, 8k, 4k per thread)")
     max_episode_s: float = setting(0.0, help="episode time limit (s); 0: none while learning, as in the paper")
-    observation_noise: float = setting(0.0, help="multiplicative observation noise half-width (0.1 = U[0.9, 1.1])")
+    observation_noise: float = observation_noise(0.0)
     push_force_n: float | list = setting(0.0, help="push force (N) every 4 s for 25 ms; several: one per env",
                                          metavar="N")
     push_interval_jitter_s: float = setting(0.0, help="training pushes: each interval U[4 - j, 4 + j] s "

@@ -1,0 +1,87 @@
+"""The settings that several commands take, each declared once: its name (hence its flag,
+the same in every command), its help text and its type. A command's settings dataclass
+declares such a field with the function of that name and its own default, e.g.
+`observation_noise: float = observation_noise(0.1)`; `aliases` are the older flags the
+command took for it (accepted for a release, `cli/flags.py` says so in the help).
+
+`tests/python/test_flag_vocabulary.py` holds every command to this vocabulary: a setting
+two commands share has one flag, and no flag names two settings."""
+from __future__ import annotations
+
+from typing import Any, Sequence
+
+from .envs.registry import DEFAULT_PHYSICS_PRESET, PHYSICS_PRESETS, PRE_PRESET_PHYSICS, SCENARIO_HELP
+from .settings import setting
+
+_NOISE_HELP = "multiplicative observation noise half-width (0.1 = U[0.9, 1.1])"
+_PRESET_HELP = (f"physics preset: {', '.join(PHYSICS_PRESETS)} ({PRE_PRESET_PHYSICS}: the settings before "
+                f"presets, {DEFAULT_PHYSICS_PRESET}: the default)")
+
+
+def _join(base: str, detail: str) -> str:
+    return f"{base}; {detail}" if detail else base
+
+
+def observation_noise(default: float, *, aliases: Sequence[str] = (), name: str | None = None) -> Any:
+    return setting(default, help=_NOISE_HELP, aliases=aliases, name=name)
+
+
+def seed(default: int, *, of: str, aliases: Sequence[str] = ()) -> Any:
+    """of: what the seed decides, e.g. "the episode (terrain, pushes, noise)"."""
+    return setting(default, help=f"seed of {of}", kind="seed", aliases=aliases)
+
+
+def seconds(default: float, *, of: str) -> Any:
+    return setting(default, help=f"simulated time (s) {of}")
+
+
+def scenario(default: str, *, detail: str = "", aliases: Sequence[str] = ()) -> Any:
+    return setting(default, help=_join(SCENARIO_HELP, detail), metavar="LETTER", aliases=aliases)
+
+
+def policy(default: Any, *, detail: str = "") -> Any:
+    help_ = _join("'shipped' (the package's PPO+PSL policy), 'baseline' (the walk engine alone) or a policy "
+                  ".pt file", detail)
+    if isinstance(default, list):
+        return setting(help=help_, factory=lambda: list(default))
+    return setting(default, help=help_)
+
+
+def push_force_n(default: Any, *, detail: str = "", aliases: Sequence[str] = ()) -> Any:
+    help_ = _join("push force (N), every 4 s for 25 ms in a random horizontal direction", detail)
+    if isinstance(default, list):
+        return setting(help=help_, factory=lambda: list(default), metavar="N", aliases=aliases)
+    return setting(default, help=help_, metavar="N", aliases=aliases)
+
+
+def physics_preset(default: Any, *, detail: str = "", aliases: Sequence[str] = ()) -> Any:
+    """default None: the command decides (e.g. the preset a policy was trained under)."""
+    help_ = _join(_PRESET_HELP, detail)
+    if isinstance(default, list):
+        return setting(help=help_, factory=lambda: list(default), choices=PHYSICS_PRESETS, aliases=aliases)
+    return setting(default, help=help_, choices=PHYSICS_PRESETS, aliases=aliases)
+
+
+def num_envs(default: int, *, detail: str = "", aliases: Sequence[str] = ()) -> Any:
+    return setting(default, help=_join("environments stepped together", detail), aliases=aliases)
+
+
+def num_threads(default: Any, *, detail: str = "", aliases: Sequence[str] = ()) -> Any:
+    return setting(default, help=_join("C++ threads stepping the envs", detail), aliases=aliases)
+
+
+def total_steps(default: int, *, detail: str = "", aliases: Sequence[str] = ()) -> Any:
+    return setting(default, help=_join("environment steps, all envs together", detail), aliases=aliases)
+
+
+def ray(default: Any, *, of: str) -> Any:
+    return setting(default, help=f"run {of} on this Ray cluster: 'auto', 'local' (a one-machine cluster started "
+                   "here), HOST:PORT or ray://HOST:10001", metavar="ADDRESS")
+
+
+def json_output() -> Any:
+    return setting(False, help="print the result as JSON (for programs) instead of a summary for people")
+
+
+def quiet() -> Any:
+    return setting(False, help="no progress bar")
