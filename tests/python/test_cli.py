@@ -1,4 +1,4 @@
-"""The console command: demo summary and bench figures as JSON."""
+"""The console command: demo summary (sentences, or JSON with --json) and bench figures as JSON."""
 import json
 import subprocess
 import sys
@@ -11,11 +11,18 @@ def run(*args):
 
 
 def test_demo_prints_a_summary():
-    r = run("demo", "--scenario", "c", "--seconds", "2")
+    r = run("demo", "--scenario", "c", "--seconds", "2", "--json")
     assert r.returncode == 0, r.stderr
     s = json.loads(r.stdout)
     assert s["scenario"] == "c" and abs(s["sim_seconds"] - 2.0) < 1e-6
     assert s["base_moved_m"] < 0.05 and not s["diverged"] and s["within_joint_limits"]
+
+
+def test_demo_says_what_happened_without_json():
+    r = run("demo", "--scenario", "c", "--seconds", "2")
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.startswith("COMAN stood in scenario c (seed 0) for 2 simulated s")
+    assert "it stayed within its joint limits" in r.stdout and "{" not in r.stdout
 
 
 def test_demo_rejects_bad_scenario():

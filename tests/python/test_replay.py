@@ -231,7 +231,8 @@ def test_size_stays_small(tmp_path):
 def test_play_command_writes_a_replay(tmp_path):
     out = tmp_path / "out.html"
     r = subprocess.run([sys.executable, "-m", "cpgwalk", "play", "--policy", "baseline", "--scenario", "d",
-                        "--seconds", "10", "--replay", str(out)], capture_output=True, text=True, timeout=600)
+                        "--seconds", "10", "--replay", str(out), "--json"], capture_output=True, text=True,
+                       timeout=600)
     assert r.returncode == 0, r.stderr
     assert json.loads(r.stdout)["replay"] == str(out)
     _, meta, _ = decode(out)

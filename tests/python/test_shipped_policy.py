@@ -29,7 +29,7 @@ def test_shipped_export_matches_the_torch_policy():
 
 
 def test_play_uses_it_by_default(capsys):
-    assert cli.main(["play", "--scenario", "a", "--seconds", "2"]) == 0
+    assert cli.main(["play", "--scenario", "a", "--seconds", "2", "--json"]) == 0
     summary = json.loads(capsys.readouterr().out)
     assert summary["policy"].endswith("coman_b_ppo_psl.pt")
     assert summary["episode_s"] > 0
@@ -39,7 +39,7 @@ def test_play_runs_under_the_policys_training_physics_unless_told(capsys):
     trained = LoadedPolicy(SHIPPED_POLICY).config.physics_preset
     other = next(p for p in envs.PHYSICS_PRESETS if p != trained)
     for flags, expected in (([], trained), (["--physics", other], other)):
-        assert cli.main(["play", "--scenario", "a", "--seconds", "0.5", *flags]) == 0
+        assert cli.main(["play", "--scenario", "a", "--seconds", "0.5", "--json", *flags]) == 0
         assert json.loads(capsys.readouterr().out)["physics_preset"] == expected
-    assert cli.main(["play", "--policy", "baseline", "--scenario", "a", "--seconds", "0.5"]) == 0
+    assert cli.main(["play", "--policy", "baseline", "--scenario", "a", "--seconds", "0.5", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["physics_preset"] == envs.registry.DEFAULT_PHYSICS_PRESET

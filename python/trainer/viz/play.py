@@ -11,7 +11,9 @@ from ..envs.registry import DEFAULT_PHYSICS_PRESET
 
 def play_episode(policy: Callable[[np.ndarray], np.ndarray], scenario: str, seconds: float = 30.0,
                  seed: int = 0, push_force_n: float = 0.0, observation_noise: float = 0.0,
-                 replay: Optional[str] = None, physics_preset: str = DEFAULT_PHYSICS_PRESET) -> dict:
+                 replay: Optional[str] = None, physics_preset: str = DEFAULT_PHYSICS_PRESET,
+                 progress: Optional[Callable[[float], None]] = None) -> dict:
+    """One episode; `progress`, if given, is told the episode's simulated seconds after each step."""
     if not seconds > 0:
         raise ValueError(f"seconds must be > 0, got {seconds}")
     env = BatchedEnv(scenario, 1, 1, seed, max_episode_s=float(seconds), push_force_n=push_force_n,
@@ -34,6 +36,8 @@ def play_episode(policy: Callable[[np.ndarray], np.ndarray], scenario: str, seco
         last = now
         if recorder:
             recorder.record(r)
+        if progress:
+            progress(float(r.episode_seconds[0]))
         if r.terminated[0] or r.truncated[0]:
             break
         obs = r.observations
