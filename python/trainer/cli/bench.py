@@ -8,8 +8,8 @@ from typing import Optional
 
 from ..envs.registry import DEFAULT_PHYSICS_PRESET, PRE_PRESET_PHYSICS
 from ..settings import setting
-from ..shared_settings import (json_output, num_envs, num_threads, observation_noise, physics_preset, push_force_n,
-                               seconds, seed, total_steps)
+from ..envs.shared_settings import (json_output, num_envs, num_threads, observation_noise, physics_preset,
+                                    push_force_n, seconds, seed, total_steps)
 from .flags import add_settings_flags, apply_defaults, typed_flag
 
 

@@ -6,7 +6,7 @@ import argparse
 import json
 from dataclasses import dataclass
 
-from ..shared_settings import json_output, scenario, seconds, seed
+from ..envs.shared_settings import json_output, scenario, seconds, seed
 from .flags import add_settings_flags, apply_defaults
 
 

@@ -14,7 +14,7 @@ from ..envs import MAX_THREADS
 from ..evaluation.settings import EvalSettings
 from ..files import check_distinct, check_output_dir, check_output_file, write_atomic
 from ..settings import setting
-from ..shared_settings import json_output, num_threads, policy, quiet, ray
+from ..envs.shared_settings import json_output, num_threads, policy, quiet, ray
 from .common import policy_file
 from .flags import add_settings_flags, given_settings, settings_from_args, typed_flag
 

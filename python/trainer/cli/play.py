@@ -12,8 +12,8 @@ from typing import Optional
 from ..envs.registry import DEFAULT_PHYSICS_PRESET
 from ..files import check_distinct, check_output_file
 from ..settings import setting
-from ..shared_settings import (json_output, observation_noise, physics_preset, policy, push_force_n, scenario,
-                               seconds, seed)
+from ..envs.shared_settings import (json_output, observation_noise, physics_preset, policy, push_force_n,
+                                    scenario, seconds, seed)
 from .common import policy_file
 from .flags import add_settings_flags, apply_defaults
 from ..progress import ProgressBar

@@ -17,7 +17,7 @@ from ..envs.registry import PHYSICS_PRESETS
 from ..rl.config import RESUMABLE, ConfigError, TrainConfig
 from ..rl.sweep import SweepSettings
 from ..settings import setting
-from ..shared_settings import quiet
+from ..envs.shared_settings import quiet
 from .flags import add_settings_flags, apply_defaults, flag_name, given_settings, typed_flag
 
 

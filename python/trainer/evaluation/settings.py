@@ -14,7 +14,7 @@ import numpy as np
 from ..envs import MAX_ENVS
 from ..envs.registry import DEFAULT_PHYSICS_PRESET, PHYSICS_PRESETS, PRE_PRESET_PHYSICS, SCENARIO_HELP, SCENARIO_LETTERS
 from ..settings import setting
-from ..shared_settings import observation_noise
+from ..envs.shared_settings import observation_noise
 
 
 # Bounds that keep an evaluation finite (the paper: 1000 episodes, a 1000 s cap).
@@ -27,7 +27,7 @@ class EvalSettings:
     """Everything that decides the results (threads do not: the envs are deterministic
     whatever thread steps them). Each field is one flag of `cpgwalk evaluate`."""
     # scenarios, forces and noise keep their names in results files (`key`, the header); on
-    # the command line they are the settings every command names so (shared_settings.py).
+    # the command line they are the settings every command names so (envs/shared_settings.py).
     scenarios: list[str] = setting(help=SCENARIO_HELP + "; several: a table row each", metavar="LETTER",
                                    factory=lambda: list(SCENARIO_LETTERS), name="scenario", aliases=["--scenarios"])
     forces: list[float] = setting(help="push forces (N), every push_interval_s for push_duration_s in a random "

@@ -11,7 +11,7 @@ from pathlib import Path
 from ..envs import MAX_ENVS, MAX_THREADS
 from ..envs.registry import DEFAULT_PHYSICS_PRESET, PHYSICS_PRESETS, SCENARIO_HELP, SCENARIO_LETTERS
 from ..settings import setting
-from ..shared_settings import observation_noise
+from ..envs.shared_settings import observation_noise
 
 ALGORITHMS = ("ppo", "ppo+msl", "ppo+psl")
 LR_SCHEDULES = ("constant", "linear", "kl")

@@ -13,7 +13,7 @@ from typing import Optional, Sequence
 
 from ..files import write_atomic
 from ..settings import setting
-from ..shared_settings import num_envs, ray, scenario, seed, total_steps
+from ..envs.shared_settings import num_envs, ray, scenario, seed, total_steps
 from .config import ALGORITHMS
 from .sweep_grid import SETTABLE, label
 

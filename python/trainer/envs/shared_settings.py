@@ -10,8 +10,8 @@ from __future__ import annotations
 
 from typing import Any, Sequence
 
-from .envs.registry import DEFAULT_PHYSICS_PRESET, PHYSICS_PRESETS, PRE_PRESET_PHYSICS, SCENARIO_HELP
-from .settings import setting
+from .registry import DEFAULT_PHYSICS_PRESET, PHYSICS_PRESETS, PRE_PRESET_PHYSICS, SCENARIO_HELP
+from ..settings import setting
 
 _NOISE_HELP = "multiplicative observation noise half-width (0.1 = U[0.9, 1.1])"
 _PRESET_HELP = (f"physics preset: {', '.join(PHYSICS_PRESETS)} ({PRE_PRESET_PHYSICS}: the settings before "
