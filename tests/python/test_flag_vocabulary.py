@@ -182,3 +182,10 @@ def test_every_flag_a_doc_shows_exists():
             accepted = {s for a in COMMANDS[command]._actions for s in a.option_strings}
             missing += [(doc.name, command, f) for f in flags if f not in accepted]
     assert missing == [], missing
+
+
+@pytest.mark.parametrize("flag", ["--push-force-n", "--forces"])
+def test_an_error_names_the_flag_as_typed(flag, capsys):
+    from cpgwalk import cli
+    assert cli.main(["evaluate", "--policy", "baseline", flag, "-300"]) == 2
+    assert f"cpgwalk: error: {flag}: a push force must be finite and >= 0 N, got -300.0" in capsys.readouterr().err

@@ -16,7 +16,7 @@ from ..files import check_distinct, check_output_dir, check_output_file, write_a
 from ..settings import setting
 from ..envs.shared_settings import json_output, num_threads, policy, quiet, ray
 from .common import policy_file
-from .flags import add_settings_flags, given_settings, settings_from_args, typed_flag
+from .flags import add_settings_flags, as_typed, given_settings, settings_from_args, typed_flag
 
 
 @dataclass
@@ -39,7 +39,10 @@ def _evaluate(args: argparse.Namespace) -> int:
     from ..evaluation.settings import policies_physics
     from ..evaluation.table import markdown_table
     given = given_settings(args, EvalSettings)
-    settings = EvalSettings(**given).validate()
+    try:
+        settings = EvalSettings(**given).validate()
+    except ValueError as e:
+        raise ValueError(as_typed(args, EvalSettings, str(e))) from None
     flag = typed_flag(args, "num_threads")  # as typed: --num-threads or --threads
     cmd = settings_from_args(args, EvaluateCommand)
     threads = cmd.num_threads if cmd.num_threads is not None else min(2, os.cpu_count() or 1)

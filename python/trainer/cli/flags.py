@@ -148,3 +148,14 @@ def apply_defaults(args: argparse.Namespace, cls) -> argparse.Namespace:
         if getattr(args, setting_name(f), None) is None:
             setattr(args, setting_name(f), default_of(f))
     return args
+
+
+def as_typed(args: argparse.Namespace, cls, message: str) -> str:
+    """A settings error that starts with a setting's own flag (`--push-force-n: ...`), told
+    with the flag as the user typed it (`--forces: ...`): the error names what they gave."""
+    for f in dataclasses.fields(cls):
+        own, typed = flag_name(setting_name(f)), typed_flag(args, f.name, cls)
+        rest = message[len(own):]
+        if typed != own and message.startswith(own) and not rest[:1].isalnum() and rest[:1] not in "-_":
+            return typed + rest
+    return message

@@ -75,7 +75,7 @@ class EvalSettings:
         if not (math.isfinite(self.short_s) and self.short_s > 0):
             raise ValueError(f"--short-s must be a positive number of seconds, got {self.short_s}")
         if not (math.isfinite(self.cap_s) and 0 < self.cap_s <= MAX_CAP_S):
-            raise ValueError(f"--cap must be in (0, {MAX_CAP_S:g}] seconds, got {self.cap_s}")
+            raise ValueError(f"--cap-s must be in (0, {MAX_CAP_S:g}] seconds, got {self.cap_s}")
         if not (math.isfinite(self.push_interval_s) and 0 < self.push_interval_s <= MAX_CAP_S):
             raise ValueError(f"--push-interval-s must be in (0, {MAX_CAP_S:g}] seconds, got {self.push_interval_s}")
         if not (math.isfinite(self.push_duration_s) and 0 < self.push_duration_s <= self.push_interval_s):
