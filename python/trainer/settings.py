@@ -20,7 +20,8 @@ def setting(default: Any = dataclasses.MISSING, *, help: str, factory: Optional[
     choices: the accepted strings (argparse checks them too).
     resumable: a training run resumed with another value continues exactly (its results do
         not depend on it): such fields may be given with ``cpgwalk train --resume``.
-    kind: "seed" for a 64-bit seed (its flag takes integers in [0, 2**64 - 1]).
+    kind: "seed" for a 64-bit seed (its flag takes integers in [0, 2**64 - 1]);
+        "repeatable" for a list whose flag may be given several times, each adding to it.
     name: the setting's name on the command line (its flag and argparse dest), where it is
         not the field's: a field that keeps an older name in files already written (an
         evaluation's `noise` is `--observation-noise`, the name every command gives it).

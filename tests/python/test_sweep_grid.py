@@ -71,3 +71,11 @@ def test_the_command_refuses_a_bad_set_before_writing(tmp_path):
                        capture_output=True, text=True)
     assert r.returncode == 2 and "--set lr: not a training setting" in r.stderr, r.stderr
     assert not out.exists()
+
+
+def test_set_may_be_given_several_times():
+    from cpgwalk.cli import build_parser
+    args = build_parser().parse_args(["sweep", "--set", "learning_rate=3e-4,1e-3", "--set", "hidden=64 64",
+                                      "epochs=5"])
+    assert args.set == ["learning_rate=3e-4,1e-3", "hidden=64 64", "epochs=5"]
+    assert grid(args.set) == {"learning_rate": [3e-4, 1e-3], "hidden": [[64, 64]], "epochs": [5]}

@@ -30,13 +30,16 @@ def _remember(namespace: argparse.Namespace, dest: str, option_string: Optional[
 class _Store(argparse.Action):
     """Stores the value (one value of a `X | list` field as X, several as a list)."""
 
-    def __init__(self, *args, scalar_or_list: bool = False, **kwargs):
+    def __init__(self, *args, scalar_or_list: bool = False, repeatable: bool = False, **kwargs):
         self.scalar_or_list = scalar_or_list
+        self.repeatable = repeatable
         super().__init__(*args, **kwargs)
 
     def __call__(self, parser, namespace, values, option_string=None):
         if self.scalar_or_list and isinstance(values, list) and len(values) == 1:
             values = values[0]
+        if self.repeatable and getattr(namespace, self.dest, None):  # `--set a=1 --set b=2`: both
+            values = getattr(namespace, self.dest) + values
         setattr(namespace, self.dest, values)
         _remember(namespace, self.dest, option_string)
 
@@ -113,6 +116,7 @@ def add_settings_flags(parser, cls) -> None:
         if several:
             kwargs["nargs"] = "+"
             kwargs["scalar_or_list"] = scalar_or_list
+            kwargs["repeatable"] = md["kind"] == "repeatable"
         if md["choices"]:
             kwargs["choices"] = list(md["choices"])
         if md["metavar"]:

@@ -38,9 +38,9 @@ class SweepSettings:
     weight_psl: float = setting(0.01, help="the symmetry weight of the ppo+psl runs")
     set: list[str] = setting(help="any other training setting (a `cpgwalk train` flag's field): one value for "
                              "every run, or several separated by commas, a grid axis (run folders named after "
-                             "its values); a list value's elements separated by spaces, e.g. --set "
+                             "its values; --set may be repeated); a list value's elements separated by spaces, e.g. --set "
                              "learning_rate=3e-4,1e-3 \"hidden=64 64\" (fields: " + ", ".join(SETTABLE) + ")",
-                             factory=list, metavar="FIELD=V1,V2")
+                             factory=list, metavar="FIELD=V1,V2", kind="repeatable")
 
 
 
