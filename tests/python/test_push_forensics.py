@@ -47,3 +47,29 @@ def test_the_pushes_of_a_cell_agree_with_its_episodes():
     assert sum(table["fall_reasons"].values()) == falls
     text = markdown("baseline, (a), 350 N", table)
     assert "| all |" in text and "| walk state: SingleSupport |" in text
+
+
+def test_the_command_refuses_bad_input_before_any_work(tmp_path, capsys):
+    from cpgwalk.cli import main
+    assert main(["push-forensics", "--policy", "baseline", "--push-force-n", "300"]) == 2
+    assert "--out: give the JSON file" in capsys.readouterr().err
+    assert main(["push-forensics", "--policy", "baseline", "--push-force-n", "0", "--out", str(tmp_path / "p.json")]) == 2
+    assert "at least one force above 0 N" in capsys.readouterr().err
+    assert main(["push-forensics", "--policy", "baseline", "--push-force-n", "300", "--cap-s", "-1",
+                 "--out", str(tmp_path / "p.json")]) == 2
+    assert "--cap-s" in capsys.readouterr().err
+    assert not (tmp_path / "p.json").exists()
+
+
+def test_the_command_writes_the_pushes_and_their_tables(tmp_path, capsys):
+    import json
+    from cpgwalk.cli import main
+    out, md = tmp_path / "p.json", tmp_path / "p.md"
+    assert main(["push-forensics", "--policy", "baseline", "--scenario", "a", "--push-force-n", "350",
+                 "--episodes", "2", "--cap-s", "20", "--num-envs", "2", "--seed", "3", "--out", str(out),
+                 "--markdown", str(md)]) == 0
+    d = json.loads(out.read_text())
+    (cell,) = d["cells"]
+    assert cell["scenario"] == "a" and cell["force_n"] == 350.0 and cell["policy"] == "baseline"
+    assert cell["table"]["all"]["pushes"] + cell["table"]["cut"] == len(cell["pushes"]) >= 1
+    assert "| all |" in md.read_text()

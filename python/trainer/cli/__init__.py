@@ -7,7 +7,7 @@ import argparse
 import os
 import sys
 
-from . import analysis, bench, demo, evaluate, figure, play, study, train
+from . import analysis, bench, demo, evaluate, figure, play, push_forensics, study, train
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -20,6 +20,7 @@ def build_parser() -> argparse.ArgumentParser:
     play.add_commands(sub)
     train.add_sweep(sub)
     evaluate.add_commands(sub)
+    push_forensics.add_commands(sub)
     analysis.add_commands(sub)  # compare, compare-tables, report, symmetry, curve, manifest
     study.add_commands(sub)
     return p

@@ -19,11 +19,7 @@ def seed_type(text: str) -> int:
 
 
 def policy_file(name: str) -> Path | None:
-    """The file a --policy value names ('shipped': the package's; 'baseline': none), for
-    checking outputs against inputs (files.check_distinct)."""
-    if name == "baseline":
-        return None
-    if name == "shipped":
-        from ..paths import SHIPPED_POLICY
-        return SHIPPED_POLICY
-    return Path(name)
+    """The file a --policy value names (a shipped policy's, by its name; 'baseline': none),
+    for checking outputs against inputs (files.check_distinct)."""
+    from ..paths import named_policy_file
+    return named_policy_file(name)

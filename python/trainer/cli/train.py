@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Optional
 
 from ..files import check_distinct, check_output_dir, check_output_file
-from ..paths import SHIPPED_POLICY
+from ..paths import SHIPPED_POLICIES, named_policy_file
 from ..envs.registry import PHYSICS_PRESETS
 from ..rl.config import RESUMABLE, ConfigError, TrainConfig
 from ..rl.sweep import SweepSettings
@@ -197,7 +197,10 @@ def _sweep(args: argparse.Namespace) -> int:
 def _export(args: argparse.Namespace) -> int:
     from ..rl.export import export_mlp_text
     apply_defaults(args, ExportCommand)
-    src = SHIPPED_POLICY if args.policy == "shipped" else Path(args.policy)
+    src = named_policy_file(args.policy)
+    if src is None:
+        raise ConfigError("export-policy: 'baseline' is the walk engine alone, with no network to export; "
+                          f"give a shipped policy ({', '.join(SHIPPED_POLICIES)}) or a policy .pt file")
     check_distinct({"--out": args.out}, {"policy": src})
     out = export_mlp_text(src, check_output_file(args.out, "--out"))
     print(json.dumps({"policy": str(src), "exported": str(out)}))
@@ -206,7 +209,7 @@ def _export(args: argparse.Namespace) -> int:
 
 def add_commands(sub) -> None:
     x = sub.add_parser("export-policy", help="write a policy as plain text for the C++ binary (cpgwalk-gait --policy)")
-    x.add_argument("policy", help="policy .pt file, or 'shipped'")
+    x.add_argument("policy", help=f"a shipped policy ({', '.join(SHIPPED_POLICIES)}) or a policy .pt file")
     add_settings_flags(x, ExportCommand)
     x.set_defaults(func=_export)
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 from typing import Any, Sequence
 
 from .registry import DEFAULT_PHYSICS_PRESET, PHYSICS_PRESETS, PRE_PRESET_PHYSICS, SCENARIO_HELP
+from ..paths import policy_choices_help
 from ..settings import setting
 
 _NOISE_HELP = "multiplicative observation noise half-width (0.1 = U[0.9, 1.1])"
@@ -40,8 +41,7 @@ def scenario(default: str, *, detail: str = "", aliases: Sequence[str] = ()) -> 
 
 
 def policy(default: Any, *, detail: str = "") -> Any:
-    help_ = _join("'shipped' (the package's PPO+PSL policy), 'baseline' (the walk engine alone) or a policy "
-                  ".pt file", detail)
+    help_ = _join(policy_choices_help(), detail)
     if isinstance(default, list):
         return setting(help=help_, factory=lambda: list(default))
     return setting(default, help=help_)

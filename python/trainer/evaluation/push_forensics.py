@@ -113,9 +113,10 @@ def tabulate(events: list[dict]) -> dict:
 
 def markdown(title: str, table: dict) -> str:
     """The tabulation as a markdown table: one row per group."""
-    lines = [f"**{title}**: {table['all']['falls']} falls in {table['all']['pushes']} pushes; "
-             f"falls by reason {table['fall_reasons'] or 'none'}; median time from push to fall "
-             f"{table['fall_after_s_median'] if table['fall_after_s_median'] is not None else '-'} s", "",
+    median = table["fall_after_s_median"]
+    reasons = ", ".join(f"{k} {v}" for k, v in table["fall_reasons"].items()) or "none"
+    lines = [f"**{title}**: {table['all']['falls']} falls in {table['all']['pushes']} pushes (falls by reason: "
+             f"{reasons}; median time from push to fall {'-' if median is None else f'{median:.2f}'} s)", "",
              "| group | pushes | falls | falls per push [95 % CI] |", "|---|---|---|---|"]
 
     def row(name: str, r: dict) -> str:
