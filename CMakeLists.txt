@@ -29,34 +29,38 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 # The simulator needs double-precision Bullet (the -float64 libraries, with
-# BT_USE_DOUBLE_PRECISION) and tinyxml2; the walk engine and its tests need neither. Where
-# they are missing, CPGWALK_WITH_SIM defaults to OFF and only the engine is built.
+# BT_USE_DOUBLE_PRECISION), tinyxml2 (URDF) and toml++'s headers (robot files, used
+# header-only); the walk engine and its tests need none of them. Where they are missing,
+# CPGWALK_WITH_SIM defaults to OFF and only the engine is built.
 find_package(PkgConfig QUIET)
 if(PkgConfig_FOUND)
   pkg_check_modules(BULLET QUIET IMPORTED_TARGET bullet-float64)
   pkg_check_modules(TINYXML2 QUIET IMPORTED_TARGET tinyxml2)
 endif()
-if(BULLET_FOUND AND TINYXML2_FOUND)
+find_path(CPGWALK_TOMLPP_INCLUDE_DIR toml++/toml.h)
+if(BULLET_FOUND AND TINYXML2_FOUND AND CPGWALK_TOMLPP_INCLUDE_DIR)
   set(_cpgwalk_have_sim_deps ON)
 else()
   set(_cpgwalk_have_sim_deps OFF)
 endif()
-option(CPGWALK_WITH_SIM "Build the Bullet simulator, the apps and the module (needs bullet-float64, tinyxml2)"
+option(CPGWALK_WITH_SIM "Build the Bullet simulator, the apps and the module (needs bullet-float64, tinyxml2, toml++)"
        ${_cpgwalk_have_sim_deps})
 if(CPGWALK_WITH_SIM AND NOT _cpgwalk_have_sim_deps)
-  message(FATAL_ERROR "CPGWALK_WITH_SIM needs pkg-config modules bullet-float64 and tinyxml2 "
-                      "(Debian: libbullet-dev libtinyxml2-dev); set CPGWALK_WITH_SIM=OFF for the engine alone")
+  message(FATAL_ERROR "CPGWALK_WITH_SIM needs pkg-config modules bullet-float64 and tinyxml2 and the "
+                      "toml++ headers (Debian: libbullet-dev libtinyxml2-dev libtomlplusplus-dev); "
+                      "set CPGWALK_WITH_SIM=OFF for the engine alone")
 endif()
 if(NOT CPGWALK_WITH_SIM)
   if(DEFINED SKBUILD)
-    message(FATAL_ERROR "the Python module needs the simulator: install libbullet-dev and libtinyxml2-dev")
+    message(FATAL_ERROR "the Python module needs the simulator: install libbullet-dev, libtinyxml2-dev and libtomlplusplus-dev")
   endif()
   message(STATUS "cpgwalk: no simulator (CPGWALK_WITH_SIM=OFF): the walk engine and its tests only")
   set(CPGWALK_BUILD_PYTHON OFF)
 endif()
 
-# Where the default COMAN model lives for binaries run from the build tree.
+# Where the default COMAN model and the robot files live for binaries run from the build tree.
 set(CPGWALK_SOURCE_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
+set(CPGWALK_SOURCE_ROBOTS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/robots")
 
 # Before any add_subdirectory: cpp/sim/apps registers its own tests with add_test.
 if(CPGWALK_BUILD_TESTS)
@@ -81,4 +85,6 @@ if(DEFINED SKBUILD)
   # The Python package `cpgwalk` (the source folder python/trainer) is copied by
   # scikit-build-core (pyproject.toml: wheel.force-include); the assets go beside `_core`.
   install(DIRECTORY assets/ DESTINATION cpgwalk/assets)
+  # The robot files beside the assets: robots/coman.toml names its URDF as ../assets/...
+  install(DIRECTORY robots/ DESTINATION cpgwalk/robots)
 endif()

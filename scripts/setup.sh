@@ -21,7 +21,7 @@ for arg in "$@"; do
 done
 
 APT_PACKAGES=(cmake ninja-build g++ pkg-config libbullet-dev libeigen3-dev libtinyxml2-dev
-              pybind11-dev python3-venv)
+              libtomlplusplus-dev pybind11-dev python3-venv)
 [ "$WITH_TESTS" = 1 ] && APT_PACKAGES+=(libgtest-dev chromium)
 missing=()
 for p in "${APT_PACKAGES[@]}"; do

@@ -2,7 +2,7 @@
 # the wings below it, and its headers live under cpgwalk/sim/<wing>/, so an include of a
 # wing above fails to compile (docs/architecture_cpp.md draws the graph):
 #
-#   model    URDF, articulated model, COMAN spec                 (engine, tinyxml2)
+#   model    URDF, articulated model, robot files, COMAN spec    (engine, tinyxml2, toml++)
 #   physics  settings and presets, tree dynamics, stable PD,
 #            servo rows, MultiBodyRobot                          (model, Bullet)
 #   terrain  scenario registry, scenarios a-d, terrain parts     (physics)
@@ -30,6 +30,18 @@ endfunction()
 # PkgConfig::BULLET carries -DBT_USE_DOUBLE_PRECISION; as an imported target its headers
 # are SYSTEM, so -Wextra stays readable.
 cpgwalk_wing(model   DEPS cpgwalk_engine Eigen3::Eigen PRIVATE_DEPS PkgConfig::TINYXML2)
+# toml++ header-only, for robot_file.cpp alone (SYSTEM: its headers are not ours to warn on).
+target_include_directories(cpgwalk_sim_model SYSTEM PRIVATE ${CPGWALK_TOMLPP_INCLUDE_DIR})
+# COMAN's robot file compiled into the model wing (coman_robot.h): an edit of the file
+# re-runs the configure step, which regenerates the source.
+set(_coman_robot_file ${PROJECT_SOURCE_DIR}/robots/coman.toml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_coman_robot_file})
+file(READ ${_coman_robot_file} CPGWALK_COMAN_ROBOT_FILE_TEXT)
+if(CPGWALK_COMAN_ROBOT_FILE_TEXT MATCHES "\\)robot_toml")
+  message(FATAL_ERROR "robots/coman.toml contains the raw-string delimiter )robot_toml")
+endif()
+configure_file(model/src/coman_robot_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/coman_robot_text.cpp @ONLY)
+target_sources(cpgwalk_sim_model PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/coman_robot_text.cpp)
 cpgwalk_wing(physics DEPS cpgwalk_sim_model PkgConfig::BULLET)
 cpgwalk_wing(terrain DEPS cpgwalk_sim_physics)
 cpgwalk_wing(world   DEPS cpgwalk_sim_terrain)

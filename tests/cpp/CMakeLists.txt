@@ -16,6 +16,7 @@ gtest_discover_tests(cpgwalk_engine_tests DISCOVERY_TIMEOUT 60)
 if(CPGWALK_WITH_SIM)
   add_executable(cpgwalk_tests
     test_model.cpp
+    test_robot_file.cpp
     test_standing.cpp
     test_dynamics.cpp
     test_servo.cpp
@@ -28,6 +29,7 @@ if(CPGWALK_WITH_SIM)
   target_link_libraries(cpgwalk_tests PRIVATE cpgwalk_sim GTest::gtest_main Threads::Threads)
   target_compile_definitions(cpgwalk_tests PRIVATE
     CPGWALK_ASSETS_DIR="${CPGWALK_SOURCE_ASSETS_DIR}"
+    CPGWALK_ROBOTS_DIR="${CPGWALK_SOURCE_ROBOTS_DIR}"
     CPGWALK_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   gtest_discover_tests(cpgwalk_tests DISCOVERY_TIMEOUT 60)
 

@@ -1,0 +1,323 @@
+#include "cpgwalk/sim/model/robot_file.h"
+
+// toml++ in its header-only form, in this one file: the library's shared object (Debian's
+// libtomlplusplus3) is then not needed at run time by the module or the binary.
+#define TOML_HEADER_ONLY 1
+#define TOML_EXCEPTIONS 1
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <vector>
+
+#include "cpgwalk/engine/walk_parameters.h"
+
+namespace cpgwalk::sim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// The shortest decimal that reads back as `v` (0.3, not 0.29999999999999999).
+std::string fmt(double v) {
+  for (int precision = 6; precision <= 17; ++precision) {
+    std::ostringstream s;
+    s.precision(precision);
+    s << v;
+    if (std::stod(s.str()) == v || precision == 17) return s.str();
+  }
+  return "";
+}
+
+/// Reads one TOML table, remembering which keys were read so that a key nobody reads (a
+/// typo) is an error rather than silently ignored.
+class Reader {
+ public:
+  Reader(const std::string& source, const toml::table& table, std::string where)
+      : source_(source), table_(table), where_(std::move(where)) {}
+
+  [[noreturn]] void fail(const toml::node* at, const std::string& key, const std::string& what) const {
+    std::string pos = source_;
+    const toml::node* n = at ? at : &table_;
+    if (n->source().begin) pos += ":" + std::to_string(n->source().begin.line) + ":" + std::to_string(n->source().begin.column);
+    throw RobotFileError(pos + ": " + field(key) + ": " + what);
+  }
+
+  std::string field(const std::string& key) const { return where_.empty() ? key : where_ + " " + key; }
+
+  const toml::node* get(const std::string& key, const char* expected) {
+    used_.insert(key);
+    const toml::node* n = table_.get(key);
+    if (!n) fail(nullptr, key, std::string("missing (") + expected + ")");
+    return n;
+  }
+  bool has(const std::string& key) const { return table_.contains(key); }
+
+  std::string string(const std::string& key, const char* expected) {
+    const toml::node* n = get(key, expected);
+    const auto* s = n->as_string();
+    if (!s) fail(n, key, std::string("expected a string (") + expected + "), got " + type_name(*n));
+    if (s->get().empty()) fail(n, key, std::string("must not be empty (") + expected + ")");
+    return s->get();
+  }
+
+  /// A float (an integer is taken too: kp = 1000) in [lo, hi], or (lo, hi] with open_lo.
+  double number(const std::string& key, double lo, double hi, const char* unit, bool open_lo = false) {
+    const toml::node* n = get(key, "a number");
+    return number_of(n, key, lo, hi, unit, open_lo);
+  }
+
+  double number_of(const toml::node* n, const std::string& key, double lo, double hi, const char* unit,
+                   bool open_lo = false) const {
+    double v = 0.0;
+    if (const auto* f = n->as_floating_point()) v = f->get();
+    else if (const auto* i = n->as_integer()) v = static_cast<double>(i->get());
+    else fail(n, key, std::string("expected a number, got ") + type_name(*n));
+    if (!std::isfinite(v) || (open_lo ? v <= lo : v < lo) || v > hi) {
+      fail(n, key, fmt(v) + " must be in " + (open_lo ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + "] " + unit);
+    }
+    return v;
+  }
+
+  const toml::table& table(const std::string& key) {
+    const toml::node* n = get(key, "a table");
+    const auto* t = n->as_table();
+    if (!t) fail(n, key, std::string("expected a table, got ") + type_name(*n));
+    return *t;
+  }
+
+  const toml::array& array(const std::string& key, const char* expected) {
+    const toml::node* n = get(key, expected);
+    const auto* a = n->as_array();
+    if (!a) fail(n, key, std::string("expected an array (") + expected + "), got " + type_name(*n));
+    return *a;
+  }
+
+  /// Every key of the table must have been read.
+  void finish() const {
+    for (const auto& [k, v] : table_) {
+      const std::string key(k.str());
+      if (!used_.count(key)) {
+        std::string accepted;
+        for (const auto& u : used_) accepted += (accepted.empty() ? "" : ", ") + u;
+        fail(&v, key, "unknown field (accepted here: " + accepted + ")");
+      }
+    }
+  }
+
+  static std::string type_name(const toml::node& n) {
+    switch (n.type()) {
+      case toml::node_type::string: return "a string";
+      case toml::node_type::integer: return "an integer";
+      case toml::node_type::floating_point: return "a float";
+      case toml::node_type::boolean: return "a boolean";
+      case toml::node_type::table: return "a table";
+      case toml::node_type::array: return "an array";
+      default: return "a date or time";
+    }
+  }
+
+  const std::string& source() const { return source_; }
+
+ private:
+  const std::string& source_;
+  const toml::table& table_;
+  std::string where_;
+  std::set<std::string> used_;
+};
+
+int role_from_name(const std::string& name) {
+  for (std::size_t r = 0; r < kJointCount; ++r) {
+    if (kJointNames[r] == name) return static_cast<int>(r);
+  }
+  return -1;
+}
+
+std::string role_names() {
+  std::string s;
+  for (auto n : kJointNames) s += (s.empty() ? "" : ", ") + std::string(n);
+  return s;
+}
+
+void read_joints(Reader& top, RobotSpec& spec) {
+  const toml::array& arr = top.array("joints", "[[joints]] tables, in vector order");
+  if (arr.empty()) top.fail(top.get("joints", ""), "joints", "no joints (at least one [[joints]] table)");
+  std::set<std::string> names;
+  std::vector<int> role_owner(kJointCount, -1);
+  for (std::size_t i = 0; i < arr.size(); ++i) {
+    const std::string where = "[[joints]] #" + std::to_string(i + 1);
+    const auto* t = arr[i].as_table();
+    if (!t) top.fail(&arr[i], "joints", where + ": expected a table, got " + Reader::type_name(arr[i]));
+    Reader r(top.source(), *t, where);
+    JointSpec j;
+    j.name = r.string("name", "the URDF joint's name");
+    if (!names.insert(j.name).second) r.fail(t->get("name"), "name", "joint '" + j.name + "' is listed twice");
+    if (r.has("role")) {
+      const std::string role = r.string("role", "a role name");
+      j.role = role_from_name(role);
+      if (j.role < 0) r.fail(t->get("role"), "role", "unknown role '" + role + "' (accepted: " + role_names() + ")");
+      if (role_owner[j.role] >= 0) {
+        r.fail(t->get("role"), "role", "role '" + role + "' already belongs to joint '" +
+                                           spec.joints[role_owner[j.role]].name + "'");
+      }
+      role_owner[j.role] = static_cast<int>(i);
+    }
+    j.kp_nm_per_rad = r.has("kp") ? r.number("kp", 0.0, 1e5, "N m/rad", true) : spec.default_kp_nm_per_rad;
+    j.kd_nms_per_rad = r.has("kd") ? r.number("kd", 0.0, 1e4, "N m s/rad") : spec.default_kd_nms_per_rad;
+    r.finish();
+    spec.joints.push_back(j);
+  }
+}
+
+std::string joint_name_of(Reader& r, const std::string& key, const RobotSpec& spec, const toml::table& t) {
+  const std::string name = r.string(key, "a joint of [[joints]]");
+  if (spec.joint_index(name) < 0) r.fail(t.get(key), key, "'" + name + "' is not a joint of [[joints]]");
+  return name;
+}
+
+void read_legs(Reader& top, RobotSpec& spec) {
+  const toml::table& t = top.table("legs");
+  Reader r(top.source(), t, "[legs]");
+  const std::string order = r.string("ankle_order", "roll_pitch or pitch_roll");
+  if (order == "roll_pitch") spec.ankle_order = AnkleOrder::kRollPitch;
+  else if (order == "pitch_roll") spec.ankle_order = AnkleOrder::kPitchRoll;
+  else r.fail(t.get("ankle_order"), "ankle_order", "'" + order + "' is not roll_pitch or pitch_roll");
+  spec.right_leg_root = joint_name_of(r, "right_root", spec, t);
+  spec.left_leg_root = joint_name_of(r, "left_root", spec, t);
+  const toml::table& gt = r.table("geometry");
+  Reader g(top.source(), gt, "[legs.geometry]");
+  engine::LegGeometry& lg = spec.leg_geometry;
+  lg.hip_pitch_offset_y_m = g.number("hip_pitch_offset_y", 0.0, 1.0, "m");
+  lg.hip_roll_offset_y_m = g.number("hip_roll_offset_y", 0.0, 1.0, "m");
+  lg.thigh_upper_m = g.number("thigh_upper", 0.0, 1.0, "m");
+  lg.thigh_lower_m = g.number("thigh_lower", 0.0, 1.0, "m");
+  lg.shank_m = g.number("shank", 0.0, 1.0, "m", true);
+  lg.ankle_to_sole_m = g.number("ankle_to_sole", 0.0, 1.0, "m");
+  g.finish();
+  r.finish();
+}
+
+void read_standing(Reader& top, RobotSpec& spec) {
+  const toml::table& t = top.table("standing");
+  Reader r(top.source(), t, "[standing]");
+  spec.fall_height_m = r.number("fall_height", 0.0, 2.0, "m", true);
+  spec.com_above_base_m = r.number("com_above_base", -1.0, 1.0, "m");
+  const toml::table& pose = r.table("upper_body_pose");
+  Reader p(top.source(), pose, "[standing.upper_body_pose]");
+  for (const auto& [k, v] : pose) {
+    const std::string role(k.str());
+    const int j = role_from_name(role);
+    if (j < 0) p.fail(&v, role, "unknown role (accepted: " + role_names() + ")");
+    spec.upper_body_pose_rad[j] = p.number(role, -kPi, kPi, "rad");
+  }
+  p.finish();
+  r.finish();
+}
+
+void read_engine(Reader& top, RobotSpec& spec) {
+  const toml::table& t = top.table("engine");
+  Reader r(top.source(), t, "[engine]");
+  std::string accepted;
+  for (const auto& info : engine::param_table()) accepted += (accepted.empty() ? "" : ", ") + std::string(info.name);
+  for (const auto& [k, v] : t) {
+    const std::string name(k.str());
+    bool known = false;
+    for (const auto& info : engine::param_table()) known = known || info.name == name;
+    if (!known) r.fail(&v, name, "unknown walk parameter (accepted: " + accepted + ")");
+    const toml::array& a = r.array(name, "[default, lower, upper]");
+    if (a.size() != 3) r.fail(&v, name, "expected [default, lower, upper], got " + std::to_string(a.size()) + " values");
+    const double inf = std::numeric_limits<double>::max();
+    ParamOverride o;
+    o.name = name;
+    o.default_value = r.number_of(&a[0], name + " default", -inf, inf, "");
+    o.lower = r.number_of(&a[1], name + " lower", -inf, inf, "");
+    o.upper = r.number_of(&a[2], name + " upper", -inf, inf, "");
+    if (!(o.lower < o.upper)) r.fail(&a[1], name, "lower " + fmt(o.lower) + " must be below upper " + fmt(o.upper));
+    if (o.default_value < o.lower || o.default_value > o.upper) {
+      r.fail(&a[0], name, "default " + fmt(o.default_value) + " must be in [" + fmt(o.lower) + ", " + fmt(o.upper) + "]");
+    }
+    spec.params.push_back(o);
+  }
+  r.finish();
+}
+
+}  // namespace
+
+std::string RobotSpec::resolved_urdf_path() const {
+  if (directory.empty() || (!urdf_path.empty() && urdf_path.front() == '/')) return urdf_path;
+  return directory + "/" + urdf_path;
+}
+
+int RobotSpec::joint_index(const std::string& joint) const {
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    if (joints[i].name == joint) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+int RobotSpec::joint_with_role(int role) const {
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    if (joints[i].role == role) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+RobotSpec parse_robot_file(std::string_view text, const std::string& source, const std::string& directory) {
+  toml::table doc;
+  try {
+    doc = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    throw RobotFileError(source + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
+                         ": not valid TOML: " + std::string(e.description()));
+  }
+  RobotSpec spec;
+  spec.source = source;
+  spec.directory = directory;
+  Reader top(source, doc, "");
+  spec.name = top.string("name", "the robot's name, as in --robot");
+  spec.gym_name = top.string("gym_name", "the robot's part of the Gymnasium ids");
+  {
+    Reader u(source, top.table("urdf"), "[urdf]");
+    spec.urdf_path = u.string("path", "the URDF, relative to this file");
+    u.finish();
+  }
+  {
+    Reader b(source, top.table("base"), "[base]");
+    spec.base_link = b.string("link", "the floating base's link");
+    b.finish();
+  }
+  {
+    Reader f(source, top.table("frames"), "[frames]");
+    spec.right_sole_frame = f.string("right_sole", "a URDF frame: the right foot's contact plane");
+    spec.left_sole_frame = f.string("left_sole", "a URDF frame: the left foot's contact plane");
+    spec.imu_frame = f.string("imu", "a URDF frame on the base link");
+    spec.torso_frame = f.string("torso", "a URDF frame pushes are applied in");
+    f.finish();
+  }
+  {
+    Reader s(source, top.table("servo"), "[servo]");
+    spec.default_kp_nm_per_rad = s.number("kp", 0.0, 1e5, "N m/rad", true);
+    spec.default_kd_nms_per_rad = s.number("kd", 0.0, 1e4, "N m s/rad");
+    s.finish();
+  }
+  read_joints(top, spec);
+  read_legs(top, spec);
+  read_standing(top, spec);
+  read_engine(top, spec);
+  top.finish();
+  return spec;
+}
+
+RobotSpec load_robot_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw RobotFileError(path + ": cannot read the robot file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  const auto slash = path.find_last_of('/');
+  return parse_robot_file(text.str(), path, slash == std::string::npos ? "." : path.substr(0, slash));
+}
+
+}  // namespace cpgwalk::sim

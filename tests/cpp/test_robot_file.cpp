@@ -1,0 +1,268 @@
+// The robot file parser (cpp/sim/model/robot_file.cpp) and COMAN's robot file
+// (robots/coman.toml): the file holds exactly the numbers the code held as literals before
+// it existed, bit for bit, and a bad file fails with a message naming the file, the line,
+// the field, the value and what is accepted.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "cpgwalk/engine/walk_engine.h"
+#include "cpgwalk/engine/walk_parameters.h"
+#include "cpgwalk/sim/control/fall_detector.h"
+#include "cpgwalk/sim/model/coman_robot.h"
+#include "cpgwalk/sim/model/coman_spec.h"
+#include "cpgwalk/sim/model/robot_file.h"
+#include "cpgwalk/sim/physics/physics_settings.h"
+
+namespace cpgwalk {
+namespace {
+
+const std::string kComanFile = std::string(CPGWALK_ROBOTS_DIR) + "/coman.toml";
+
+std::string coman_text() {
+  std::ifstream in(kComanFile);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::uint64_t bits(double v) {
+  std::uint64_t b;
+  std::memcpy(&b, &v, sizeof b);
+  return b;
+}
+#define EXPECT_BITS(a, b) EXPECT_EQ(bits(a), bits(b)) << #a << " = " << (a) << " vs " << #b << " = " << (b)
+
+// ---- COMAN's file equals today's literals ----
+
+TEST(RobotFile, ComanJointsAreTheJointLayoutInOrderWithTheirRoles) {
+  const sim::RobotSpec s = sim::load_robot_file(kComanFile);
+  EXPECT_EQ(s.name, "coman");
+  EXPECT_EQ(s.gym_name, "Coman");
+  EXPECT_EQ(s.base_link, "Waist");
+  ASSERT_EQ(s.joints.size(), kJointCount);
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    EXPECT_EQ(s.joints[j].name, kJointNames[j]);
+    EXPECT_EQ(s.joints[j].role, static_cast<int>(j));
+  }
+}
+
+TEST(RobotFile, ComanUrdfResolvesToTheShippedModel) {
+  const sim::RobotSpec s = sim::load_robot_file(kComanFile);
+  EXPECT_EQ(s.urdf_path, "../assets/coman/coman.urdf");
+  std::ifstream urdf(s.resolved_urdf_path());
+  EXPECT_TRUE(urdf.good()) << s.resolved_urdf_path();
+}
+
+TEST(RobotFile, ComanFramesAreTheComanSpecFrames) {
+  const sim::RobotSpec s = sim::load_robot_file(kComanFile);
+  EXPECT_EQ(s.right_sole_frame, "r_sole");
+  EXPECT_EQ(s.left_sole_frame, "l_sole");
+  EXPECT_EQ(s.imu_frame, "imu_link");
+  EXPECT_EQ(s.torso_frame, "torso");
+  EXPECT_EQ(s.right_sole_frame, sim::coman_spec().right_sole_frame);
+  EXPECT_EQ(s.left_sole_frame, sim::coman_spec().left_sole_frame);
+  EXPECT_EQ(s.imu_frame, sim::coman_spec().imu_frame);
+  EXPECT_EQ(s.torso_frame, sim::coman_spec().torso_frame);
+}
+
+TEST(RobotFile, ComanServoGainsAreThePhysicsSettingsGains) {
+  const sim::RobotSpec s = sim::load_robot_file(kComanFile);
+  const sim::PhysicsSettings p;
+  EXPECT_BITS(s.default_kp_nm_per_rad, 1000.0);
+  EXPECT_BITS(s.default_kd_nms_per_rad, 20.0);
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    const bool ankle = j == kRAnkLat || j == kRAnkSag || j == kLAnkLat || j == kLAnkSag;
+    SCOPED_TRACE(std::string(kJointNames[j]));
+    EXPECT_BITS(s.joints[j].kp_nm_per_rad, ankle ? 500.0 : 1000.0);
+    EXPECT_BITS(s.joints[j].kd_nms_per_rad, ankle ? 5.0 : 20.0);
+    EXPECT_BITS(s.joints[j].kp_nm_per_rad, ankle ? p.ankle_servo.kp_nm_per_rad : p.servo.kp_nm_per_rad);
+    EXPECT_BITS(s.joints[j].kd_nms_per_rad, ankle ? p.ankle_servo.kd_nms_per_rad : p.servo.kd_nms_per_rad);
+  }
+}
+
+TEST(RobotFile, ComanLegsStandingAndFallHeightAreTheLiterals) {
+  const sim::RobotSpec s = sim::load_robot_file(kComanFile);
+  EXPECT_EQ(s.ankle_order, sim::AnkleOrder::kRollPitch);
+  EXPECT_EQ(s.right_leg_root, "RHipSag");
+  EXPECT_EQ(s.left_leg_root, "LHipSag");
+  const engine::LegGeometry& g = engine::coman_leg_geometry();
+  EXPECT_BITS(s.leg_geometry.hip_pitch_offset_y_m, 0.023);
+  EXPECT_BITS(s.leg_geometry.hip_roll_offset_y_m, 0.0496);
+  EXPECT_BITS(s.leg_geometry.thigh_upper_m, 0.1024);
+  EXPECT_BITS(s.leg_geometry.thigh_lower_m, 0.1234);
+  EXPECT_BITS(s.leg_geometry.shank_m, 0.201);
+  EXPECT_BITS(s.leg_geometry.ankle_to_sole_m, 0.11);
+  EXPECT_BITS(s.leg_geometry.hip_pitch_offset_y_m, g.hip_pitch_offset_y_m);
+  EXPECT_BITS(s.leg_geometry.hip_roll_offset_y_m, g.hip_roll_offset_y_m);
+  EXPECT_BITS(s.leg_geometry.thigh_upper_m, g.thigh_upper_m);
+  EXPECT_BITS(s.leg_geometry.thigh_lower_m, g.thigh_lower_m);
+  EXPECT_BITS(s.leg_geometry.shank_m, g.shank_m);
+  EXPECT_BITS(s.leg_geometry.ankle_to_sole_m, g.ankle_to_sole_m);
+
+  EXPECT_BITS(s.fall_height_m, 0.30);
+  EXPECT_BITS(s.fall_height_m, sim::FallRule{}.min_base_height_m);
+  EXPECT_BITS(s.com_above_base_m, 0.0318);
+  EXPECT_BITS(s.com_above_base_m, engine::EngineConfig{}.com_above_waist_m);
+  const engine::JointTargets pose = engine::upper_body_pose();
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    SCOPED_TRACE(std::string(kJointNames[j]));
+    if (is_leg_joint(static_cast<int>(j))) EXPECT_BITS(s.upper_body_pose_rad[j], 0.0);
+    else EXPECT_BITS(s.upper_body_pose_rad[j], pose[j]);
+  }
+  EXPECT_BITS(s.upper_body_pose_rad[kRShLat], -0.15);
+  EXPECT_BITS(s.upper_body_pose_rad[kLShLat], 0.15);
+  EXPECT_BITS(s.upper_body_pose_rad[kRElbj], -0.4);
+  EXPECT_BITS(s.upper_body_pose_rad[kLElbj], -0.4);
+}
+
+TEST(RobotFile, ComanWalkParametersAreTheEngineTable) {
+  const sim::RobotSpec s = sim::load_robot_file(kComanFile);
+  ASSERT_EQ(s.params.size(), 5u);
+  // By name: a TOML table has no order.
+  const double literal[5][3] = {{3.0, 0.0, 8.0}, {0.52, 0.44, 0.55}, {0.1452, 0.12, 0.20},
+                                {60.0, 5.0, 400.0}, {0.015, 0.0, 0.04}};
+  const char* names[5] = {"arm_swing", "com_height", "foot_separation", "touchdown_force", "zmp_inset"};
+  for (int i = 0; i < 5; ++i) {
+    const sim::ParamOverride& o = s.params[i];
+    SCOPED_TRACE(o.name);
+    EXPECT_EQ(o.name, names[i]);
+    EXPECT_BITS(o.default_value, literal[i][0]);
+    EXPECT_BITS(o.lower, literal[i][1]);
+    EXPECT_BITS(o.upper, literal[i][2]);
+    bool found = false;
+    for (const auto& info : engine::param_table()) {
+      if (info.name != o.name) continue;
+      found = true;
+      EXPECT_BITS(o.default_value, info.default_value);
+      EXPECT_BITS(o.lower, info.lower);
+      EXPECT_BITS(o.upper, info.upper);
+    }
+    EXPECT_TRUE(found);
+  }
+}
+
+TEST(RobotFile, TheCompiledInComanFileIsTheInstalledOne) {
+  // coman_robot() parses the text the build compiled in from robots/coman.toml.
+  const sim::RobotSpec file = sim::load_robot_file(kComanFile);
+  const sim::RobotSpec& built = sim::coman_robot();
+  EXPECT_EQ(built.urdf_path, file.urdf_path);
+  EXPECT_EQ(built.right_sole_frame, file.right_sole_frame);
+  EXPECT_EQ(built.right_leg_root, file.right_leg_root);
+  EXPECT_BITS(built.fall_height_m, file.fall_height_m);
+  ASSERT_EQ(built.joints.size(), file.joints.size());
+  for (std::size_t j = 0; j < file.joints.size(); ++j) {
+    EXPECT_EQ(built.joints[j].name, file.joints[j].name);
+    EXPECT_BITS(built.joints[j].kp_nm_per_rad, file.joints[j].kp_nm_per_rad);
+  }
+}
+
+// ---- bad files ----
+
+/// COMAN's text with the first `from` replaced by `to` (which must occur).
+std::string edited(const std::string& from, const std::string& to) {
+  std::string t = coman_text();
+  const auto at = t.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) t.replace(at, from.size(), to);
+  return t;
+}
+
+/// The message of parsing `text` as "bad.toml", which must fail.
+std::string error_of(const std::string& text) {
+  try {
+    sim::parse_robot_file(text, "bad.toml");
+  } catch (const sim::RobotFileError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "bad.toml parsed";
+  return "";
+}
+
+#define EXPECT_HAS(msg, part) EXPECT_NE((msg).find(part), std::string::npos) << (msg)
+
+TEST(RobotFileErrors, MissingFieldIsNamed) {
+  const std::string e = error_of(edited("fall_height = 0.30", ""));
+  EXPECT_HAS(e, "bad.toml:");
+  EXPECT_HAS(e, "[standing] fall_height: missing");
+}
+
+TEST(RobotFileErrors, MissingTableIsNamed) {
+  const std::string e = error_of(edited("[frames]\n", "[frames_typo]\n"));
+  EXPECT_HAS(e, "frames: missing (a table)");
+}
+
+TEST(RobotFileErrors, WrongTypeNamesTheTypes) {
+  const std::string e = error_of(edited("fall_height = 0.30", "fall_height = \"low\""));
+  EXPECT_HAS(e, "[standing] fall_height: expected a number, got a string");
+  const std::string f = error_of(edited("imu = \"imu_link\"", "imu = 3"));
+  EXPECT_HAS(f, "[frames] imu: expected a string");
+  EXPECT_HAS(f, "got an integer");
+}
+
+TEST(RobotFileErrors, OutOfRangeNamesTheValueTheRangeAndTheLine) {
+  const std::string t = edited("fall_height = 0.30", "fall_height = -0.3");
+  const std::string e = error_of(t);
+  const std::size_t line = 1 + std::count(t.begin(), t.begin() + t.find("fall_height = -0.3"), '\n');
+  EXPECT_HAS(e, "bad.toml:" + std::to_string(line) + ":");
+  EXPECT_HAS(e, "[standing] fall_height: -0.3 must be in (0, 2] m");
+  const std::string g = error_of(edited("kp = 500.0", "kp = 0"));
+  EXPECT_HAS(g, "[[joints]] #8 kp: 0 must be in (0, 100000] N m/rad");
+}
+
+TEST(RobotFileErrors, UnknownRoleListsTheRoles) {
+  const std::string e = error_of(edited("role = \"RKneeSag\"", "role = \"RKnee\""));
+  EXPECT_HAS(e, "[[joints]] #7 role: unknown role 'RKnee' (accepted: WaistLat, WaistSag");
+}
+
+TEST(RobotFileErrors, DuplicateJointAndRoleAreRefused) {
+  const std::string e = error_of(edited("name = \"LElbj\"", "name = \"RElbj\""));
+  EXPECT_HAS(e, "[[joints]] #23 name: joint 'RElbj' is listed twice");
+  const std::string f = error_of(edited("role = \"LElbj\"", "role = \"RElbj\""));
+  EXPECT_HAS(f, "[[joints]] #23 role: role 'RElbj' already belongs to joint 'RElbj'");
+}
+
+TEST(RobotFileErrors, UnknownFieldIsATypoNotIgnored) {
+  const std::string e = error_of(edited("fall_height = 0.30", "fall_heigth = 0.30\nfall_height = 0.30"));
+  EXPECT_HAS(e, "[standing] fall_heigth: unknown field (accepted here:");
+}
+
+TEST(RobotFileErrors, LegRootMustBeAJointAndAnkleOrderKnown) {
+  EXPECT_HAS(error_of(edited("right_root = \"RHipSag\"", "right_root = \"RHip\"")),
+             "[legs] right_root: 'RHip' is not a joint of [[joints]]");
+  EXPECT_HAS(error_of(edited("ankle_order = \"roll_pitch\"", "ankle_order = \"yaw\"")),
+             "[legs] ankle_order: 'yaw' is not roll_pitch or pitch_roll");
+}
+
+TEST(RobotFileErrors, WalkParameterMustBeKnownAndItsDefaultInsideItsBounds) {
+  EXPECT_HAS(error_of(edited("com_height = [", "com_hieght = [")),
+             "[engine] com_hieght: unknown walk parameter (accepted: com_height, foot_separation");
+  EXPECT_HAS(error_of(edited("com_height = [0.52, 0.44, 0.55]", "com_height = [0.60, 0.44, 0.55]")),
+             "[engine] com_height: default 0.6 must be in [0.44, 0.55]");
+  EXPECT_HAS(error_of(edited("com_height = [0.52, 0.44, 0.55]", "com_height = [0.52, 0.44]")),
+             "[engine] com_height: expected [default, lower, upper], got 2 values");
+}
+
+TEST(RobotFileErrors, UpperBodyPoseNeedsRoles) {
+  EXPECT_HAS(error_of(edited("RElbj = -0.4", "RElbow = -0.4")),
+             "[standing.upper_body_pose] RElbow: unknown role");
+}
+
+TEST(RobotFileErrors, InvalidTomlAndMissingFileNameTheFile) {
+  EXPECT_HAS(error_of("name = \"coman\"\ngym_name = \n"), "bad.toml:2:");
+  EXPECT_HAS(error_of("name = \"coman\"\ngym_name = \n"), "not valid TOML");
+  try {
+    sim::load_robot_file("/nonexistent/robot.toml");
+    ADD_FAILURE() << "loaded a missing file";
+  } catch (const sim::RobotFileError& e) {
+    EXPECT_HAS(std::string(e.what()), "/nonexistent/robot.toml: cannot read the robot file");
+  }
+}
+
+}  // namespace
+}  // namespace cpgwalk
