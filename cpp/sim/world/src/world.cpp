@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "cpgwalk/engine/joint_layout.h"
+#include "cpgwalk/sim/model/coman_robot.h"
 #include "cpgwalk/sim/model/coman_spec.h"
 #include "cpgwalk/sim/physics/bullet_eigen.h"
 
@@ -49,9 +50,11 @@ MultiBodyRobot::Options robot_options(const WorldConfig& c) {
   MultiBodyRobot::Options o;
   o.fixed_base = c.fixed_base;
   if (c.coman) {
-    for (auto name : kJointNames) o.joint_order.emplace_back(name);
-    o.right_leg_roots = {"RHipSag"};
-    o.left_leg_roots = {"LHipSag"};
+    // robots/coman.toml: [[joints]] in vector order, [legs] roots.
+    const RobotSpec& robot = coman_robot();
+    for (const JointSpec& j : robot.joints) o.joint_order.push_back(j.name);
+    o.right_leg_roots = {robot.right_leg_root};
+    o.left_leg_roots = {robot.left_leg_root};
   }
   return o;
 }
