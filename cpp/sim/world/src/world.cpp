@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "cpgwalk/engine/joint_layout.h"
+#include "cpgwalk/sim/model/coman_robot.h"
 #include "cpgwalk/sim/model/coman_spec.h"
 #include "cpgwalk/sim/physics/bullet_eigen.h"
 
@@ -49,12 +50,17 @@ MultiBodyRobot::Options robot_options(const WorldConfig& c) {
   MultiBodyRobot::Options o;
   o.fixed_base = c.fixed_base;
   if (c.coman) {
-    for (auto name : kJointNames) o.joint_order.emplace_back(name);
-    // The leg groups start at the hips, or at the knees when only the shanks and feet
-    // self-collide (the thighs then join the body's group, which meets only the terrain).
-    const bool knees = c.physics.self_collision_below_knees_only;
-    o.right_leg_roots = {knees ? "RKneeSag" : "RHipSag"};
-    o.left_leg_roots = {knees ? "LKneeSag" : "LHipSag"};
+    // robots/coman.toml: [[joints]] in vector order, [legs] roots.
+    const RobotSpec& robot = coman_robot();
+    for (const JointSpec& j : robot.joints) o.joint_order.push_back(j.name);
+    o.right_leg_roots = {robot.right_leg_root};
+    o.left_leg_roots = {robot.left_leg_root};
+    if (c.physics.self_collision_below_knees_only) {
+      // The leg groups start at the knees: only the shanks and feet self-collide (the
+      // thighs join the body's group, which meets only the terrain).
+      o.right_leg_roots = {robot.joints.at(robot.joint_with_role(kRKneeSag)).name};
+      o.left_leg_roots = {robot.joints.at(robot.joint_with_role(kLKneeSag)).name};
+    }
   }
   return o;
 }
