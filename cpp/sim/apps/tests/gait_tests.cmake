@@ -35,7 +35,7 @@ gait_expect_usage_error(flag.param_out_of_range "--param: walk parameter 'com_he
 gait_expect_usage_error(flag.schedule_and_velocity "--schedule and --vx/--vy/--vtheta are exclusive"
   --vx 0.1 --schedule ${_gait_data_dir}/gait_schedule_ok.txt)
 gait_expect_usage_error(flag.unknown_physics
-  "--physics: unknown physics preset 'moon' \\(accepted: default, iterations20, anchor, dt200_rows\\)" --physics moon)
+  "--physics: unknown physics preset 'moon' \\(accepted: default, iterations20, anchor, dt200_rows, dt200_pruned\\)" --physics moon)
 gait_expect_usage_error(flag.iterations_out_of_range "--iterations" --iterations 0)
 gait_expect_usage_error(flag.model_missing "--model: cannot read" --model ${_gait_out_dir}/no_such.urdf)
 
