@@ -2,7 +2,7 @@
 `evaluation.settings.EvalSettings`) carries its own documentation: the help text of its
 command-line flag, the flag's older aliases, its choices, and for a training run whether
 it may change when the run is resumed. The console command generates one flag per field
-from these (`cli/flags.py`), as CleanRL's scripts generate theirs from their Args
+from these (`settings_flags.py`), as CleanRL's scripts generate theirs from their Args
 dataclass: adding a setting is adding a field."""
 from __future__ import annotations
 

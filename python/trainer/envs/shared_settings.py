@@ -2,7 +2,7 @@
 the same in every command), its help text and its type. A command's settings dataclass
 declares such a field with the function of that name and its own default, e.g.
 `observation_noise: float = observation_noise(0.1)`; `aliases` are the older flags the
-command took for it (accepted for a release, `cli/flags.py` says so in the help).
+command took for it (accepted for a release, `settings_flags.py` says so in the help).
 
 `tests/python/test_flag_vocabulary.py` holds every command to this vocabulary: a setting
 two commands share has one flag, and no flag names two settings."""
