@@ -10,6 +10,7 @@ import pytest
 
 from cpgwalk.cli import build_parser
 from cpgwalk.cli.flags import GIVEN, flag_name
+from cpgwalk.settings_flags import _Store, _Switch
 
 # The older names of shared settings, kept as aliases for a release: each must mean its
 # setting in every command that takes it (and no command may give it another meaning).
@@ -58,6 +59,15 @@ def test_every_command_is_listed():
             "compare-tables", "report", "symmetry", "curve", "manifest", "study run", "study status"} <= set(COMMANDS)
 
 
+def test_every_flag_is_generated_from_a_settings_dataclass():
+    """No command declares a flag by hand (`ap.add_argument("--x", ...)`): each comes from
+    a settings field (`add_settings_flags`), the analysis commands' too; positional
+    arguments may stay argparse's."""
+    hand_written = [(cmd, canonical(a)) for cmd, p in COMMANDS.items() for a in flag_actions(p)
+                    if not isinstance(a, (_Store, _Switch))]
+    assert hand_written == [], hand_written
+
+
 def test_a_flag_is_named_after_its_setting():
     bad = [(cmd, canonical(a), a.dest) for cmd, p in COMMANDS.items() for a in flag_actions(p)
            if canonical(a) != flag_name(a.dest)]
@@ -73,6 +83,9 @@ def test_a_setting_shared_by_commands_has_one_flag():
     # The settings the issue named are among the shared ones, each under its one name.
     for dest, commands_ in {"observation_noise": {"train", "evaluate", "play", "bench"},
                             "seed": {"train", "evaluate", "play", "demo", "bench", "sweep", "symmetry"},
+                            "seconds": {"demo", "bench", "play", "symmetry"},
+                            "out": {"figure", "export-policy", "push-forensics", "symmetry", "curve"},
+                            "out_dir": {"sweep", "report"},
                             "num_threads": {"train", "evaluate", "bench"},
                             "num_envs": {"train", "evaluate", "bench", "sweep"},
                             "physics_preset": {"train", "evaluate", "play", "bench"},
@@ -189,3 +202,37 @@ def test_an_error_names_the_flag_as_typed(flag, capsys):
     from cpgwalk import cli
     assert cli.main(["evaluate", "--policy", "baseline", flag, "-300"]) == 2
     assert f"cpgwalk: error: {flag}: a push force must be finite and >= 0 N, got -300.0" in capsys.readouterr().err
+
+
+def test_symmetry_takes_the_64_bit_seed_of_the_other_commands():
+    assert build_parser().parse_args(["symmetry", "p.pt", "--seed", str(2 ** 64 - 1)]).seed == 2 ** 64 - 1
+    for bad in ["-1", str(2 ** 64)]:
+        with pytest.raises(SystemExit):
+            build_parser().parse_args(["symmetry", "p.pt", "--seed", bad])
+
+
+def test_the_analysis_commands_read_as_before():
+    """The command lines the docs show parse to the values the analysis modules read
+    (repeated flags add up, a flag not given is its setting's default)."""
+    from pathlib import Path
+
+    from cpgwalk.analysis import study_report, symmetry, validation_curve
+    from cpgwalk.settings_flags import apply_defaults
+    args = build_parser().parse_args(["report", "--run", "ppo=a", "--run", "ppo+psl=b", "--out-dir", "o"])
+    apply_defaults(args, study_report.ReportSettings)
+    assert (args.run, args.out_dir, args.steps, args.threshold, args.smooth, args.symmetry, args.evaluation) == \
+        (["ppo=a", "ppo+psl=b"], Path("o"), 5_000_000, 4.0, 10, None, None)
+    args = build_parser().parse_args(["curve", "--run", "r1", "--run", "r2", "--validation", "v.jsonl",
+                                      "--out", "c.png"])
+    apply_defaults(args, validation_curve.CurveSettings)
+    assert (args.run, args.validation, args.point, args.out) == \
+        ([Path("r1"), Path("r2")], [Path("v.jsonl")], [], Path("c.png"))
+    args = build_parser().parse_args(["symmetry", "a.pt", "b.pt", "--out", "s.json"])
+    apply_defaults(args, symmetry.SymmetrySettings)
+    assert (args.policies, args.seconds, args.gait_seconds, args.seed, args.out) == \
+        ([Path("a.pt"), Path("b.pt")], 30.0, 120.0, 123, Path("s.json"))
+    args = build_parser().parse_args(["compare", "--reference", "baseline", "x.jsonl", "y.jsonl"])
+    assert (args.reference, args.files) == ("baseline", ["x.jsonl", "y.jsonl"])
+    for argv in (["report", "--out-dir", "o"], ["curve", "--run", "r", "--out", "c.png"], ["compare", "x.jsonl"]):
+        with pytest.raises(SystemExit):  # still required
+            build_parser().parse_args(argv)

@@ -23,11 +23,14 @@ episodes of different settings are not samples of one cell.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import sys
 from pathlib import Path
 
+from ..settings import setting
+from ..settings_flags import add_settings_flags, apply_defaults
 from .stats import fisher_exact, sign_test, welch
 
 Z95 = 1.96
@@ -144,12 +147,19 @@ def summarize(cells: dict, reference: str) -> str:
     return "\n".join(lines)
 
 
+@dataclasses.dataclass
+class CompareSettings:
+    """`cpgwalk compare`'s flags (its files are positional)."""
+    reference: str = setting(help="a string naming the reference policy, e.g. policy_20070400")
+
+
 def add_arguments(ap: argparse.ArgumentParser) -> None:
-    ap.add_argument("--reference", required=True, help="a string naming the reference policy, e.g. policy_20070400")
+    add_settings_flags(ap, CompareSettings)
     ap.add_argument("files", nargs="+", help="`cpgwalk evaluate --results` files")
 
 
 def run(args: argparse.Namespace) -> int:
+    apply_defaults(args, CompareSettings)
     try:
         cells, settings = read_episodes(args.files)
         print(compare(cells, args.reference))

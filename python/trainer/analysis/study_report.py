@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import dataclasses
 import json
 import math
 from collections import defaultdict
@@ -32,6 +33,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..settings import setting
+from ..settings_flags import add_settings_flags, apply_defaults
 from .stats import holm, mean_ci, t_quantile_975, welch
 
 COLOURS = {"ppo": "tab:green", "ppo+msl": "tab:red", "ppo+psl": "tab:blue"}
@@ -177,19 +180,27 @@ def evolution_figure(runs: dict[str, list[tuple[str, dict]]], out: Path, title: 
     plt.close(fig)
 
 
+@dataclasses.dataclass(kw_only=True)
+class ReportSettings:
+    """`cpgwalk report`'s flags."""
+    run: list[str] = setting(help="one run: its method (ppo, ppo+msl, ppo+psl) and its folder; repeat",
+                             kind="repeatable", metavar="METHOD=DIR")
+    steps: int = setting(5_000_000, help="cut every run here")
+    threshold: float = setting(4.0, help="reward per episode for the samples-needed column")
+    smooth: int = setting(10, help="updates averaged for 'at S steps' and the threshold")
+    title: str = setting("PPO, PPO+MSL, PPO+PSL on (b), 8 envs x 1,024 steps per update",
+                         help="the title of evolution.png")
+    symmetry: Path | None = setting(None, help="`cpgwalk symmetry --out` file: a table per method")
+    evaluation: Path | None = setting(None, help="a cpgwalk evaluate --results file of the final policies")
+    out_dir: Path = setting(help="the report's folder: report.md, report.json, evolution.png")
+
+
 def add_arguments(ap: argparse.ArgumentParser) -> None:
-    ap.add_argument("--run", action="append", required=True, metavar="METHOD=DIR",
-                    help="one run: its method (ppo, ppo+msl, ppo+psl) and its folder; repeat")
-    ap.add_argument("--steps", type=int, default=5_000_000, help="cut every run here")
-    ap.add_argument("--threshold", type=float, default=4.0, help="reward per episode for the samples-needed column")
-    ap.add_argument("--smooth", type=int, default=10, help="updates averaged for 'at S steps' and the threshold")
-    ap.add_argument("--title", default="PPO, PPO+MSL, PPO+PSL on (b), 8 envs x 1,024 steps per update")
-    ap.add_argument("--symmetry", type=Path, help="`cpgwalk symmetry --out` file: a table per method")
-    ap.add_argument("--evaluation", type=Path, help="a cpgwalk evaluate --results file of the final policies")
-    ap.add_argument("--out-dir", type=Path, required=True)
+    add_settings_flags(ap, ReportSettings)
 
 
 def run(args: argparse.Namespace) -> int:
+    apply_defaults(args, ReportSettings)
     runs: dict[str, list[tuple[str, dict]]] = defaultdict(list)
     for spec in args.run:
         method, sep, folder = spec.partition("=")

@@ -19,6 +19,7 @@ Two measures per policy:
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -26,6 +27,9 @@ from pathlib import Path
 import numpy as np
 
 from ..envs import ACTION_SIZE, OBSERVATION_BLOCKS, BatchedEnv
+from ..envs.shared_settings import seconds, seed
+from ..settings import setting
+from ..settings_flags import add_settings_flags, apply_defaults
 # torch and the policy files (rl) are imported where a policy is run, so that the console
 # parser, which declares this command's flags, does not load torch.
 
@@ -100,15 +104,22 @@ def gait_asymmetry(act, seconds: float, seed: int) -> dict:
     return out
 
 
+@dataclasses.dataclass
+class SymmetrySettings:
+    """`cpgwalk symmetry`'s flags (its policies are positional)."""
+    seconds: float = seconds(30.0, of="per env, for the action asymmetry (walks on (b))")
+    gait_seconds: float = setting(120.0, help="simulated time (s) per env, for the gait L-R asymmetry (walks on (a))")
+    seed: int = seed(123, of="the walks (the same for every policy and the baseline)")
+    out: Path | None = setting(None, help="JSON file of the table (seed, seconds and a row per policy)")
+
+
 def add_arguments(ap: argparse.ArgumentParser) -> None:
-    ap.add_argument("policies", nargs="+", type=Path)
-    ap.add_argument("--seconds", type=float, default=30.0, help="per env, for the action asymmetry")
-    ap.add_argument("--gait-seconds", type=float, default=120.0)
-    ap.add_argument("--seed", type=int, default=123)
-    ap.add_argument("--out", type=Path)
+    ap.add_argument("policies", nargs="+", type=Path, help="policy files (.pt)")
+    add_settings_flags(ap, SymmetrySettings)
 
 
 def run(args: argparse.Namespace) -> int:
+    apply_defaults(args, SymmetrySettings)
     import torch
 
     from ..rl.mirror import env_mirrors

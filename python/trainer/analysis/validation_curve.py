@@ -16,11 +16,15 @@ from __future__ import annotations
 
 import argparse
 import csv
+import dataclasses
 import json
 import re
 from pathlib import Path
 
 import numpy as np
+
+from ..settings import setting
+from ..settings_flags import add_settings_flags, apply_defaults
 
 
 def read_rows(path: Path) -> list[dict]:
@@ -106,15 +110,23 @@ def series(rows: list[dict], runs: list[str], points: dict[str, int],
     return out
 
 
+@dataclasses.dataclass(kw_only=True)
+class CurveSettings:
+    """`cpgwalk curve`'s flags."""
+    run: list[Path] = setting(help="a run folder (progress.csv); several for branches of one run", kind="repeatable")
+    validation: list[Path] = setting(help="a `cpgwalk evaluate --results` file of the validated policies; repeat",
+                                     kind="repeatable")
+    point: list[str] = setting(help="a policy's step count, where its file's name does not give it (the first "
+                               "run's); repeat", factory=list, kind="repeatable", metavar="STEPS=PATH")
+    out: Path = setting(help="PNG file to write")
+
+
 def add_arguments(ap: argparse.ArgumentParser) -> None:
-    ap.add_argument("--run", type=Path, action="append", required=True,
-                    help="a run folder (progress.csv); several for branches of one run")
-    ap.add_argument("--validation", type=Path, action="append", required=True)
-    ap.add_argument("--point", action="append", default=[], metavar="STEPS=PATH")
-    ap.add_argument("--out", type=Path, required=True)
+    add_settings_flags(ap, CurveSettings)
 
 
 def run(args: argparse.Namespace) -> int:
+    apply_defaults(args, CurveSettings)
     points = {}
     for spec in args.point:
         steps, sep, path = spec.partition("=")
