@@ -1,17 +1,12 @@
-"""COMAN's golden digests (tools/coman_golden.py, tests/golden/coman.json): the walks of the
+"""COMAN's golden digests (coman_golden.py beside this file, tests/golden/coman.json): the walks of the
 installed cpgwalk-gait, 2000 env steps on each scenario and the shipped policy's actions are
 byte-identical to the recorded ones. Every commit of the robot-file refactor (issue 30) must
 keep them; a deliberate change re-records them on main with its reason."""
-import importlib.util
 import json
-from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
-spec = importlib.util.spec_from_file_location("coman_golden", ROOT / "tools" / "coman_golden.py")
-golden = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(golden)
+import coman_golden as golden  # tests/python is on pytest's path (rootdir conftest)
 
 RECORDED = json.loads(golden.GOLDEN.read_text())["digests"]
 
@@ -21,7 +16,7 @@ NAMES = {f"gait/{w}" for w in golden.WALKS} | {f"env/{s}" for s in golden.SCENAR
 
 def recorded(name):
     if name not in RECORDED:
-        pytest.skip(f"{name} not recorded yet: python tools/coman_golden.py record --only {name.split('/')[0]}")
+        pytest.skip(f"{name} not recorded yet: python tests/python/coman_golden.py record --only {name.split('/')[0]}")
     return RECORDED[name]
 
 

@@ -2,9 +2,9 @@
 the robot-file refactor must leave byte-identical, recorded once and checked by every later
 commit.
 
-    python tools/coman_golden.py check            # compare with tests/golden/coman.json
-    python tools/coman_golden.py record           # rewrite it (only on purpose: see below)
-    python tools/coman_golden.py check --gait build/ctest/cpp/sim/apps/cpgwalk-gait
+    python tests/python/coman_golden.py check            # compare with tests/golden/coman.json
+    python tests/python/coman_golden.py record           # rewrite it (only on purpose: see below)
+    python tests/python/coman_golden.py check --gait build/ctest/cpp/sim/apps/cpgwalk-gait
 
 What is hashed:
   gait/<name>   the CSV that `cpgwalk-gait --csv` writes for the walks of the gait tests
@@ -20,7 +20,8 @@ What is hashed:
 
 A Python tool, not a C++ test, because two of the three digests are of Python-facing
 outputs (the bindings' BatchedEnv and the torch policy) and the third is of the installed
-binary; one file records and checks all three, and tests/python/test_golden.py runs `check`.
+binary; one file records and checks all three, and test_golden.py (beside it, importing it as a
+module: it lives with the tests, not in tools/) runs the same checks.
 
 The digests are exact, so they hold for one build configuration: g++ 12.2 (Debian
 bookworm), Bullet 3.24 double precision (libbullet-dev 3.24+dfsg-2), CMake's Release
@@ -45,7 +46,7 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 GOLDEN = ROOT / "tests" / "golden" / "coman.json"
 SCHEDULE = ROOT / "tests" / "cpp" / "data" / "gait_schedule_ok.txt"
 
@@ -154,7 +155,7 @@ def main(argv: list[str] | None = None) -> int:
     if a.action == "record":
         GOLDEN.parent.mkdir(parents=True, exist_ok=True)
         old = json.loads(GOLDEN.read_text())["digests"] if only and GOLDEN.exists() else {}
-        doc = {"about": "sha256 digests of COMAN's outputs: tools/coman_golden.py says what each is and what "
+        doc = {"about": "sha256 digests of COMAN's outputs: tests/python/coman_golden.py says what each is and what "
                         "it depends on. Re-record only on purpose, on main, with a reason in the commit.",
                "walk_seconds": float(WALK_SECONDS), "env_steps": ENV_STEPS, "recorded_with": versions(),
                "digests": {**old, **compute(a.gait, only)}}
