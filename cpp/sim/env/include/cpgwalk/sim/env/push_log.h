@@ -43,6 +43,8 @@ class PushLog {
   std::vector<PushEvent> take();
 
  private:
+  std::vector<PushEvent>::iterator first_pending();
+
   double window_s_;
   std::vector<PushEvent> events_;
 };
