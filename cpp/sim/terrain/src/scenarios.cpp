@@ -36,19 +36,17 @@ void level_pad(std::vector<double>& h, int nx, int ny, double spacing_m, double 
 }
 
 /// Flat ground under everything, so nothing falls forever.
-void add_floor(TerrainParts& parts, btMultiBodyDynamicsWorld& w, double z, double friction) {
+void add_floor(TerrainParts& parts, btMultiBodyDynamicsWorld& w, double z, double friction,
+               int group = kGroupTerrain) {
   parts.add_static(w, std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0.0), at(0, 0, z),
-                   friction);
+                   friction, false, group);
 }
 
-/// The floor well below a terrain, there for loose parts: the robot's fall ends an
-/// episode before it could reach it, so under `robot_ignores_floor_under_terrain` the
-/// robot's links are not tested against it.
-void add_floor_under_terrain(TerrainParts& parts, btMultiBodyDynamicsWorld& w, double z,
-                             const PhysicsSettings& s) {
-  parts.add_static(w, std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0.0), at(0, 0, z),
-                   s.ground_friction, false,
-                   s.robot_ignores_floor_under_terrain ? kGroupFloorGuard : kGroupTerrain);
+/// The group of the floor a terrain keeps well below it for loose parts: the robot's fall
+/// ends an episode before it could reach it, so under `robot_ignores_floor_under_terrain`
+/// the robot's links are not tested against it.
+int floor_under_terrain_group(const PhysicsSettings& s) {
+  return s.robot_ignores_floor_under_terrain ? kGroupFloorGuard : kGroupTerrain;
 }
 
 class ScenarioBase : public Scenario {
@@ -84,7 +82,7 @@ class UnevenScenario : public ScenarioBase {
     level_pad(h, n, n, kSpacing_m, -kHalfSize_m, -kHalfSize_m, 0, 0, kPad_m, kBump_m / 2);
     parts_.add_heightfield(w, n, n, kSpacing_m, -kHalfSize_m, -kHalfSize_m, std::move(h),
                            s.ground_friction);
-    add_floor_under_terrain(parts_, w, -0.5, s);
+    add_floor(parts_, w, -0.5, s.ground_friction, floor_under_terrain_group(s));
   }
   std::vector<Rect> objective_regions() const override { return {{-8, 8, -8, 8}}; }
 };
@@ -182,7 +180,7 @@ class IslandsScenario : public ScenarioBase {
     // A volume from the sea floor to the surface (z = 0), so nothing passes through it.
     auto water = std::make_unique<btBoxShape>(btVector3(10.0, 10.0, 0.25));
     water_ = parts_.add_sensor_volume(w, std::move(water), at(0, 0, -0.25));
-    add_floor_under_terrain(parts_, w, -0.5, s);
+    add_floor(parts_, w, -0.5, s.ground_friction, floor_under_terrain_group(s));
   }
   Eigen::Vector3d start_xy_yaw() const override {
     return {-0.5 * (kInner_m + kOuter_m), 0.0, 0.0};
