@@ -34,15 +34,21 @@ class EvaluateCommand:
     ray: Optional[str] = ray(None, of="the chunks as tasks (the results equal a local evaluation's)")
 
 
+def eval_settings(args: argparse.Namespace) -> tuple[EvalSettings, dict]:
+    """The EvalSettings of the flags given (validated, an error naming the flag as typed),
+    and which fields were given."""
+    given = given_settings(args, EvalSettings)
+    try:
+        return EvalSettings(**given).validate(), given
+    except ValueError as e:
+        raise ValueError(as_typed(args, EvalSettings, str(e))) from None
+
+
 def _evaluate(args: argparse.Namespace) -> int:
     from ..evaluation.runner import _record_dir_check, evaluate, load_policies
     from ..evaluation.settings import policies_physics
     from ..evaluation.table import markdown_table
-    given = given_settings(args, EvalSettings)
-    try:
-        settings = EvalSettings(**given).validate()
-    except ValueError as e:
-        raise ValueError(as_typed(args, EvalSettings, str(e))) from None
+    settings, given = eval_settings(args)
     flag = typed_flag(args, "num_threads")  # as typed: --num-threads or --threads
     cmd = settings_from_args(args, EvaluateCommand)
     threads = cmd.num_threads if cmd.num_threads is not None else min(2, os.cpu_count() or 1)

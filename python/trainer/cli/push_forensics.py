@@ -15,7 +15,8 @@ from ..evaluation.settings import EvalSettings
 from ..files import check_distinct, check_output_file, write_atomic
 from ..settings import setting
 from .common import policy_file
-from .flags import add_settings_flags, as_typed, given_settings, settings_from_args
+from .evaluate import eval_settings
+from .flags import add_settings_flags, settings_from_args
 
 
 @dataclass
@@ -32,11 +33,7 @@ def _push_forensics(args: argparse.Namespace) -> int:
     from ..evaluation.push_forensics import collect, markdown, tabulate
     from ..evaluation.runner import load_policies
     from ..evaluation.settings import policies_physics
-    given = given_settings(args, EvalSettings)
-    try:
-        settings = EvalSettings(**given).validate()
-    except ValueError as e:
-        raise ValueError(as_typed(args, EvalSettings, str(e))) from None
+    settings, given = eval_settings(args)
     cmd = settings_from_args(args, PushForensicsCommand)
     if not cmd.out:
         raise ValueError("--out: give the JSON file to write the pushes to")

@@ -36,6 +36,15 @@ def _typed(value, types) -> bool:
     return isinstance(value, types)
 
 
+def _check_fields(rec: dict, fields: dict, where: str, missing: str) -> None:
+    """ResultsMismatch naming the first of `fields` that `rec` lacks or holds with the wrong type."""
+    for field, types in fields.items():
+        if field not in rec:
+            raise ResultsMismatch(f"{where}: {missing} the field '{field}'")
+        if not _typed(rec[field], types):
+            raise ResultsMismatch(f"{where}: '{field}' = {rec[field]!r} has the wrong type")
+
+
 def check_record(rec: dict, where: str, cap_s: float) -> None:
     """ResultsMismatch naming the line and field of a record that is not what evaluate
     writes: missing fields, wrong types, non-finite numbers, out-of-range values (a
@@ -47,11 +56,7 @@ def check_record(rec: dict, where: str, cap_s: float) -> None:
         return
     if kind != "chunk":
         raise ResultsMismatch(f"{where}: unknown record type {kind!r} (expected 'chunk' or 'config')")
-    for field, types in _CHUNK_FIELDS.items():
-        if field not in rec:
-            raise ResultsMismatch(f"{where}: chunk record without the field '{field}'")
-        if not _typed(rec[field], types):
-            raise ResultsMismatch(f"{where}: '{field}' = {rec[field]!r} has the wrong type")
+    _check_fields(rec, _CHUNK_FIELDS, where, "chunk record without")
     if not (math.isfinite(rec["force_n"]) and rec["force_n"] >= 0):
         raise ResultsMismatch(f"{where}: 'force_n' = {rec['force_n']!r} must be a finite number >= 0")
     if rec["chunk"] < 0 or rec["seed"] < 0:
@@ -62,11 +67,7 @@ def check_record(rec: dict, where: str, cap_s: float) -> None:
         at = f"{where}: episode {i}"
         if not isinstance(ep, dict):
             raise ResultsMismatch(f"{at}: not an object")
-        for field, types in _EPISODE_FIELDS.items():
-            if field not in ep:
-                raise ResultsMismatch(f"{at}: without the field '{field}'")
-            if not _typed(ep[field], types):
-                raise ResultsMismatch(f"{at}: '{field}' = {ep[field]!r} has the wrong type")
+        _check_fields(ep, _EPISODE_FIELDS, at, "without")
         d = ep["duration_s"]
         if not (math.isfinite(d) and 0 <= d <= cap_s + _CAP_SLACK_S):
             raise ResultsMismatch(f"{at}: duration_s = {d!r} is outside [0, the cap {cap_s:g} s]")
