@@ -63,6 +63,21 @@ def test_bench_rollout_paths_reports_both_paths_and_the_ceiling():
         assert v["samples_per_s"] > 0 and v["fraction_of_ceiling"] == v["samples_per_s"] / ceiling
     assert b["ratio_cpp_to_python"] == b["cpp"]["samples_per_s"] / b["python"]["samples_per_s"]
     _error(run("bench", "--rollout-paths", "--train-updates", "0"), "--train-updates 0: --rollout-paths times")
+    _error(run("bench", "--rollout-paths", "--ray-workers", "3"), "--ray-workers 3: must be 0 or divide")
+
+
+@pytest.mark.slow  # starts a one-machine Ray cluster
+def test_bench_rollout_paths_on_ray_workers_adds_both_paths_there():
+    r = run("bench", "--rollout-paths", "--json", "--seconds", "0.2", "--train-updates", "1",
+            "--steps-per-env", "8", "--presets", "default", "--ray-workers", "2")
+    assert r.returncode == 0, r.stderr
+    b = json.loads(r.stdout)
+    for key, path in (("python_ray", "python"), ("cpp_ray", "cpp")):
+        v = b[key]
+        assert v["rollout"] == path and v["ray_workers"] == 2 and v["env_threads"] == 1 and v["batch"] == 8 * 8
+        assert v["samples_per_s"] > 0
+    assert b["python"]["ray_workers"] == 0 and b["cpp"]["ray_workers"] == 0
+    assert b["ratio_cpp_ray_to_python_ray"] == b["cpp_ray"]["samples_per_s"] / b["python_ray"]["samples_per_s"]
 
 
 # ---- bad input to the console command: exit 2, a message naming it, no traceback -------

@@ -6,6 +6,7 @@ against stable-baselines3 PPO on the same environment. Figures, never assertions
 `--soak` runs the long soak instead (soak.py)."""
 from __future__ import annotations
 
+import csv
 import json
 import os
 import platform
@@ -125,33 +126,40 @@ def pybullet_steps_per_s(seconds: float, time_step_s: float, iterations: int) ->
 
 
 def _recipe_samples_per_s(preset: str, updates: int, threads: int = 2, rollout: str = "python",
-                          steps_per_env: int | None = None) -> dict:
+                          steps_per_env: int | None = None, ray_workers: int = 0) -> dict:
     """Our Trainer on the shipped policy's recipe (the config saved in the shipped policy
     file: 8 envs x 1,024 steps, 5 epochs x 4 minibatches, [128, 128]), one warm-up update,
     then `updates` timed ones, with the envs on `threads` C++ threads and torch on 1, the
-    policy acting in torch (`rollout` python) or in the C++ env (cpp). `steps_per_env`
-    shortens the rollout (a quick check; the figure is then not the recipe's)."""
+    policy acting in torch (`rollout` python) or in the C++ env (cpp). `ray_workers` > 0:
+    the envs split over that many workers of a one-machine Ray cluster started here
+    (`--ray local --workers W`), `threads` env threads each; the cluster's start-up is not
+    in the figure. `steps_per_env` shortens the rollout (a quick check;
+    the figure is then not the recipe's)."""
     import dataclasses
     import tempfile
 
     from ..paths import SHIPPED_POLICY
     from ..rl.policy_file import LoadedPolicy
-    from ..rl.trainer import Trainer
     cfg = dataclasses.replace(LoadedPolicy(SHIPPED_POLICY).config, num_threads=threads, physics_preset=preset,
                               tensorboard=False, checkpoint_every=1_000_000, rollout=rollout)
+    if ray_workers:
+        cfg = dataclasses.replace(cfg, ray="local", workers=ray_workers)
     if steps_per_env is not None:
         cfg = dataclasses.replace(cfg, steps_per_env=steps_per_env, minibatches=1)
+    from ..rl.distributed import make_trainer
     with tempfile.TemporaryDirectory() as tmp:
-        trainer = Trainer(cfg, Path(tmp) / "run", quiet=True)
-        trainer.n_updates = 1
-        trainer.run()
+        trainer = make_trainer(cfg, Path(tmp) / "run", quiet=True)
         trainer.n_updates = 1 + updates
-        t0 = time.perf_counter()
         trainer.run()
-        wall = time.perf_counter() - t0
+        # The trainer's own clock per update (rollout, update, log): the timed updates are
+        # all but the first, whose wall time holds the warm-up.
+        with open(Path(tmp) / "run" / "progress.csv", newline="") as fh:
+            rows = list(csv.DictReader(fh))
+        wall = float(rows[-1]["wall_s"]) - float(rows[0]["wall_s"])
     samples = updates * cfg.batch_size
     return {"preset": preset, "rollout": rollout, "batch": cfg.batch_size, "updates": updates,
-            "env_threads": threads, "torch_threads": 1, "wall_s": wall, "samples_per_s": samples / wall}
+            "env_threads": threads, "torch_threads": 1, "ray_workers": ray_workers, "wall_s": wall,
+            "samples_per_s": samples / wall}
 
 
 def _learning_env_steps_per_s(preset: str, n: int, threads: int, seconds: float,
@@ -171,30 +179,47 @@ def _learning_env_steps_per_s(preset: str, n: int, threads: int, seconds: float,
     return n * steps / (time.perf_counter() - t0), env.control_period_s
 
 
-def rollout_paths(preset: str, seconds: float, updates: int, steps_per_env: int | None = None) -> dict:
+def rollout_paths(preset: str, seconds: float, updates: int, steps_per_env: int | None = None,
+                  ray_workers: int = 0) -> dict:
     """The two rollout paths side by side in one run (issue 27): the env-only ceiling (8
     envs, 2 threads, zero residuals) and training samples/s of the shipped recipe on 2
     cores with the policy acting in torch (python) and in the C++ env (cpp), each against
-    the ceiling, and cpp over python. Take the figures on an idle machine."""
+    the ceiling, and cpp over python; with `ray_workers`, both paths again on that many
+    local Ray workers of one env thread each (keys python_ray, cpp_ray). Take the figures
+    on an idle machine."""
     ceiling, _ = _learning_env_steps_per_s(preset, 8, 2, seconds)
     out: dict = {"preset": preset, "ceiling_env_steps_per_s_8_envs_2_threads": ceiling,
                  "ceiling_seconds": seconds}
-    for path in ("python", "cpp"):
-        r = _recipe_samples_per_s(preset, updates, 2, rollout=path, steps_per_env=steps_per_env)
-        out[path] = dict(r, fraction_of_ceiling=r["samples_per_s"] / ceiling)
+    for key, path, workers in rollout_path_runs(ray_workers):
+        r = _recipe_samples_per_s(preset, updates, 1 if workers else 2, rollout=path,
+                                  steps_per_env=steps_per_env, ray_workers=workers)
+        out[key] = dict(r, fraction_of_ceiling=r["samples_per_s"] / ceiling)
     out["ratio_cpp_to_python"] = out["cpp"]["samples_per_s"] / out["python"]["samples_per_s"]
+    if ray_workers:
+        out["ratio_cpp_ray_to_python_ray"] = out["cpp_ray"]["samples_per_s"] / out["python_ray"]["samples_per_s"]
     return out
+
+
+def rollout_path_runs(ray_workers: int) -> list[tuple[str, str, int]]:
+    """(result key, rollout path, Ray workers) of each training figure of rollout_paths."""
+    runs = [("python", "python", 0), ("cpp", "cpp", 0)]
+    if ray_workers:
+        runs += [("python_ray", "python", ray_workers), ("cpp_ray", "cpp", ray_workers)]
+    return runs
 
 
 def format_rollout_paths(r: dict) -> str:
     lines = [f"physics {r['preset']}: env-only ceiling, 8 envs on 2 threads, zero residuals: "
              f"{r['ceiling_env_steps_per_s_8_envs_2_threads']:8.0f} env steps/s"]
-    for path in ("python", "cpp"):
-        v = r[path]
-        lines.append(f"training, rollout {path:6s}: {v['samples_per_s']:8.0f} samples/s "
-                     f"({100 * v['fraction_of_ceiling']:.0f}% of the ceiling; {v['updates']} updates of {v['batch']}, "
-                     f"env threads {v['env_threads']}, torch threads {v['torch_threads']})")
+    for key, path, workers in rollout_path_runs(r.get("python_ray", {}).get("ray_workers", 0)):
+        v = r[key]
+        where = f"{workers} Ray workers x {v['env_threads']} env thread" if workers else f"env threads {v['env_threads']}"
+        lines.append(f"training, rollout {path:6s}{' on Ray' if workers else '       '}: {v['samples_per_s']:8.0f} "
+                     f"samples/s ({100 * v['fraction_of_ceiling']:.0f}% of the ceiling; {v['updates']} updates of "
+                     f"{v['batch']}, {where}, torch threads {v['torch_threads']})")
     lines.append(f"cpp / python: {r['ratio_cpp_to_python']:.2f}x")
+    if "ratio_cpp_ray_to_python_ray" in r:
+        lines.append(f"cpp / python on Ray: {r['ratio_cpp_ray_to_python_ray']:.2f}x")
     return "\n".join(lines)
 
 

@@ -38,6 +38,8 @@ class BenchCommand:
                                   "--train-updates timed updates per path")
     steps_per_env: Optional[int] = setting(None, help="with --rollout-paths: a shorter rollout than the recipe's "
                                            "1,024 (a quick check only)")
+    ray_workers: int = setting(0, help="with --rollout-paths: also both paths on this many workers of a "
+                               "one-machine Ray cluster (--ray local --workers N), one env thread each (0: none)")
     soak: bool = setting(False, help="instead: the soak run (all scenarios, pushes, noise, random residuals)")
     total_steps: int = total_steps(1_000_000, detail="of the soak", aliases=["--soak-steps"])
     num_threads: int = num_threads(2, detail="of the soak", aliases=["--soak-threads"])
@@ -60,7 +62,10 @@ def _bench(args: argparse.Namespace) -> int:
             raise ValueError(f"--train-updates {args.train_updates}: --rollout-paths times at least 1 update per path")
         if args.steps_per_env is not None and args.steps_per_env < 1:
             raise ValueError(f"--steps-per-env {args.steps_per_env}: must be >= 1")
-        r = rollout_paths(args.physics_preset[-1], args.seconds, args.train_updates, steps_per_env=args.steps_per_env)
+        if args.ray_workers < 0 or (args.ray_workers and 8 % args.ray_workers):
+            raise ValueError(f"--ray-workers {args.ray_workers}: must be 0 or divide the recipe's 8 envs (1, 2, 4, 8)")
+        r = rollout_paths(args.physics_preset[-1], args.seconds, args.train_updates, steps_per_env=args.steps_per_env,
+                          ray_workers=args.ray_workers)
         print(json.dumps(r, indent=2) if args.json else format_rollout_paths(r))
         return 0
     from ..bench.benchmarks import format_table, run_benchmarks
