@@ -11,6 +11,7 @@
 #include "cpgwalk/engine/walk_engine.h"
 #include "cpgwalk/sim/control/walk_controller.h"
 #include "cpgwalk/sim/model/coman_spec.h"
+#include "cpgwalk/sim/model/robot_lookup.h"
 #include "cpgwalk/sim/terrain/scenario.h"
 #include "cpgwalk/sim/world/world.h"
 
@@ -48,6 +49,11 @@ PYBIND11_MODULE(_core, m) {
   m.def("physics_steps_per_update", &physics_steps_per_update, py::arg("time_step_s"),
         "Physics steps per walk-engine update at this physics step: round(ENGINE_UPDATE_PERIOD_S / time_step_s), "
         "at least 1; ValueError for a time step outside (0, MAX_TIME_STEP_S].");
+  m.def("find_robot_file", &find_robot_file, py::arg("name"), py::arg("directories"),
+        "The robot file <name>.toml in the first of the directories holding one; ValueError naming the "
+        "robot, the known robots and the directories otherwise.");
+  m.def("known_robots", &known_robots, py::arg("directories"),
+        "Every robot name (<name>.toml) in the directories, sorted.");
   m.attr("NOMINAL_POSE_RAD") = Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(
       coman_spec().nominal_pose_rad.data(), kJointCount));
 

@@ -1,5 +1,6 @@
 """Where the package's files are: the COMAN model (assets/, installed beside the compiled
-module `_core`) and the shipped policies (policies/, beside this file)."""
+module `_core`), the robot files (robots/, beside it too) and the shipped policies
+(policies/, beside this file)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -60,3 +61,20 @@ def assets_dir() -> Path:
 def coman_urdf() -> str:
     """Path of the COMAN model shipped with the package."""
     return str(assets_dir() / "coman" / "coman.urdf")
+
+
+def robots_dir() -> Path:
+    """Folder of the installed robot files (``robots/`` in the source tree), beside the
+    assets their URDF paths point into."""
+    return Path(_core.__file__).resolve().parent / "robots"
+
+
+def robot_file(name: str) -> Path:
+    """The robot file of a robot name ('coman'). ValueError naming the robot and the
+    known ones if there is none (the lookup is the C++ one, sim::find_robot_file)."""
+    return Path(_core.find_robot_file(name, [str(robots_dir())]))
+
+
+def robot_names() -> list[str]:
+    """The robots the package has a file for."""
+    return list(_core.known_robots([str(robots_dir())]))

@@ -21,7 +21,8 @@ if(DEFINED SKBUILD)
   install(TARGETS cpgwalk-gait DESTINATION ${SKBUILD_SCRIPTS_DIR})
 else()
   # Build-tree runs fall back to the source assets.
-  target_compile_definitions(cpgwalk-gait PRIVATE CPGWALK_DEFAULT_ASSETS_DIR="${CPGWALK_SOURCE_ASSETS_DIR}")
+  target_compile_definitions(cpgwalk-gait PRIVATE CPGWALK_DEFAULT_ASSETS_DIR="${CPGWALK_SOURCE_ASSETS_DIR}"
+                                                 CPGWALK_DEFAULT_ROBOTS_DIR="${CPGWALK_SOURCE_ROBOTS_DIR}")
 endif()
 
 if(CPGWALK_BUILD_TESTS)

@@ -34,6 +34,11 @@ std::string canonical(const std::string& path) {
   return ::realpath(path.c_str(), buf) ? std::string(buf) : path;
 }
 
+bool is_directory(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
+
 }  // namespace
 
 bool is_regular_file(const std::string& path) {
@@ -63,6 +68,23 @@ std::string find_coman_model(std::vector<std::string>* searched) {
   if (is_regular_file(source)) return source;
 #endif
   return {};
+}
+
+std::vector<std::string> robot_directories() {
+  std::vector<std::string> dirs;
+  if (const char* env = std::getenv("CPGWALK_ROBOTS"); env && *env) {
+    if (is_directory(env)) dirs.emplace_back(env);
+    return dirs;
+  }
+  if (const std::string dir = executable_dir(); !dir.empty()) {
+    for (const std::string& path : glob_paths(dir + "/../lib*/python3*/*-packages/cpgwalk/robots")) {
+      if (is_directory(path)) dirs.push_back(canonical(path));
+    }
+  }
+#ifdef CPGWALK_DEFAULT_ROBOTS_DIR
+  if (is_directory(CPGWALK_DEFAULT_ROBOTS_DIR)) dirs.emplace_back(CPGWALK_DEFAULT_ROBOTS_DIR);
+#endif
+  return dirs;
 }
 
 }  // namespace cpgwalk::apps
