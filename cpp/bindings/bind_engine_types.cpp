@@ -11,6 +11,7 @@
 
 #include "bind.h"
 #include "checks.h"
+#include "convert.h"
 #include "cpgwalk/engine/footstep_planner.h"
 #include "cpgwalk/engine/velocity_command.h"
 #include "cpgwalk/engine/walk_command.h"
@@ -156,8 +157,9 @@ void bind_pose(py::module_& m) {
 }
 
 void bind_parameters(py::module_& m) {
+  // COMAN's table: the engine's shared rows with robots/coman.toml's [engine] rows.
   py::list table, names;
-  for (const ParamInfo& p : param_table()) {
+  for (const ParamInfo& p : *coman_engine_config().robot.params) {
     table.append(param_dict(p));
     names.append(std::string(p.name));
   }
@@ -167,9 +169,9 @@ void bind_parameters(py::module_& m) {
   // Every error from C++ (unknown name, out of bounds, NaN) is std::invalid_argument,
   // which pybind11 turns into ValueError with the message naming the parameter.
   py::class_<WalkParameters>(m, "WalkParameters",
-                             "A full set of walk-engine parameters (see PARAMETERS), starting at the defaults.")
+                             "A full set of walk-engine parameters (see PARAMETERS), starting at COMAN's defaults.")
       .def(py::init([](const std::optional<py::dict>& values) {
-             WalkParameters w;
+             WalkParameters w(coman_engine_config().robot.params);
              if (values) {
                for (auto item : *values) {
                  const std::string name = py::cast<std::string>(item.first);

@@ -10,6 +10,7 @@
 
 #include "bind.h"
 #include "checks.h"
+#include "convert.h"
 #include "cpgwalk/engine/velocity_command.h"
 #include "cpgwalk/engine/walk_engine.h"
 
@@ -23,9 +24,12 @@ namespace {
 constexpr double kMaxRate = 35.0;
 
 void bind_config(py::module_& m) {
-  py::class_<EngineConfig>(m, "EngineConfig", "Fixed facts about the robot and the engine's numerics.")
-      .def(py::init<>())
-      .def_readwrite("com_above_waist_m", &EngineConfig::com_above_waist_m)
+  py::class_<EngineConfig>(m, "EngineConfig", "Fixed facts about the robot (COMAN's) and the engine's numerics.")
+      .def(py::init([] { return coman_engine_config(); }))
+      .def_property(
+          "com_above_waist_m", [](const EngineConfig& c) { return c.robot.com_above_waist_m; },
+          [](EngineConfig& c, double v) { c.robot.com_above_waist_m = v; },
+          "whole-body COM above the waist origin when standing (m), from the robot file")
       .def_readwrite("gravity_mps2", &EngineConfig::gravity_mps2)
       .def_readwrite("com_harmonics", &EngineConfig::com_harmonics, "N of the COM oscillators")
       .def_readwrite("fit_samples", &EngineConfig::fit_samples, "ZMP reference samples per step")
@@ -101,7 +105,8 @@ void bind_engine(py::module_& m) {
   py::class_<WalkEngine>(m, "WalkEngine",
                          "The CPG-ZMP walk engine: reads attitude and foot forces, writes joint targets. "
                          "Not thread-safe: use one engine per thread.")
-      .def(py::init<EngineConfig>(), py::arg("config") = EngineConfig{})
+      .def(py::init([](const std::optional<EngineConfig>& c) { return WalkEngine(c ? *c : coman_engine_config()); }),
+           py::arg("config") = py::none(), "COMAN's engine unless a config is given.")
       .def("set_command",
            [](WalkEngine& e, const WalkCommand& c) {
              // The C++ filter clamps (the learning env's steering relies on it); a caller
@@ -157,12 +162,13 @@ void bind_engine(py::module_& m) {
       .def_property_readonly("state_duration_s", [](const WalkEngine& e) { return e.state_machine().state_duration_s(); })
       .def_static("standing_pose",
                   [](const std::optional<WalkParameters>& p) {
-                    return to_numpy(WalkEngine::standing_pose(p ? *p : WalkParameters{}));
+                    const EngineConfig& c = coman_engine_config();
+                    return to_numpy(p ? WalkEngine::standing_pose(c, *p) : WalkEngine::standing_pose(c));
                   },
                   py::arg("parameters") = py::none(),
                   "Joint targets (23,) of the standing pose; ValueError if the parameters make it unreachable.");
-  m.def("upper_body_pose", [] { return to_numpy(upper_body_pose()); },
-        "Waist, arm and elbow angles of the standing pose (23,), legs zero.");
+  m.def("upper_body_pose", [] { return to_numpy(coman_engine_config().robot.upper_body_pose); },
+        "Waist, arm and elbow angles of COMAN's standing pose (23,), legs zero (robots/coman.toml).");
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <pybind11/eigen.h>
 
+#include "cpgwalk/sim/model/engine_robot.h"
+
 namespace cpgwalk::bindings {
 namespace py = pybind11;
 namespace {
@@ -42,13 +44,12 @@ pybind11::dict contact_counts_dict(const sim::ContactCounts& c) {
   return d;
 }
 
+const engine::EngineConfig& coman_engine_config() {
+  static const engine::EngineConfig config = sim::engine_config(sim::coman_robot());
+  return config;
+}
+
 pybind11::dict physics_dict(const sim::PhysicsSettings& p) {
-  auto gains = [](const sim::ServoGains& g) {
-    py::dict d;
-    d["kp_nm_per_rad"] = g.kp_nm_per_rad;
-    d["kd_nms_per_rad"] = g.kd_nms_per_rad;
-    return d;
-  };
   py::dict d;
   d["time_step_s"] = p.time_step_s;
   d["solver_iterations"] = p.solver_iterations;
@@ -70,8 +71,6 @@ pybind11::dict physics_dict(const sim::PhysicsSettings& p) {
   d["servo_rows_on_legs"] = p.servo_rows_on_legs;
   d["self_collision_below_knees_only"] = p.self_collision_below_knees_only;
   d["robot_ignores_floor_under_terrain"] = p.robot_ignores_floor_under_terrain;
-  d["servo"] = gains(p.servo);
-  d["ankle_servo"] = gains(p.ankle_servo);
   return d;
 }
 
@@ -89,7 +88,7 @@ sim::WorldConfig make_config(const std::string& scenario, std::uint64_t seed, co
   if (iterations) c.physics.solver_iterations = *iterations;
   if (gravity) c.physics.gravity_mps2 = *gravity;
   c.observation_noise = noise;
-  c.coman = coman;
+  c.robot = coman ? &sim::coman_robot() : nullptr;
   c.fixed_base = fixed_base;
   if (base_position) c.base_position_m = *base_position;
   return c;

@@ -17,6 +17,7 @@ if(CPGWALK_WITH_SIM)
   add_executable(cpgwalk_tests
     test_model.cpp
     test_robot_file.cpp
+    test_robot_wiring.cpp
     test_standing.cpp
     test_dynamics.cpp
     test_servo.cpp

@@ -60,7 +60,7 @@ TEST(Inertia, NonDiagonalTensorGivesTheRightAngularResponse) {
   WorldConfig c;
   c.scenario = "a";
   c.model_path = test::test_data("skewed_inertia.urdf");
-  c.coman = false;
+  c.robot = nullptr;
   c.base_position_m = Eigen::Vector3d(0, 0, 2);
   c.physics.gravity_mps2 = 0.0;
   World w(c);

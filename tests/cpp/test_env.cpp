@@ -10,6 +10,7 @@
 #include "cpgwalk/sim/env/env_layout.h"
 #include "cpgwalk/sim/env/locomotion_env.h"
 #include "cpgwalk/sim/env/observation_terms.h"
+#include "cpgwalk/sim/model/engine_robot.h"
 #include "test_util.h"
 
 namespace cpgwalk::sim {
@@ -181,7 +182,7 @@ TEST(LocomotionEnv, TheZeroActionIsTheBaseline) {
   }
   EXPECT_EQ(env.world().base_state().position_m, world.base_state().position_m);
   for (std::size_t i = 0; i < engine::kParamCount; ++i) {
-    EXPECT_EQ(env.controller().engine().parameters().values()[i], engine::param_table()[i].default_value);
+    EXPECT_EQ(env.controller().engine().parameters().values()[i], sim::robot_param_table(sim::coman_robot())[i].default_value);
   }
   for (double r : env.controller().filtered_residuals()) EXPECT_EQ(r, 0.0);
 }

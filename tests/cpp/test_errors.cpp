@@ -8,6 +8,7 @@
 #include "cpgwalk/sim/control/walk_controller.h"
 #include "cpgwalk/sim/env/batched_env.h"
 #include "cpgwalk/sim/env/mlp_policy.h"
+#include "cpgwalk/sim/model/engine_robot.h"
 #include "test_util.h"
 
 namespace cpgwalk::sim {
@@ -146,7 +147,7 @@ TEST(Errors, BatchedEnvResourceBounds) {
 }
 
 TEST(Errors, EngineUpdateBounds) {
-  engine::WalkEngine e;
+  engine::WalkEngine e(sim::engine_config(sim::coman_robot()));
   e.set_walking(true);
   engine::EngineInput in;
   in.dt_s = 1e300;  // used to loop over the state machine's timer for ever

@@ -1,7 +1,7 @@
 // The robot file parser (cpp/sim/model/robot_file.cpp) and COMAN's robot file
-// (robots/coman.toml): the file holds exactly the numbers the code held as literals before
-// it existed, bit for bit, and a bad file fails with a message naming the file, the line,
-// the field, the value and what is accepted.
+// (robots/coman.toml): the file holds exactly COMAN's numbers, bit for bit (the goldens
+// depend on them), and a bad file fails with a message naming the file, the line, the
+// field, the value and what is accepted.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,11 +13,11 @@
 
 #include "cpgwalk/engine/walk_engine.h"
 #include "cpgwalk/engine/walk_parameters.h"
-#include "cpgwalk/sim/control/fall_detector.h"
 #include "cpgwalk/sim/model/coman_robot.h"
 #include "cpgwalk/sim/model/coman_spec.h"
+#include "cpgwalk/sim/model/engine_robot.h"
 #include "cpgwalk/sim/model/robot_file.h"
-#include "cpgwalk/sim/physics/physics_settings.h"
+#include "engine_test_robot.h"
 
 namespace cpgwalk {
 namespace {
@@ -71,9 +71,8 @@ TEST(RobotFile, ComanFramesAreTheComanSpecFrames) {
   EXPECT_EQ(s.torso_frame, sim::coman_spec().torso_frame);
 }
 
-TEST(RobotFile, ComanServoGainsAreThePhysicsSettingsGains) {
+TEST(RobotFile, ComanServoGainsAreStiffWithSofterAnkles) {
   const sim::RobotSpec s = sim::load_robot_file(kComanFile);
-  const sim::PhysicsSettings p;
   EXPECT_BITS(s.default_kp_nm_per_rad, 1000.0);
   EXPECT_BITS(s.default_kd_nms_per_rad, 20.0);
   for (std::size_t j = 0; j < kJointCount; ++j) {
@@ -81,8 +80,6 @@ TEST(RobotFile, ComanServoGainsAreThePhysicsSettingsGains) {
     SCOPED_TRACE(std::string(kJointNames[j]));
     EXPECT_BITS(s.joints[j].kp_nm_per_rad, ankle ? 500.0 : 1000.0);
     EXPECT_BITS(s.joints[j].kd_nms_per_rad, ankle ? 5.0 : 20.0);
-    EXPECT_BITS(s.joints[j].kp_nm_per_rad, ankle ? p.ankle_servo.kp_nm_per_rad : p.servo.kp_nm_per_rad);
-    EXPECT_BITS(s.joints[j].kd_nms_per_rad, ankle ? p.ankle_servo.kd_nms_per_rad : p.servo.kd_nms_per_rad);
   }
 }
 
@@ -106,14 +103,10 @@ TEST(RobotFile, ComanLegsStandingAndFallHeightAreTheLiterals) {
   EXPECT_BITS(s.leg_geometry.ankle_to_sole_m, g.ankle_to_sole_m);
 
   EXPECT_BITS(s.fall_height_m, 0.30);
-  EXPECT_BITS(s.fall_height_m, sim::FallRule{}.min_base_height_m);
   EXPECT_BITS(s.com_above_base_m, 0.0318);
-  EXPECT_BITS(s.com_above_base_m, engine::EngineConfig{}.com_above_waist_m);
-  const engine::JointTargets pose = engine::upper_body_pose();
   for (std::size_t j = 0; j < kJointCount; ++j) {
     SCOPED_TRACE(std::string(kJointNames[j]));
-    if (is_leg_joint(static_cast<int>(j))) EXPECT_BITS(s.upper_body_pose_rad[j], 0.0);
-    else EXPECT_BITS(s.upper_body_pose_rad[j], pose[j]);
+    if (j != kRShLat && j != kLShLat && j != kRElbj && j != kLElbj) EXPECT_BITS(s.upper_body_pose_rad[j], 0.0);
   }
   EXPECT_BITS(s.upper_body_pose_rad[kRShLat], -0.15);
   EXPECT_BITS(s.upper_body_pose_rad[kLShLat], 0.15);
@@ -121,13 +114,14 @@ TEST(RobotFile, ComanLegsStandingAndFallHeightAreTheLiterals) {
   EXPECT_BITS(s.upper_body_pose_rad[kLElbj], -0.4);
 }
 
-TEST(RobotFile, ComanWalkParametersAreTheEngineTable) {
+TEST(RobotFile, ComanWalkParametersFillTheRowsTheEngineLeavesToTheRobot) {
   const sim::RobotSpec s = sim::load_robot_file(kComanFile);
   ASSERT_EQ(s.params.size(), 5u);
   // By name: a TOML table has no order.
   const double literal[5][3] = {{3.0, 0.0, 8.0}, {0.52, 0.44, 0.55}, {0.1452, 0.12, 0.20},
                                 {60.0, 5.0, 400.0}, {0.015, 0.0, 0.04}};
   const char* names[5] = {"arm_swing", "com_height", "foot_separation", "touchdown_force", "zmp_inset"};
+  const engine::ParamTable table = sim::robot_param_table(s);
   for (int i = 0; i < 5; ++i) {
     const sim::ParamOverride& o = s.params[i];
     SCOPED_TRACE(o.name);
@@ -135,15 +129,38 @@ TEST(RobotFile, ComanWalkParametersAreTheEngineTable) {
     EXPECT_BITS(o.default_value, literal[i][0]);
     EXPECT_BITS(o.lower, literal[i][1]);
     EXPECT_BITS(o.upper, literal[i][2]);
-    bool found = false;
-    for (const auto& info : engine::param_table()) {
-      if (info.name != o.name) continue;
-      found = true;
-      EXPECT_BITS(o.default_value, info.default_value);
-      EXPECT_BITS(o.lower, info.lower);
-      EXPECT_BITS(o.upper, info.upper);
-    }
-    EXPECT_TRUE(found);
+    const engine::Param p = engine::WalkParameters::from_name(o.name);
+    EXPECT_TRUE(engine::robot_sets(p));  // the shared table leaves it to the robot
+    const engine::ParamInfo& row = table[static_cast<std::size_t>(p)];
+    EXPECT_BITS(row.default_value, o.default_value);
+    EXPECT_BITS(row.lower, o.lower);
+    EXPECT_BITS(row.upper, o.upper);
+  }
+  // The other rows are the shared table's.
+  for (std::size_t i = 0; i < engine::kParamCount; ++i) {
+    if (engine::robot_sets(static_cast<engine::Param>(i))) continue;
+    EXPECT_BITS(table[i].default_value, engine::param_table()[i].default_value);
+  }
+}
+
+TEST(RobotFile, TheEngineTestRobotIsComansFile) {
+  // The engine-only tests drive a hand-built COMAN (engine_test_robot.h): it must be
+  // exactly what the robot file gives the engine.
+  const engine::RobotModel file = sim::engine_robot_model(sim::load_robot_file(kComanFile));
+  const engine::RobotModel hand = test::coman_test_robot();
+  EXPECT_BITS(file.com_above_waist_m, hand.com_above_waist_m);
+  EXPECT_BITS(file.legs.hip_pitch_offset_y_m, hand.legs.hip_pitch_offset_y_m);
+  EXPECT_BITS(file.legs.hip_roll_offset_y_m, hand.legs.hip_roll_offset_y_m);
+  EXPECT_BITS(file.legs.thigh_upper_m, hand.legs.thigh_upper_m);
+  EXPECT_BITS(file.legs.thigh_lower_m, hand.legs.thigh_lower_m);
+  EXPECT_BITS(file.legs.shank_m, hand.legs.shank_m);
+  EXPECT_BITS(file.legs.ankle_to_sole_m, hand.legs.ankle_to_sole_m);
+  for (std::size_t j = 0; j < kJointCount; ++j) EXPECT_BITS(file.upper_body_pose[j], hand.upper_body_pose[j]);
+  for (std::size_t i = 0; i < engine::kParamCount; ++i) {
+    SCOPED_TRACE(std::string((*file.params)[i].name));
+    EXPECT_BITS((*file.params)[i].default_value, (*hand.params)[i].default_value);
+    EXPECT_BITS((*file.params)[i].lower, (*hand.params)[i].lower);
+    EXPECT_BITS((*file.params)[i].upper, (*hand.params)[i].upper);
   }
 }
 
@@ -246,6 +263,12 @@ TEST(RobotFileErrors, WalkParameterMustBeKnownAndItsDefaultInsideItsBounds) {
              "[engine] com_height: default 0.6 must be in [0.44, 0.55]");
   EXPECT_HAS(error_of(edited("com_height = [0.52, 0.44, 0.55]", "com_height = [0.52, 0.44]")),
              "[engine] com_height: expected [default, lower, upper], got 2 values");
+}
+
+TEST(RobotFileErrors, AParameterTheEngineLeavesToTheRobotMustBeSet) {
+  const std::string e = error_of(edited("touchdown_force = [60.0, 5.0, 400.0]", ""));
+  EXPECT_HAS(e, "bad.toml:");
+  EXPECT_HAS(e, "[engine] touchdown_force: missing (the walk engine's table leaves its [default, lower, upper] to the robot)");
 }
 
 TEST(RobotFileErrors, UpperBodyPoseNeedsRoles) {

@@ -35,7 +35,7 @@ inline sim::WorldConfig pendulum_config() {
   sim::WorldConfig c;
   c.scenario = "a";
   c.model_path = test_data("pendulum.urdf");
-  c.coman = false;
+  c.robot = nullptr;
   c.fixed_base = true;
   c.base_position_m = Eigen::Vector3d(0, 0, 1.5);
   return c;

@@ -11,6 +11,7 @@
 #include "cpgwalk/engine/footstep_planner.h"
 #include "cpgwalk/engine/velocity_command.h"
 #include "cpgwalk/engine/walk_parameters.h"
+#include "engine_test_robot.h"
 
 namespace cpgwalk::engine {
 namespace {
@@ -73,7 +74,7 @@ TEST(VelocityCommand, LimitsAsVelocitiesAreExactlyTheEdges) {
 /// Feet midpoints after each of `n` planned steps (the first on `first` support foot),
 /// starting side by side at the origin.
 std::vector<Pose2> midpoints_after_steps(const WalkCommand& c, Foot first, int n) {
-  const double sep = param_info(Param::kFootSeparation).default_value;
+  const double sep = test::test_parameters()[Param::kFootSeparation];
   Pose2 right{0.0, -0.5 * sep, 0.0}, left{0.0, 0.5 * sep, 0.0};
   std::vector<Pose2> mids;
   Foot support = first;

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "cpgwalk/engine/walk_engine.h"
+#include "engine_test_robot.h"
 
 namespace cpgwalk::engine {
 namespace {
@@ -32,7 +33,7 @@ struct GridResult {
 };
 
 GridResult walk_engine_only(const WalkCommand& cmd, int steps) {
-  WalkEngine e;
+  WalkEngine e(test::test_engine_config());
   e.set_command(cmd);
   e.set_walking(true);
   GridResult r;
@@ -78,7 +79,7 @@ TEST(WalkEngine, ZmpStaysInsideTheSupportSoleAcrossTheCommandRange) {
 }
 
 TEST(WalkEngine, StepsLastTheCommandedDurationAndFollowThePhaseShares) {
-  WalkEngine e;
+  WalkEngine e(test::test_engine_config());
   WalkCommand c;
   c.step_length_m = 0.04;
   c.duration_s = 0.3;
@@ -102,7 +103,7 @@ TEST(WalkEngine, StepsLastTheCommandedDurationAndFollowThePhaseShares) {
 }
 
 TEST(WalkEngine, ANewCommandTakesEffectOnlyAtTheStartOfInitSingleSupport) {
-  WalkEngine e;
+  WalkEngine e(test::test_engine_config());
   e.set_walking(true);
   while (e.output().state != WalkState::kSingleSupport) e.update(input());
   const WalkCommand before = e.step_plan().command;
@@ -119,7 +120,7 @@ TEST(WalkEngine, ANewCommandTakesEffectOnlyAtTheStartOfInitSingleSupport) {
 }
 
 TEST(WalkEngine, ReturnsToIdleAndSettlesBetweenTheFeet) {
-  WalkEngine e;
+  WalkEngine e(test::test_engine_config());
   WalkCommand c;
   c.step_length_m = 0.05;
   e.set_command(c);
@@ -140,7 +141,7 @@ TEST(WalkEngine, ReturnsToIdleAndSettlesBetweenTheFeet) {
 }
 
 TEST(WalkEngine, EarlyTouchdownEndsSingleSupportAndKeepsTheFootWhereItLanded) {
-  WalkEngine e;
+  WalkEngine e(test::test_engine_config());
   WalkCommand c;
   c.step_length_m = 0.06;
   e.set_command(c);
@@ -181,7 +182,7 @@ TEST(WalkEngine, FootstepsFollowTheCommandOverTwoSteps) {
 }
 
 TEST(Stabilizer, ATiltIsCorrectedInTheRightDirectionOnEachAxis) {
-  WalkParameters p;
+  WalkParameters p = test::test_parameters();
   p.set(Param::kWaistShare, 0.3);
   p.set(Param::kArmShare, 0.3);
   const StabilizerOutput none = stabilize({}, p);
@@ -227,9 +228,9 @@ TEST(Stabilizer, AttitudeFromTheWaistOrientation) {
 }
 
 TEST(WalkParameters, BoundsAreEnforcedWithTheParameterNamed) {
-  WalkParameters p;
+  WalkParameters p = test::test_parameters();
   for (std::size_t i = 0; i < kParamCount; ++i) {
-    const ParamInfo& info = param_table()[i];
+    const ParamInfo& info = p.info(static_cast<Param>(i));
     EXPECT_LE(info.lower, info.default_value) << info.name;
     EXPECT_GE(info.upper, info.default_value) << info.name;
     EXPECT_EQ(WalkParameters::from_name(info.name), static_cast<Param>(i));
@@ -243,13 +244,13 @@ TEST(WalkParameters, BoundsAreEnforcedWithTheParameterNamed) {
   EXPECT_THROW(p.set(Param::kPitchKp, NAN), std::invalid_argument);
   EXPECT_THROW(p.set_clamped(Param::kPitchKp, NAN), std::invalid_argument);
   p.set_clamped(Param::kPitchKp, 99.0);
-  EXPECT_EQ(p[Param::kPitchKp], param_info(Param::kPitchKp).upper);
+  EXPECT_EQ(p[Param::kPitchKp], p.info(Param::kPitchKp).upper);
   EXPECT_THROW(WalkParameters::from_name("no_such"), std::invalid_argument);
 }
 
 TEST(WalkEngine, AnUnreachableLegDegradesGracefully) {
-  EngineConfig cfg;
-  cfg.legs.shank_m = 0.12;  // a leg too short for the default COM height
+  EngineConfig cfg = test::test_engine_config();
+  cfg.robot.legs.shank_m = 0.12;  // a leg too short for the default COM height
   WalkEngine e(cfg);
   e.set_walking(true);
   for (int i = 0; i < 100; ++i) e.update(input());
@@ -261,7 +262,7 @@ TEST(WalkEngine, AnUnreachableLegDegradesGracefully) {
 }
 
 TEST(WalkEngine, BadInputIsRejected) {
-  WalkEngine e;
+  WalkEngine e(test::test_engine_config());
   EngineInput in = input();
   in.dt_s = 0.0;
   EXPECT_THROW(e.update(in), std::invalid_argument);

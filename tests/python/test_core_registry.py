@@ -30,8 +30,8 @@ def test_physics_presets_carry_every_setting():
     assert d["articulated_warmstarting_factor"] == 0.0 and d["global_cfm"] == 0.0
     assert d["time_step_s"] == _core.DEFAULT_TIME_STEP_S
     assert d["solver_iterations"] == _core.DEFAULT_SOLVER_ITERATIONS
-    assert d["servo"] == {"kp_nm_per_rad": 1000.0, "kd_nms_per_rad": 20.0}
-    assert d["ankle_servo"] == {"kp_nm_per_rad": 500.0, "kd_nms_per_rad": 5.0}
+    # The servo gains are the robot's (robots/coman.toml), no preset's.
+    assert not any("servo" in k and k != "servo_rows_on_legs" for k in d)
     it20 = _core.physics_settings("iterations20")
     assert it20["solver_iterations"] == 20
     assert {k: v for k, v in it20.items() if k != "solver_iterations"} == \

@@ -26,19 +26,20 @@ double zmp_reference(double t, double t_on, double t_off, double t_end, double f
   return at + (to - at) * (t - t_off) / (t_end - t_off);
 }
 
-}  // namespace
-
-JointTargets upper_body_pose() {
-  JointTargets q{};
-  q[kRShLat] = -0.15;  // arms slightly out, clear of the hips
-  q[kLShLat] = 0.15;
-  q[kRElbj] = -0.4;    // elbows slightly bent
-  q[kLElbj] = -0.4;
+/// The robot's pose outside the legs (`Joint` order), legs zero: the IK fills them.
+JointTargets upper_body(const RobotModel& robot) {
+  JointTargets q = robot.upper_body_pose;
+  for (int i = 0; i < kLegJointCount; ++i) q[kRightLegFirst + i] = q[kLeftLegFirst + i] = 0.0;
   return q;
 }
 
+}  // namespace
+
 WalkEngine::WalkEngine(EngineConfig config)
-    : config_(config), filter_(config.command_filter_gain, config.limits) {
+    : config_(config), params_(config.robot.params), filter_(config.command_filter_gain, config.limits) {
+  if (!std::isfinite(config_.robot.com_above_waist_m)) {
+    throw std::invalid_argument("engine config: robot.com_above_waist_m is not set");
+  }
   if (config_.com_harmonics < 1 || config_.fit_samples < 8) {
     throw std::invalid_argument("engine config: com_harmonics >= 1 and fit_samples >= 8 required");
   }
@@ -72,16 +73,20 @@ void WalkEngine::reset(Foot first_support) {
   solve_joints(TorsoAttitude{0.0, params_[Param::kTorsoPitch]});  // no correction
 }
 
-JointTargets WalkEngine::standing_pose(const WalkParameters& params, const EngineConfig& config) {
-  JointTargets q = upper_body_pose();
+JointTargets WalkEngine::standing_pose(const EngineConfig& config) {
+  return standing_pose(config, WalkParameters(config.robot.params));
+}
+
+JointTargets WalkEngine::standing_pose(const EngineConfig& config, const WalkParameters& params) {
+  JointTargets q = upper_body(config.robot);
   const double half = 0.5 * params[Param::kFootSeparation];
-  const double waist_z = params[Param::kComHeight] - config.com_above_waist_m;
+  const double waist_z = params[Param::kComHeight] - config.robot.com_above_waist_m;
   const Eigen::Isometry3d waist =
       Eigen::Translation3d(0, 0, waist_z) *
       Eigen::AngleAxisd(params[Param::kTorsoPitch], Eigen::Vector3d::UnitY());
   for (Foot f : {Foot::kRight, Foot::kLeft}) {
     const Eigen::Isometry3d sole(Eigen::Translation3d(0, side_sign(f) * half, 0));
-    const IkResult ik = solve_leg_ik(waist.inverse() * sole, static_cast<int>(side_sign(f)), config.legs);
+    const IkResult ik = solve_leg_ik(waist.inverse() * sole, static_cast<int>(side_sign(f)), config.robot.legs);
     if (!ik.ok) throw std::invalid_argument("standing pose unreachable: " + ik.failure);
     const int first = f == Foot::kRight ? kRightLegFirst : kLeftLegFirst;
     for (int i = 0; i < kLegJointCount; ++i) q[first + i] = ik.angles[i];
@@ -173,7 +178,7 @@ void WalkEngine::evaluate(double dt_s) {
   out_.phase = sm_.step_phase();
   out_.step_time_s = sm_.step_time_s();
   out_.steps = sm_.steps_started();
-  out_.waist_height_m = params_[Param::kComHeight] - config_.com_above_waist_m;
+  out_.waist_height_m = params_[Param::kComHeight] - config_.robot.com_above_waist_m;
 
   if (sm_.state() == WalkState::kIdle || !have_plan_) {
     // Standing: the COM settles over the midpoint of the feet.
@@ -226,7 +231,7 @@ void WalkEngine::evaluate(double dt_s) {
 }
 
 void WalkEngine::solve_joints(const TorsoAttitude& attitude) {
-  JointTargets q = upper_body_pose();
+  JointTargets q = upper_body(config_.robot);
   const double yaw = out_.waist_yaw_rad;
   const Eigen::Vector2d hip_xy =
       out_.com_m + Eigen::Vector2d(std::cos(yaw), std::sin(yaw)) * params_[Param::kHipOffsetX];
@@ -239,7 +244,7 @@ void WalkEngine::solve_joints(const TorsoAttitude& attitude) {
     const FootReference& ref = f == Foot::kRight ? out_.right_foot : out_.left_foot;
     const Eigen::Isometry3d sole = Eigen::Translation3d(ref.pose.x_m, ref.pose.y_m, ref.z_m) *
                                    Eigen::AngleAxisd(ref.pose.yaw_rad, Eigen::Vector3d::UnitZ());
-    const IkResult ik = solve_leg_ik(to_waist * sole, static_cast<int>(side_sign(f)), config_.legs);
+    const IkResult ik = solve_leg_ik(to_waist * sole, static_cast<int>(side_sign(f)), config_.robot.legs);
     LegAngles& last = f == Foot::kRight ? last_right_ : last_left_;
     if (ik.ok) {
       last = ik.angles;

@@ -10,6 +10,7 @@
 #include "cpgwalk/engine/walk_parameters.h"
 #include "cpgwalk/sim/control/fall_detector.h"
 #include "cpgwalk/sim/env/mlp_policy.h"
+#include "cpgwalk/sim/model/engine_robot.h"
 #include "cpgwalk/sim/physics/physics_settings.h"
 #include "cpgwalk/sim/terrain/scenario.h"
 
@@ -198,7 +199,8 @@ GaitOptions parse_gait_options(const std::vector<std::string>& args) {
       const std::string name = kv.substr(0, eq);
       const double v = parse_double("--param " + name, kv.substr(eq + 1));
       try {
-        engine::WalkParameters check;
+        // COMAN's table: cpgwalk-gait walks COMAN (a --robot flag would pick the table).
+        engine::WalkParameters check(sim::engine_robot_model(sim::coman_robot()).params);
         check.set(engine::WalkParameters::from_name(name), v);
       } catch (const std::invalid_argument& e) {
         throw UsageError(std::string("--param: ") + e.what());
@@ -344,7 +346,7 @@ std::string gait_usage() {
        "Fall rule (the project's sim::check_fall, after every engine update; the run stops\n"
        "with fell = true): a non-finite physics state (diverged), touching the water (water),\n"
        "a body other than the feet touching the terrain (non_foot_contact), the base below\n"
-    << rule.min_base_height_m << " m above the terrain under it (base_low; standing: ~0.49 m), or tilted more\n"
+    << sim::coman_robot().fall_height_m << " m above the terrain under it (base_low; standing: ~0.49 m), or tilted more\n"
     << "than " << rule.max_tilt_rad << " rad from vertical (tilt).\n"
        "\n"
        "Summary (JSON): fell, fall_reason, sim_seconds, walk_seconds, mean_velocity [vx, vy,\n"

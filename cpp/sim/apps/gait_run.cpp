@@ -101,7 +101,7 @@ bool detect_fall(sim::World& world, GaitSummary& s) {
   char buf[200];
   std::snprintf(buf, sizeof buf, "%s (base %.3f m above the terrain, limit %.2f m; tilt %.3f rad, limit %.2f rad)",
                 std::string(sim::to_string(reason)).c_str(), base.position_m.z() - ground,
-                rule.min_base_height_m, tilt_of(base.orientation), rule.max_tilt_rad);
+                sim::min_base_height_m(world), tilt_of(base.orientation), rule.max_tilt_rad);
   s.fall_detail = buf;
   return true;
 }

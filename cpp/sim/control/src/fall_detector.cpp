@@ -1,6 +1,7 @@
 #include "cpgwalk/sim/control/fall_detector.h"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace cpgwalk::sim {
 
@@ -16,6 +17,11 @@ std::string_view to_string(FallReason r) {
   return "?";
 }
 
+double min_base_height_m(const World& world) {
+  if (!world.config().robot) throw std::invalid_argument("the fall rule needs a world with a robot spec");
+  return world.config().robot->fall_height_m;
+}
+
 FallReason check_fall(World& world, const FallRule& rule) {
   if (world.diverged()) return FallReason::kDiverged;
   if (world.touching_water()) return FallReason::kWater;
@@ -23,7 +29,7 @@ FallReason check_fall(World& world, const FallRule& rule) {
   const BaseState b = world.base_state();
   double ground = world.terrain_height(b.position_m.x(), b.position_m.y());
   if (!std::isfinite(ground)) ground = -INFINITY;  // nothing below: off the edge
-  if (b.position_m.z() - ground < rule.min_base_height_m) return FallReason::kTooLow;
+  if (b.position_m.z() - ground < min_base_height_m(world)) return FallReason::kTooLow;
   const double up = (b.orientation * Eigen::Vector3d::UnitZ()).z();
   if (std::acos(std::fmin(1.0, std::fmax(-1.0, up))) > rule.max_tilt_rad) return FallReason::kTilted;
   return FallReason::kNone;

@@ -5,7 +5,18 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cpgwalk/sim/model/engine_robot.h"
+
 namespace cpgwalk::sim {
+namespace {
+
+/// The engine drives the world's robot, so its robot model is that robot's spec.
+engine::EngineConfig engine_for(const World& world, const engine::EngineConfig& numerics) {
+  if (!world.config().robot) throw std::invalid_argument("WalkController needs a world with a robot spec");
+  return engine_config(*world.config().robot, numerics);
+}
+
+}  // namespace
 
 int physics_steps_per_update(double physics_dt_s) {
   if (!(physics_dt_s > 0.0 && physics_dt_s <= kMaxTimeStep_s)) {
@@ -17,8 +28,8 @@ int physics_steps_per_update(double physics_dt_s) {
 }
 
 WalkController::WalkController(World& world, WalkControllerConfig config)
-    : world_(world), config_(config), engine_(config.engine) {
-  if (!world.config().coman) throw std::invalid_argument("WalkController needs a COMAN world");
+    : world_(world), config_(config), engine_(engine_for(world, config.engine)) {
+  config_.engine = engine_.config();
   if (!(config_.residual_cutoff_hz >= 0.0)) {
     throw std::invalid_argument("residual_cutoff_hz must be >= 0");
   }

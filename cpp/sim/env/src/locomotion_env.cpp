@@ -7,7 +7,6 @@
 
 #include "cpgwalk/engine/joint_layout.h"
 #include "cpgwalk/sim/env/observation_terms.h"
-#include "cpgwalk/sim/model/coman_spec.h"
 
 namespace cpgwalk::sim {
 namespace {
@@ -62,7 +61,8 @@ void LocomotionEnv::build_world(std::uint64_t seed) {
   controller_ = std::make_unique<WalkController>(*world_, cc);
   task_ = std::make_unique<ObjectiveTask>(world_->scenario().objective_regions(), config_.task);
   const ArticulatedModel& m = world_->robot().model();
-  sole_frames_ = {m.frame(coman_spec().right_sole_frame), m.frame(coman_spec().left_sole_frame)};
+  const RobotSpec& robot = *world_->config().robot;
+  sole_frames_ = {m.frame(robot.right_sole_frame), m.frame(robot.left_sole_frame)};
 }
 
 Eigen::Vector3d LocomotionEnv::robot_xy_yaw() const {
@@ -148,7 +148,7 @@ void LocomotionEnv::apply_action(const std::array<double, kActionSize>& a) {
   // Engine parameters relative to their defaults.
   using engine::Param;
   auto set = [&](Param p, int entry) {
-    eng.parameters().set_clamped(p, engine::param_info(p).default_value + scale[entry] * a[entry]);
+    eng.parameters().set_clamped(p, eng.parameters().info(p).default_value + scale[entry] * a[entry]);
   };
   set(Param::kComHeight, act::kComHeight);
   set(Param::kPitchKp, act::kPitchKp);

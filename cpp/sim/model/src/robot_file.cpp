@@ -240,6 +240,12 @@ void read_engine(Reader& top, RobotSpec& spec) {
     }
     spec.params.push_back(o);
   }
+  // The engine's shared table leaves these to the robot: a robot without one cannot walk.
+  for (std::size_t i = 0; i < engine::kParamCount; ++i) {
+    const std::string name(engine::param_table()[i].name);
+    if (!engine::robot_sets(static_cast<engine::Param>(i)) || t.contains(name)) continue;
+    r.fail(&t, name, "missing (the walk engine's table leaves its [default, lower, upper] to the robot)");
+  }
   r.finish();
 }
 

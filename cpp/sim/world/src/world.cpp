@@ -14,8 +14,7 @@
 #include <stdexcept>
 
 #include "cpgwalk/engine/joint_layout.h"
-#include "cpgwalk/sim/model/coman_robot.h"
-#include "cpgwalk/sim/model/coman_spec.h"
+#include "cpgwalk/sim/model/engine_robot.h"
 #include "cpgwalk/sim/physics/bullet_eigen.h"
 
 namespace cpgwalk::sim {
@@ -49,9 +48,9 @@ void validate(const PhysicsSettings& p) {
 MultiBodyRobot::Options robot_options(const WorldConfig& c) {
   MultiBodyRobot::Options o;
   o.fixed_base = c.fixed_base;
-  if (c.coman) {
-    // robots/coman.toml: [[joints]] in vector order, [legs] roots.
-    const RobotSpec& robot = coman_robot();
+  if (c.robot) {
+    // The robot file: [[joints]] in vector order, [legs] roots.
+    const RobotSpec& robot = *c.robot;
     for (const JointSpec& j : robot.joints) o.joint_order.push_back(j.name);
     o.right_leg_roots = {robot.right_leg_root};
     o.left_leg_roots = {robot.left_leg_root};
@@ -65,15 +64,19 @@ MultiBodyRobot::Options robot_options(const WorldConfig& c) {
   return o;
 }
 
-/// One field of COMAN's servo gains per joint, `Joint` order: the ankles soft.
-Eigen::VectorXd servo_gains(const PhysicsSettings& p, double ServoGains::*field) {
-  Eigen::VectorXd v = Eigen::VectorXd::Constant(kJointCount, p.servo.*field);
-  for (int j : {kRAnkLat, kRAnkSag, kLAnkLat, kLAnkSag}) v[j] = p.ankle_servo.*field;
+/// One field of the robot's servo gains per joint, in its vector order (the robot file
+/// resolves each joint's own gains or the [servo] defaults).
+Eigen::VectorXd servo_gains(const RobotSpec& robot, double JointSpec::*field) {
+  Eigen::VectorXd v(static_cast<Eigen::Index>(robot.joints.size()));
+  for (std::size_t j = 0; j < robot.joints.size(); ++j) v[static_cast<Eigen::Index>(j)] = robot.joints[j].*field;
   return v;
 }
 
-Eigen::VectorXd to_vector(const JointArray& a) {
-  return Eigen::Map<const Eigen::VectorXd>(a.data(), static_cast<Eigen::Index>(a.size()));
+/// The walk engine's Idle pose for the robot at its default parameters, so that a reset
+/// starts where the engine starts.
+Eigen::VectorXd standing_pose(const RobotSpec& robot) {
+  const engine::JointTargets q = engine::WalkEngine::standing_pose(engine_config(robot));
+  return Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size()));
 }
 
 }  // namespace
@@ -113,8 +116,9 @@ World::World(const WorldConfig& config) : config_(config), rng_(config.seed) {
   scenario_->build(*dynamics_, config_.physics, rng_);
   robot_ = std::make_unique<MultiBodyRobot>(model, *dynamics_, config_.physics, robot_options(config_));
 
-  if (config_.coman) {
-    const ComanSpec& spec = coman_spec();
+  if (config_.robot) {
+    const RobotSpec& spec = *config_.robot;
+    nominal_pose_ = standing_pose(spec);
     right_foot_body_ = model.frame(spec.right_sole_frame).body;
     left_foot_body_ = model.frame(spec.left_sole_frame).body;
     imu_frame_ = model.frame(spec.imu_frame);
@@ -129,8 +133,7 @@ World::World(const WorldConfig& config) : config_(config), rng_(config.seed) {
         col->setCollisionFlags(col->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
       }
     }
-    robot_->set_gains(servo_gains(config_.physics, &ServoGains::kp_nm_per_rad),
-                      servo_gains(config_.physics, &ServoGains::kd_nms_per_rad));
+    robot_->set_gains(servo_gains(spec, &JointSpec::kp_nm_per_rad), servo_gains(spec, &JointSpec::kd_nms_per_rad));
     if (config_.physics.servo_rows_on_legs) {
       std::vector<int> legs;
       for (int j = 0; j < kNumJoints; ++j) {
@@ -158,9 +161,9 @@ void World::reset_robot() {
   push_steps_left_ = 0;
   contacts_scanned_at_ = -1;
   scenario_->update(0.0, 0.0);
-  if (config_.coman) {
+  if (config_.robot) {
     const Eigen::Vector3d start = scenario_->start_xy_yaw();
-    place_robot_on_ground(start.x(), start.y(), start.z(), to_vector(coman_spec().nominal_pose_rad));
+    place_robot_on_ground(start.x(), start.y(), start.z(), nominal_pose_);
   } else {
     Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
     base.translation() = config_.base_position_m;
@@ -178,7 +181,7 @@ void World::place_robot_on_ground(double x, double y, double yaw, const Eigen::V
   // Highest ground under either sole (a 5 x 3 grid over each 0.2 x 0.1 m foot), lowest sole.
   const ArticulatedModel& m = robot_->model();
   double ground = -INFINITY, sole = INFINITY;
-  for (const std::string& f : {coman_spec().right_sole_frame, coman_spec().left_sole_frame}) {
+  for (const std::string& f : {config_.robot->right_sole_frame, config_.robot->left_sole_frame}) {
     const Eigen::Isometry3d s = robot_->frame_pose(m.frame(f));
     sole = std::min(sole, s.translation().z());
     for (double dx : {-0.07, -0.02, 0.03, 0.08, 0.13}) {
@@ -338,7 +341,7 @@ ContactCounts World::contact_counts() const {
 }
 
 SensorReadings World::sensors(bool noisy) {
-  if (!config_.coman) throw std::logic_error("sensors() needs the COMAN model (IMU and feet)");
+  if (!config_.robot) throw std::logic_error("sensors() needs a robot spec (IMU and feet)");
   SensorReadings s;
   s.time_s = time_s_;
   s.joint_pos_rad = robot_->joint_positions();

@@ -16,6 +16,7 @@
 #include "cpgwalk/engine/joint_layout.h"
 #include "cpgwalk/engine/leg_kinematics.h"
 #include "cpgwalk/engine/pfs.h"
+#include "cpgwalk/engine/robot_model.h"
 #include "cpgwalk/engine/stabilizer.h"
 #include "cpgwalk/engine/walk_command.h"
 #include "cpgwalk/engine/walk_parameters.h"
@@ -38,8 +39,7 @@ constexpr double kMaxAttitude_rad = 3.141592653589793;
 
 /// Fixed facts about the robot and the engine's numerics (not tuned while walking).
 struct EngineConfig {
-  LegGeometry legs = coman_leg_geometry();
-  double com_above_waist_m = 0.0318;  // whole-body COM above the Waist origin, standing
+  RobotModel robot;  // required: WalkEngine throws while its parameter table is unset
   double gravity_mps2 = 9.81;
   int com_harmonics = 6;          // N of the COM oscillators (4 lets the ZMP leave the sole at extreme commands)
   int fit_samples = 48;           // ZMP reference samples per step
@@ -102,7 +102,9 @@ struct EngineOutput {
 
 class WalkEngine {
  public:
-  explicit WalkEngine(EngineConfig config = {});
+  /// Throws std::invalid_argument for a config without the robot's parameter table or
+  /// with bad numerics.
+  explicit WalkEngine(EngineConfig config);
 
   /// The target command; the engine filters it and latches it at each step start.
   /// Throws std::invalid_argument on non-finite components.
@@ -127,8 +129,10 @@ class WalkEngine {
   const StepPlan& step_plan() const { return plan_; }
   const WalkStateMachine& state_machine() const { return sm_; }
 
-  /// Joint targets of the standing (Idle) pose for the given parameters.
-  static JointTargets standing_pose(const WalkParameters& params = {}, const EngineConfig& config = {});
+  /// Joint targets of the standing (Idle) pose of `config`'s robot for the given
+  /// parameters (by default its table's defaults).
+  static JointTargets standing_pose(const EngineConfig& config, const WalkParameters& params);
+  static JointTargets standing_pose(const EngineConfig& config);
 
  private:
   void begin_step();
@@ -152,8 +156,5 @@ class WalkEngine {
   LegAngles last_right_{}, last_left_{};
   EngineOutput out_;
 };
-
-/// Waist, arm and elbow angles of the standing pose (rad), `Joint` order, legs zero.
-JointTargets upper_body_pose();
 
 }  // namespace cpgwalk::engine

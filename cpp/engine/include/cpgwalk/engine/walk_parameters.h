@@ -1,10 +1,14 @@
 // Every tunable parameter of the walk engine, declared once: name, unit, default and
-// bounds. The residual RL module sets them between control steps, relative to the
-// defaults; Python reads the same table through the bindings.
+// bounds. The defaults and bounds that depend on the robot's size are not here but in
+// its robot file ([engine] in robots/<name>.toml); the robot's table (the shared one with
+// those rows filled) is what an engine and its parameters use. The residual RL module
+// sets them between control steps, relative to the defaults; Python reads the robot's
+// table through the bindings.
 #pragma once
 
 #include <array>
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -42,14 +46,25 @@ struct ParamInfo {
   std::string_view doc;
 };
 
-/// The table, in `Param` order.
-const std::array<ParamInfo, kParamCount>& param_table();
-const ParamInfo& param_info(Param p);
+/// A parameter table, in `Param` order.
+using ParamTable = std::array<ParamInfo, kParamCount>;
 
-/// A full parameter set. Starts at the defaults; `set` checks bounds and finiteness.
+/// The shared table. The rows a robot must set (robot_sets()) hold NaN as their default
+/// and bounds: a robot's table fills them.
+const ParamTable& param_table();
+/// True for the parameters whose default and bounds come from the robot.
+bool robot_sets(Param p);
+
+/// A full parameter set over a robot's table. Starts at its defaults; `set` checks bounds
+/// and finiteness.
 class WalkParameters {
  public:
-  WalkParameters();
+  /// Throws std::invalid_argument if `table` is null or a row's default is not finite or
+  /// outside its bounds (a robot's row left unset), naming the parameter.
+  explicit WalkParameters(std::shared_ptr<const ParamTable> table);
+  const ParamTable& table() const { return *table_; }
+  const std::shared_ptr<const ParamTable>& shared_table() const { return table_; }
+  const ParamInfo& info(Param p) const { return (*table_)[static_cast<std::size_t>(p)]; }
   double operator[](Param p) const { return values_[static_cast<std::size_t>(p)]; }
   /// Throws std::invalid_argument naming the parameter if `value` is non-finite or out of bounds.
   void set(Param p, double value);
@@ -60,6 +75,7 @@ class WalkParameters {
   const std::array<double, kParamCount>& values() const { return values_; }
 
  private:
+  std::shared_ptr<const ParamTable> table_;
   std::array<double, kParamCount> values_;
 };
 

@@ -25,12 +25,14 @@ struct WalkControllerConfig {
   /// Cut-off (Hz) of the first-order low-pass filter the joint residuals go through,
   /// evaluated at the engine rate; 0 passes them unfiltered.
   double residual_cutoff_hz = 4.0;
+  /// The engine's numerics; its robot model is always the world's robot's (the
+  /// controller's config() holds the one in use).
   engine::EngineConfig engine;
 };
 
 class WalkController {
  public:
-  /// `world` must outlive the controller and hold COMAN.
+  /// `world` must outlive the controller and hold a robot (WorldConfig::robot).
   explicit WalkController(World& world, WalkControllerConfig config = {});
 
   engine::WalkEngine& engine() { return engine_; }

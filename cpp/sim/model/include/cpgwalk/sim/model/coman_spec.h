@@ -1,6 +1,6 @@
-// What the simulator needs to know about COMAN beyond its URDF: which frames are the
-// soles, the IMU and the push point, and the nominal standing pose. (The servo gains are
-// physics settings: PhysicsSettings::servo.)
+// COMAN's frames and nominal standing pose, for callers that know they hold COMAN
+// (benchmarks, the bindings' NOMINAL_POSE_RAD). Both come from robots/coman.toml; a World
+// reads its robot's own spec (WorldConfig::robot).
 #pragma once
 
 #include <array>

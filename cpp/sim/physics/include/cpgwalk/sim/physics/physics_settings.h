@@ -1,5 +1,5 @@
-// The physics settings: the time step, Bullet's solver, friction and the servo gains,
-// chosen once for the whole project, and the named presets that runs, evaluations and
+// The physics settings: the time step, Bullet's solver and friction, chosen once for the
+// whole project, and the named presets that runs, evaluations and
 // benchmarks select them by. World reads every field from here; nothing about the physics
 // is set anywhere else. docs/servo_history.md tells how the values were chosen.
 #pragma once
@@ -13,13 +13,8 @@ namespace cpgwalk::sim {
 /// are tuned for 1/400 s and go unstable well before 1/100 s.
 inline constexpr double kMaxTimeStep_s = 0.01;
 
-/// Stiffness (N m/rad) and damping (N m s/rad) of one stable-PD servo.
-struct ServoGains {
-  double kp_nm_per_rad = 0.0;
-  double kd_nms_per_rad = 0.0;
-};
-
-/// Defaults are the project's chosen settings. TimeStep.* in tests/cpp/test_standing.cpp
+/// Defaults are the project's chosen settings. The servo gains are the robot's (its robot
+/// file's [servo] and [[joints]] kp/kd), tuned together with `time_step_s`. TimeStep.* in tests/cpp/test_standing.cpp
 /// shows that halving `time_step_s` leaves the standing outcome within tolerance
 /// (walking follows with the walk engine).
 struct PhysicsSettings {
@@ -81,11 +76,6 @@ struct PhysicsSettings {
   /// long before a link could reach it (a plane's box is infinite, so otherwise every link
   /// is tested against it every step).
   bool robot_ignores_floor_under_terrain = false;
-
-  /// COMAN's servo gains, tuned together with `time_step_s`: stiff everywhere, the four
-  /// ankle joints softer (an ankle torque beyond what the sole carries tips the foot).
-  ServoGains servo{1000.0, 20.0};
-  ServoGains ankle_servo{500.0, 5.0};
 };
 
 /// Named settings: "default" (the defaults above); "iterations20" (the same with 20 solver

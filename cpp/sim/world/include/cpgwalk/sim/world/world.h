@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "cpgwalk/sim/model/coman_robot.h"
+#include "cpgwalk/sim/model/robot_spec.h"
 #include "cpgwalk/sim/physics/multibody_robot.h"
 #include "cpgwalk/sim/physics/physics_settings.h"
 #include "cpgwalk/sim/terrain/scenario.h"
@@ -27,9 +29,10 @@ struct WorldConfig {
   std::uint64_t seed = 0;
   std::string model_path;  // URDF file (required)
   PhysicsSettings physics;
-  /// true: the model is COMAN (joint order, feet, IMU and nominal pose of coman_spec()).
-  /// false: a generic test model, joints in file order, placed at `base_position_m`.
-  bool coman = true;
+  /// The robot the URDF is: joint order, leg roots, servo gains, frames, standing pose and
+  /// fall height come from its spec, which must outlive the world. Null: a generic test
+  /// model, joints in file order, placed at `base_position_m`.
+  const RobotSpec* robot = &coman_robot();
   bool fixed_base = false;
   Eigen::Vector3d base_position_m = Eigen::Vector3d(0, 0, 1);
   /// Half-width of the multiplicative observation noise: readings are scaled by
@@ -87,7 +90,7 @@ class World {
   const MultiBodyRobot& robot() const { return *robot_; }
   const Scenario& scenario() const { return *scenario_; }
 
-  /// Puts the robot back at the scenario's start in the nominal pose (COMAN) or at
+  /// Puts the robot back at the scenario's start in its standing pose (a robot spec) or at
   /// `base_position_m` (test models) and restarts the clock. Terrain is kept.
   void reset_robot();
 
@@ -138,6 +141,7 @@ class World {
   std::unique_ptr<MultiBodyRobot> robot_;
 
   int right_foot_body_ = -1, left_foot_body_ = -1, torso_body_ = -1;
+  Eigen::VectorXd nominal_pose_;  // the robot's standing pose, vector order
   NamedFrame imu_frame_, torso_frame_;
   double time_s_ = 0.0;
   std::int64_t steps_ = 0;

@@ -1,0 +1,52 @@
+// The robot the engine-only tests drive, built by hand (they build without the simulator,
+// which reads robots/coman.toml). It is COMAN's: RobotFile.TheEngineTestRobotIsComansFile
+// checks that these values equal what the robot file gives the engine, bit for bit, so the
+// engine tests exercise COMAN's numbers.
+#pragma once
+
+#include <memory>
+#include <string_view>
+
+#include "cpgwalk/engine/walk_engine.h"
+
+namespace cpgwalk::test {
+
+/// COMAN's [engine] rows: name, default, lower, upper.
+struct RobotParamRow {
+  std::string_view name;
+  double default_value, lower, upper;
+};
+inline constexpr RobotParamRow kComanParamRows[] = {
+    {"com_height", 0.52, 0.44, 0.55},     {"foot_separation", 0.1452, 0.12, 0.20},
+    {"zmp_inset", 0.015, 0.0, 0.04},      {"arm_swing", 3.0, 0.0, 8.0},
+    {"touchdown_force", 60.0, 5.0, 400.0},
+};
+
+inline engine::RobotModel coman_test_robot() {
+  engine::RobotModel m;
+  m.legs = engine::coman_leg_geometry();
+  m.com_above_waist_m = 0.0318;
+  m.upper_body_pose[kRShLat] = -0.15;
+  m.upper_body_pose[kLShLat] = 0.15;
+  m.upper_body_pose[kRElbj] = -0.4;
+  m.upper_body_pose[kLElbj] = -0.4;
+  engine::ParamTable t = engine::param_table();
+  for (const RobotParamRow& r : kComanParamRows) {
+    engine::ParamInfo& row = t[static_cast<std::size_t>(engine::WalkParameters::from_name(r.name))];
+    row.default_value = r.default_value;
+    row.lower = r.lower;
+    row.upper = r.upper;
+  }
+  m.params = std::make_shared<const engine::ParamTable>(t);
+  return m;
+}
+
+inline engine::EngineConfig test_engine_config() {
+  engine::EngineConfig c;
+  c.robot = coman_test_robot();
+  return c;
+}
+
+inline engine::WalkParameters test_parameters() { return engine::WalkParameters(coman_test_robot().params); }
+
+}  // namespace cpgwalk::test
