@@ -282,10 +282,10 @@ def test_plan_frame_is_the_start_pose_in_the_world():
         ctl.plan_to_world([0.0, np.nan])
 
 
-def test_controller_needs_coman():
+def test_controller_needs_a_robot_spec():
     model = cpgwalk.assets_dir() / "coman" / "coman.urdf"
     world = cpgwalk.World("a", 0, model_path=str(model), coman=False, base_position=[0, 0, 1.0])
-    with pytest.raises(ValueError, match="COMAN"):
+    with pytest.raises(ValueError, match="needs a world with a robot spec"):
         cpgwalk.WalkController(world)
 
 
