@@ -101,3 +101,20 @@ def test_bad_push_settings_are_refused_naming_the_field(change, field):
     with pytest.raises(ConfigError) as e:
         TrainConfig.from_dict(dict(TINY, **change))
     assert e.value.field == field and field in str(e.value)
+
+
+def test_truncating_the_log_after_a_resume_keeps_the_rows_bytes(tmp_path):
+    """The rows after the checkpoint go; the kept ones stay byte for byte (line endings
+    too), equal to a log that never had the dropped rows."""
+    from cpgwalk.rl.trainer import append_csv_row
+    fields = push_curriculum.CURRICULUM_FIELDS
+    rows = [{f: (u if f == "update" else 0.5) for f in fields} for u in (10, 20, 30)]
+    whole, short = tmp_path / "whole", tmp_path / "short"
+    whole.mkdir()
+    short.mkdir()
+    for r in rows:
+        append_csv_row(whole / push_curriculum.CURRICULUM_CSV, fields, r)
+    for r in rows[:2]:
+        append_csv_row(short / push_curriculum.CURRICULUM_CSV, fields, r)
+    push_curriculum.truncate_log(whole, 20)
+    assert (whole / push_curriculum.CURRICULUM_CSV).read_bytes() == (short / push_curriculum.CURRICULUM_CSV).read_bytes()

@@ -65,6 +65,9 @@ def truncate_log(run_dir: Path, updates_done: int) -> None:
     path = Path(run_dir) / CURRICULUM_CSV
     if not path.exists():
         return
-    lines = path.read_text().splitlines()
+    # Each line keeps its own ending (the csv module's \r\n), so the rows kept are the
+    # file's bytes as they were and the rows appended later match them.
+    with open(path, newline="") as fh:
+        lines = fh.read().splitlines(keepends=True)
     kept = [lines[0]] + [line for line in lines[1:] if int(line.split(",")[0]) <= updates_done]
-    write_atomic(path, "\n".join(kept) + "\n")
+    write_atomic(path, "".join(kept))
