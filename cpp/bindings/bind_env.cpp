@@ -17,7 +17,6 @@
 #include "cpgwalk/sim/env/batched_env.h"
 #include "cpgwalk/sim/env/env_layout.h"
 #include "cpgwalk/sim/env/mlp_policy.h"
-#include "cpgwalk/sim/model/coman_spec.h"
 
 namespace cpgwalk::bindings {
 

@@ -10,7 +10,8 @@
 #include "cpgwalk/engine/joint_layout.h"
 #include "cpgwalk/engine/walk_engine.h"
 #include "cpgwalk/sim/control/walk_controller.h"
-#include "cpgwalk/sim/model/coman_spec.h"
+#include "cpgwalk/sim/model/coman_robot.h"
+#include "cpgwalk/sim/model/engine_robot.h"
 #include "cpgwalk/sim/model/robot_lookup.h"
 #include "cpgwalk/sim/terrain/scenario.h"
 #include "cpgwalk/sim/world/world.h"
@@ -55,7 +56,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("known_robots", &known_robots, py::arg("directories"),
         "Every robot name (<name>.toml) in the directories, sorted.");
   m.attr("NOMINAL_POSE_RAD") = Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(
-      coman_spec().nominal_pose_rad.data(), kJointCount));
+      standing_pose_rad(coman_robot()).data(), kJointCount));
 
   bindings::bind_world(m);
   bindings::bind_engine_types(m);

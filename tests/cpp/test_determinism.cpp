@@ -10,7 +10,8 @@
 #include <thread>
 #include <vector>
 
-#include "cpgwalk/sim/model/coman_spec.h"
+#include "cpgwalk/sim/model/coman_robot.h"
+#include "cpgwalk/sim/model/engine_robot.h"
 #include "cpgwalk/sim/physics/physics_settings.h"
 #include "cpgwalk/sim/env/thread_pool.h"
 #include "test_util.h"
@@ -21,7 +22,7 @@ namespace {
 /// Steps a world with moving joint targets and a push; returns its final state.
 std::vector<double> run(const WorldConfig& cfg) {
   World w(cfg);
-  const auto& nominal = coman_spec().nominal_pose_rad;
+  const engine::JointTargets nominal = standing_pose_rad(coman_robot());
   Eigen::VectorXd q0 = Eigen::Map<const Eigen::VectorXd>(nominal.data(), nominal.size());
   for (int k = 0; k < 400; ++k) {
     Eigen::VectorXd target = q0;

@@ -14,7 +14,6 @@
 #include "cpgwalk/engine/walk_engine.h"
 #include "cpgwalk/engine/walk_parameters.h"
 #include "cpgwalk/sim/model/coman_robot.h"
-#include "cpgwalk/sim/model/coman_spec.h"
 #include "cpgwalk/sim/model/engine_robot.h"
 #include "cpgwalk/sim/model/robot_file.h"
 #include "engine_test_robot.h"
@@ -59,16 +58,12 @@ TEST(RobotFile, ComanUrdfResolvesToTheShippedModel) {
   EXPECT_TRUE(urdf.good()) << s.resolved_urdf_path();
 }
 
-TEST(RobotFile, ComanFramesAreTheComanSpecFrames) {
+TEST(RobotFile, ComanFrames) {
   const sim::RobotSpec s = sim::load_robot_file(kComanFile);
   EXPECT_EQ(s.right_sole_frame, "r_sole");
   EXPECT_EQ(s.left_sole_frame, "l_sole");
   EXPECT_EQ(s.imu_frame, "imu_link");
   EXPECT_EQ(s.torso_frame, "torso");
-  EXPECT_EQ(s.right_sole_frame, sim::coman_spec().right_sole_frame);
-  EXPECT_EQ(s.left_sole_frame, sim::coman_spec().left_sole_frame);
-  EXPECT_EQ(s.imu_frame, sim::coman_spec().imu_frame);
-  EXPECT_EQ(s.torso_frame, sim::coman_spec().torso_frame);
 }
 
 TEST(RobotFile, ComanServoGainsAreStiffWithSofterAnkles) {

@@ -7,7 +7,8 @@
 #include <thread>
 #include <vector>
 
-#include "cpgwalk/sim/model/coman_spec.h"
+#include "cpgwalk/sim/model/coman_robot.h"
+#include "cpgwalk/sim/model/engine_robot.h"
 
 namespace cpgwalk::sim {
 namespace {
@@ -16,7 +17,7 @@ using Clock = std::chrono::steady_clock;
 
 long long run(World& w, double sim_seconds, bool moving_targets, double* min_base_height_m) {
   const long long n = std::llround(sim_seconds / w.time_step_s());
-  const auto& nominal = coman_spec().nominal_pose_rad;
+  const engine::JointTargets nominal = standing_pose_rad(coman_robot());
   const Eigen::VectorXd q0 = Eigen::Map<const Eigen::VectorXd>(nominal.data(), nominal.size());
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(q0.size());
   Eigen::VectorXd target = q0;

@@ -38,4 +38,8 @@ engine::EngineConfig engine_config(const RobotSpec& spec, engine::EngineConfig n
   return numerics;
 }
 
+engine::JointTargets standing_pose_rad(const RobotSpec& spec) {
+  return engine::WalkEngine::standing_pose(engine_config(spec));
+}
+
 }  // namespace cpgwalk::sim

@@ -72,12 +72,6 @@ Eigen::VectorXd servo_gains(const RobotSpec& robot, double JointSpec::*field) {
   return v;
 }
 
-/// The walk engine's Idle pose for the robot at its default parameters, so that a reset
-/// starts where the engine starts.
-Eigen::VectorXd standing_pose(const RobotSpec& robot) {
-  const engine::JointTargets q = engine::WalkEngine::standing_pose(engine_config(robot));
-  return Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size()));
-}
 
 }  // namespace
 
@@ -118,7 +112,8 @@ World::World(const WorldConfig& config) : config_(config), rng_(config.seed) {
 
   if (config_.robot) {
     const RobotSpec& spec = *config_.robot;
-    nominal_pose_ = standing_pose(spec);
+    const engine::JointTargets pose = standing_pose_rad(spec);
+    nominal_pose_ = Eigen::Map<const Eigen::VectorXd>(pose.data(), static_cast<Eigen::Index>(pose.size()));
     right_foot_body_ = model.frame(spec.right_sole_frame).body;
     left_foot_body_ = model.frame(spec.left_sole_frame).body;
     imu_frame_ = model.frame(spec.imu_frame);

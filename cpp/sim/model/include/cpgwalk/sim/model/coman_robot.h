@@ -1,5 +1,5 @@
 // COMAN's robot file (robots/coman.toml), parsed once: the spec that worlds, the fall rule
-// and coman_spec() read COMAN's facts from. The build compiles the file's text in
+// and the benchmarks read COMAN's facts from. The build compiles the file's text in
 // (cpp/sim/CMakeLists.txt), so nothing is looked up at run time.
 #pragma once
 

@@ -19,4 +19,9 @@ engine::RobotModel engine_robot_model(const RobotSpec& spec);
 /// with its robot model replaced by engine_robot_model(spec).
 engine::EngineConfig engine_config(const RobotSpec& spec, engine::EngineConfig numerics = {});
 
+/// The robot's standing pose (rad, vector order): the walk engine's Idle pose at the robot's
+/// default parameters (knees bent to the default COM height, feet flat, apart by the default
+/// separation), so that a world's reset starts where its engine starts.
+engine::JointTargets standing_pose_rad(const RobotSpec& spec);
+
 }  // namespace cpgwalk::sim
