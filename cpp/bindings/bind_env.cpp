@@ -17,6 +17,7 @@
 #include "cpgwalk/sim/env/batched_env.h"
 #include "cpgwalk/sim/env/env_layout.h"
 #include "cpgwalk/sim/env/mlp_policy.h"
+#include "cpgwalk/sim/model/robot_file.h"
 
 namespace cpgwalk::bindings {
 
@@ -117,7 +118,8 @@ void bind_env(py::module_& m) {
   py::class_<PyBatchedEnv>(m, "BatchedEnv",
                            "N learning environments stepped in C++ by a thread pool, with auto-reset.")
       .def(py::init([](const py::object& scenario, const py::object& num_envs, const py::object& num_threads,
-                       const py::object& seed, const std::string& model_path, const py::object& max_episode_s,
+                       const py::object& seed, const std::string& robot_file, const std::string& model_path,
+                       const py::object& max_episode_s,
                        const py::object& observation_noise, const py::object& push_force_n,
                        const py::object& push_interval_s, const py::object& push_duration_s,
                        const py::object& engine_updates_per_step, const py::object& residual_cutoff_hz,
@@ -128,6 +130,8 @@ void bind_env(py::module_& m) {
              const int n = static_cast<int>(integer_arg(num_envs, "num_envs", 1, kMaxEnvs));
              const int threads = static_cast<int>(integer_arg(num_threads, "num_threads", 1, kMaxThreads));
              EnvConfig c;
+             // One spec for the whole batch, read (and checked) before any world is built.
+             if (!robot_file.empty()) c.robot = std::make_shared<const RobotSpec>(load_robot_file(robot_file));
              c.model_path = model_path;
              c.physics = sim::physics_preset(physics_preset);
              c.max_episode_s = number_arg(max_episode_s, "max_episode_s");
@@ -153,7 +157,8 @@ void bind_env(py::module_& m) {
              return std::make_unique<PyBatchedEnv>(configs, threads, seed_arg(seed, "seed"));
            }),
            py::arg("scenario") = d.scenario, py::arg("num_envs") = 1, py::arg("num_threads") = 1,
-           py::arg("seed") = 0, py::kw_only(), py::arg("model_path"), py::arg("max_episode_s") = d.max_episode_s,
+           py::arg("seed") = 0, py::kw_only(), py::arg("robot_file") = "", py::arg("model_path") = "",
+           py::arg("max_episode_s") = d.max_episode_s,
            py::arg("observation_noise") = d.observation_noise, py::arg("push_force_n") = d.push_force_n,
            py::arg("push_interval_s") = d.push_interval_s, py::arg("push_duration_s") = d.push_duration_s,
            py::arg("engine_updates_per_step") = d.engine_updates_per_step,

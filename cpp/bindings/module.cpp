@@ -12,6 +12,7 @@
 #include "cpgwalk/sim/control/walk_controller.h"
 #include "cpgwalk/sim/model/coman_robot.h"
 #include "cpgwalk/sim/model/engine_robot.h"
+#include "cpgwalk/sim/model/robot_file.h"
 #include "cpgwalk/sim/model/robot_lookup.h"
 #include "cpgwalk/sim/terrain/scenario.h"
 #include "cpgwalk/sim/world/world.h"
@@ -23,6 +24,7 @@ using namespace cpgwalk::sim;
 PYBIND11_MODULE(_core, m) {
   m.doc() = "cpgwalk core: the CPG-ZMP walk engine and the Bullet simulator (double precision)";
   py::register_exception<ModelError>(m, "ModelError", PyExc_ValueError);
+  py::register_exception<RobotFileError>(m, "RobotFileError", PyExc_ValueError);
 
   std::vector<std::string> names(kJointNames.begin(), kJointNames.end());
   m.attr("JOINT_NAMES") = names;
@@ -32,7 +34,7 @@ PYBIND11_MODULE(_core, m) {
     py::dict d;
     d["letter"] = info.letter;
     d["name"] = info.name;
-    d["gym_id"] = info.gym_id;
+    d["gym_name"] = info.gym_name;
     d["doc"] = info.doc;
     registry.append(d);
   }
@@ -55,6 +57,23 @@ PYBIND11_MODULE(_core, m) {
         "robot, the known robots and the directories otherwise.");
   m.def("known_robots", &known_robots, py::arg("directories"),
         "Every robot name (<name>.toml) in the directories, sorted.");
+  m.def("resolve_robot_file", &resolve_robot_file, py::arg("name_or_path"), py::arg("directories"),
+        "The robot file of a --robot value: a robot .toml path as it is, a name through find_robot_file; "
+        "ValueError naming the value (and for a name the known robots) if there is none.");
+  m.def("robot_info",
+        [](const std::string& path) {
+          const RobotSpec s = load_robot_file(path);
+          py::dict d;
+          d["file"] = path;
+          d["name"] = s.name;
+          d["gym_name"] = s.gym_name;
+          d["urdf_path"] = s.resolved_urdf_path();
+          d["num_joints"] = s.joints.size();
+          return d;
+        },
+        py::arg("path"),
+        "What Python needs of a robot file (name, gym_name, urdf_path, num_joints), read and checked; "
+        "RobotFileError (a ValueError) naming the file, line and field if it does not validate.");
   m.attr("NOMINAL_POSE_RAD") = Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(
       standing_pose_rad(coman_robot()).data(), kJointCount));
 

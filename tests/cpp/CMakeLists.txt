@@ -18,6 +18,7 @@ if(CPGWALK_WITH_SIM)
     test_model.cpp
     test_robot_file.cpp
     test_robot_wiring.cpp
+    test_env_robot.cpp
     test_standing.cpp
     test_dynamics.cpp
     test_servo.cpp

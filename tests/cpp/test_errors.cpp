@@ -1,6 +1,7 @@
 // Bad input gets an exception that names the problem (and, for bounds, the range).
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 #include <fstream>
 
@@ -68,7 +69,7 @@ TEST(Errors, UnknownScenarioListsTheChoices) {
   EXPECT_NE(msg.find("flat"), std::string::npos) << msg;
 }
 
-// Letters and names come from one registry, which also gives each its Gymnasium id.
+// Letters and names come from one registry, which also gives each its part of the Gymnasium ids.
 TEST(Errors, ScenarioRegistryNamesEveryScenarioOnce) {
   const std::vector<ScenarioInfo>& r = scenario_registry();
   ASSERT_EQ(r.size(), scenario_names().size());
@@ -77,7 +78,8 @@ TEST(Errors, ScenarioRegistryNamesEveryScenarioOnce) {
     EXPECT_EQ(parse_scenario(r[i].letter), r[i].id);
     EXPECT_EQ(parse_scenario(r[i].name), r[i].id);
     EXPECT_EQ(scenario_letter(r[i].id), scenario_names()[i]);
-    EXPECT_EQ(r[i].gym_id.rfind("cpgwalk/Coman-", 0), 0u) << r[i].gym_id;
+    EXPECT_FALSE(r[i].gym_name.empty());
+    EXPECT_TRUE(std::isupper(static_cast<unsigned char>(r[i].gym_name[0]))) << r[i].gym_name;
     EXPECT_EQ(r[i].make()->id(), r[i].id);
   }
   EXPECT_EQ(scenario_choices(), "a (flat), b (uneven), c (tilting) or d (islands)");

@@ -149,5 +149,19 @@ TEST(RobotLookup, AnUnknownNameNamesItTheKnownRobotsAndTheDirectories) {
   }
 }
 
+TEST(RobotLookup, ARobotValueIsANameOrARobotFilesPath) {
+  EXPECT_EQ(sim::resolve_robot_file("coman", {kRobotsDir}), kRobotsDir + "/coman.toml");
+  EXPECT_EQ(sim::resolve_robot_file(kRobotsDir + "/coman.toml", {}), kRobotsDir + "/coman.toml");
+  for (const std::string value : {"/nonexistent/robot.toml", "nothere.toml", "robots/coman"}) {
+    try {
+      sim::resolve_robot_file(value, {kRobotsDir});
+      ADD_FAILURE() << "resolved '" << value << "'";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("robot '" + value + "': no such robot file"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(sim::resolve_robot_file("icub", {kRobotsDir}), std::invalid_argument);  // a name: find_robot_file's error
+}
+
 }  // namespace
 }  // namespace cpgwalk

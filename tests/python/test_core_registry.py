@@ -13,7 +13,8 @@ def test_scenario_registry_matches_the_scenario_list_and_the_gym_ids():
     reg = _core.SCENARIO_REGISTRY
     assert [s["letter"] for s in reg] == list(_core.SCENARIOS) == ["a", "b", "c", "d"]
     assert [s["name"] for s in reg] == ["flat", "uneven", "tilting", "islands"]
-    assert {s["letter"]: s["gym_id"] for s in reg} == cpgwalk.ENV_IDS
+    # The scenario's part of the ids; COMAN's robot file gives the robot's (Coman).
+    assert {s["letter"]: f"cpgwalk/Coman-{s['gym_name']}-v0" for s in reg} == cpgwalk.ENV_IDS
     assert all(s["doc"] for s in reg)
 
 

@@ -34,7 +34,7 @@ def test_the_scenario_registry_covers_the_cores_scenarios():
     assert registry.SCENARIO_LETTERS == tuple(_core.SCENARIOS) == tuple(cpgwalk.SCENARIOS)
     assert len({s.name for s in registry.SCENARIO_TABLE}) == len(registry.SCENARIO_TABLE)
     for letter, env_id in registry.ENV_IDS.items():
-        assert gymnasium.spec(env_id).kwargs == {"scenario": letter}
+        assert gymnasium.spec(env_id).kwargs == {"scenario": letter, "robot": "coman"}
     assert cpgwalk.ENV_IDS is envs.ENV_IDS is registry.ENV_IDS
 
 
@@ -45,7 +45,8 @@ def test_the_physics_preset_names_are_the_cores():
 
 
 @pytest.mark.parametrize("ours,binding", [
-    (envs.ENV_OPTIONS, _core.BatchedEnv.__init__),
+    # BatchedEnv's `robot` (a name or a file) reaches the binding resolved, as `robot_file`.
+    (tuple("robot_file" if o == "robot" else o for o in envs.ENV_OPTIONS), _core.BatchedEnv.__init__),
     (("model_path",) + cpgwalk.World.OPTIONS, _core.World.__init__),
 ])
 def test_the_keyword_lists_are_the_bindings_keywords(ours, binding):

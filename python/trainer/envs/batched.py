@@ -15,7 +15,7 @@ from typing import Any, Optional
 import numpy as np
 
 from .. import _core
-from ..paths import coman_urdf
+from ..robots import DEFAULT_ROBOT, robot
 
 OBSERVATION_SIZE: int = _core.OBSERVATION_SIZE
 ACTION_SIZE: int = _core.ACTION_SIZE
@@ -29,7 +29,7 @@ MAX_THREADS: int = _core.MAX_THREADS
 # The learner's policy as the C++ rollout evaluates it (BatchedEnv.rollout; rl/cpp_rollout.py builds it).
 RolloutPolicy = _core.RolloutPolicy
 # The keyword options of BatchedEnv (and of the Gymnasium envs, which pass them on).
-ENV_OPTIONS = ("model_path", "max_episode_s", "observation_noise", "push_force_n", "push_interval_s",
+ENV_OPTIONS = ("robot", "model_path", "max_episode_s", "observation_noise", "push_force_n", "push_interval_s",
                "push_duration_s", "engine_updates_per_step", "residual_cutoff_hz", "physics_preset",
                "push_interval_jitter_s", "push_force_min_fraction", "push_fall_window_s", "record_pushes")
 
@@ -59,8 +59,10 @@ class BatchedEnv:
     def __init__(self, scenario: str = "b", num_envs: int = 1, num_threads: int = 1, seed: int = 0,
                  **kwargs: Any):
         check_options("BatchedEnv", kwargs)
-        kwargs.setdefault("model_path", coman_urdf())
-        self._env = _core.BatchedEnv(scenario, num_envs, num_threads, seed, **kwargs)
+        # robot: a name or a robot file's path (robots.py); its file gives the C++ envs their
+        # robot spec and, unless model_path is given, the URDF.
+        self.robot = robot(kwargs.pop("robot", DEFAULT_ROBOT))
+        self._env = _core.BatchedEnv(scenario, num_envs, num_threads, seed, robot_file=self.robot.file, **kwargs)
         self.scenario = scenario
         self.num_envs = num_envs
         self.observation_size = OBSERVATION_SIZE

@@ -36,8 +36,9 @@ def _spaces():
 
 
 class ComanEnv(_gym.Env):
-    """One COMAN environment (Gymnasium API). `reset(seed=...)` rebuilds the terrain from
-    the seed; without a seed the terrain is kept and the episode RNG continues."""
+    """One environment (Gymnasium API) of the robot `robot=` names (COMAN by default; the
+    ids of registry.env_ids pass it). `reset(seed=...)` rebuilds the terrain from the
+    seed; without a seed the terrain is kept and the episode RNG continues."""
 
     metadata = {"render_modes": RENDER_MODES}
 

@@ -49,7 +49,8 @@ void LocomotionEnv::build_world(std::uint64_t seed) {
   WorldConfig wc;
   wc.scenario = config_.scenario;
   wc.seed = seed;
-  wc.model_path = config_.model_path;
+  wc.robot = config_.robot ? config_.robot.get() : &coman_robot();
+  wc.model_path = config_.model_path.empty() && config_.robot ? config_.robot->resolved_urdf_path() : config_.model_path;
   wc.physics = config_.physics;
   wc.observation_noise = config_.observation_noise;
   controller_.reset();  // it refers to the old world: destroy it before the world

@@ -49,4 +49,16 @@ std::string find_robot_file(const std::string& name, const std::vector<std::stri
                               "; searched: " + (directories.empty() ? "no directory" : joined(directories)) + ")");
 }
 
+std::string resolve_robot_file(const std::string& name_or_path, const std::vector<std::string>& directories) {
+  const bool is_path = name_or_path.find('/') != std::string::npos ||
+                       (name_or_path.size() > 5 && name_or_path.compare(name_or_path.size() - 5, 5, ".toml") == 0);
+  if (!is_path) return find_robot_file(name_or_path, directories);
+  std::error_code ec;
+  if (!fs::is_regular_file(name_or_path, ec)) {
+    throw std::invalid_argument("robot '" + name_or_path + "': no such robot file (a robot is a name, as " +
+                                "'coman', or the path of a robot .toml file)");
+  }
+  return name_or_path;
+}
+
 }  // namespace cpgwalk::sim

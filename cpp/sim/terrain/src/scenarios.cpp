@@ -209,14 +209,14 @@ class IslandsScenario : public ScenarioBase {
 const std::vector<ScenarioInfo>& scenario_registry() {
   static const std::vector<ScenarioInfo> registry = [] {
     std::vector<ScenarioInfo> r = {
-        {ScenarioId::kFlat, "a", "flat", "cpgwalk/Coman-Flat-v0", "flat ground",
+        {ScenarioId::kFlat, "a", "flat", "Flat", "flat ground",
          [] { return std::unique_ptr<Scenario>(std::make_unique<FlatScenario>()); }},
-        {ScenarioId::kUneven, "b", "uneven", "cpgwalk/Coman-Uneven-v0", "uneven ground: bumps of up to 2 cm every 25 cm",
+        {ScenarioId::kUneven, "b", "uneven", "Uneven", "uneven ground: bumps of up to 2 cm every 25 cm",
          [] { return std::unique_ptr<Scenario>(std::make_unique<UnevenScenario>()); }},
-        {ScenarioId::kTiltingPlatform, "c", "tilting", "cpgwalk/Coman-Tilting-v0",
+        {ScenarioId::kTiltingPlatform, "c", "tilting", "Tilting",
          "a platform 0.5 m up, tilting by up to 4.5 deg",
          [] { return std::unique_ptr<Scenario>(std::make_unique<TiltingPlatformScenario>()); }},
-        {ScenarioId::kIslands, "d", "islands", "cpgwalk/Coman-Islands-v0",
+        {ScenarioId::kIslands, "d", "islands", "Islands",
          "two islands joined by three seesaws over water",
          [] { return std::unique_ptr<Scenario>(std::make_unique<IslandsScenario>()); }},
     };

@@ -1,4 +1,5 @@
-// One learning environment: COMAN in a scenario, the walk engine driven by residual
+// One learning environment: a robot (COMAN unless EnvConfig::robot says otherwise) in a
+// scenario, the walk engine driven by residual
 // actions, the walk-to-objective task, pushes and observation noise. Everything per
 // step is here in C++; Python only wraps it.
 //
@@ -27,7 +28,12 @@ namespace cpgwalk::sim {
 
 struct EnvConfig {
   std::string scenario = "b";
-  std::string model_path;  // COMAN URDF (required)
+  /// The robot (load_robot_file, robot_lookup.h), shared by the envs of a batch: it must
+  /// stay alive as long as their worlds, hence shared. Null: COMAN (coman_robot()).
+  std::shared_ptr<const RobotSpec> robot;
+  /// The robot's URDF; empty: the one its robot file names (required for a null robot,
+  /// whose compiled-in file has no folder to resolve it against).
+  std::string model_path;
   PhysicsSettings physics;
   int engine_updates_per_step = 4;
   /// 0: derived from the physics time step (WalkControllerConfig).

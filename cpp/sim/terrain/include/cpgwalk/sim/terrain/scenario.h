@@ -58,7 +58,9 @@ struct ScenarioInfo {
   ScenarioId id;
   std::string letter;  // "a": the paper's label, what runs and results name it by
   std::string name;    // "flat": accepted wherever a letter is
-  std::string gym_id;  // "cpgwalk/Coman-Flat-v0": the Gymnasium registration
+  /// "Flat": the scenario's part of the Gymnasium ids, cpgwalk/<robot>-Flat-v0 (the robot's
+  /// part is its robot file's gym_name; the Python side joins them).
+  std::string gym_name;
   std::string doc;     // one line
   std::unique_ptr<Scenario> (*make)();
 };
