@@ -115,3 +115,26 @@ def test_cpgwalk_assets_overrides_the_model_search(tmp_path):
     env["CPGWALK_ASSETS"] = str(ASSETS_DIR)
     r = run("--seconds", "1.5", "--stand-seconds", "0.5", "--quiet", env=env)
     assert r.returncode == 0, r.stderr
+
+
+def test_the_robot_by_name_or_file_walks_as_the_default(tmp_path):
+    # --robot coman, or COMAN's installed robot file, is the default walk byte for byte.
+    from cpgwalk.paths import robots_dir
+    walks = {}
+    for label, extra in (("default", []), ("name", ["--robot", "coman"]),
+                         ("file", ["--robot", str(robots_dir() / "coman.toml")])):
+        csv_path, summary = tmp_path / f"{label}.csv", tmp_path / f"{label}.json"
+        r = run("--vx", "0.1", "--seconds", "2", "--quiet", "--csv", str(csv_path), "--summary", str(summary),
+                *extra)
+        assert r.returncode == 0, r.stderr
+        assert json.loads(summary.read_text())["settings"]["robot"] == "coman"
+        walks[label] = csv_path.read_bytes()
+    assert walks["name"] == walks["default"] and walks["file"] == walks["default"]
+
+
+def test_an_unknown_robot_exits_2_naming_it_and_the_known_ones():
+    r = run("--robot", "nobot", "--seconds", "1")
+    assert r.returncode == 2 and "--robot: unknown robot 'nobot' (known: coman" in r.stderr, r.stderr
+    env = dict(os.environ, CPGWALK_ROBOTS="/nonexistent")  # then only there: no robot at all
+    r = run("--seconds", "1", env=env)
+    assert r.returncode == 2 and "unknown robot 'coman' (known: none" in r.stderr, r.stderr

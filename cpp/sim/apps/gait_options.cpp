@@ -10,7 +10,10 @@
 #include "cpgwalk/engine/walk_parameters.h"
 #include "cpgwalk/sim/control/fall_detector.h"
 #include "cpgwalk/sim/env/mlp_policy.h"
+#include "asset_locator.h"
 #include "cpgwalk/sim/model/engine_robot.h"
+#include "cpgwalk/sim/model/robot_file.h"
+#include "cpgwalk/sim/model/robot_lookup.h"
 #include "cpgwalk/sim/physics/physics_settings.h"
 #include "cpgwalk/sim/terrain/scenario.h"
 
@@ -198,14 +201,9 @@ GaitOptions parse_gait_options(const std::vector<std::string>& args) {
       }
       const std::string name = kv.substr(0, eq);
       const double v = parse_double("--param " + name, kv.substr(eq + 1));
-      try {
-        // COMAN's table: cpgwalk-gait walks COMAN (a --robot flag would pick the table).
-        engine::WalkParameters check(sim::engine_robot_model(sim::coman_robot()).params);
-        check.set(engine::WalkParameters::from_name(name), v);
-      } catch (const std::invalid_argument& e) {
-        throw UsageError(std::string("--param: ") + e.what());
-      }
-      o.params.emplace_back(name, v);
+      o.params.emplace_back(name, v);  // checked against the robot's table once --robot is known
+    } else if (flag == "--robot") {
+      o.robot = next();
     } else if (flag == "--schedule") {
       o.schedule_path = next_path();
     } else if (flag == "--policy") {
@@ -233,6 +231,20 @@ GaitOptions parse_gait_options(const std::vector<std::string>& args) {
   }
 
   // Cross-flag checks, once every flag is known.
+  try {
+    o.robot_spec = std::make_shared<const sim::RobotSpec>(
+        sim::load_robot_file(sim::resolve_robot_file(o.robot, robot_directories())));
+  } catch (const std::exception& e) {  // an unknown robot, or a robot file that does not validate
+    throw UsageError(std::string("--robot: ") + e.what());
+  }
+  for (const auto& [name, v] : o.params) {
+    try {
+      engine::WalkParameters check(sim::engine_robot_model(*o.robot_spec).params);
+      check.set(engine::WalkParameters::from_name(name), v);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--param: ") + e.what());
+    }
+  }
   if (!physics_given && !o.policy_path.empty()) {
     // A policy plays under the physics it was trained under unless told otherwise. A file
     // that does not read leaves the default here: loading it for the run names the problem.
@@ -323,8 +335,13 @@ std::string gait_usage() {
        "                         walk-to-objective task under residual actions; --seconds is\n"
        "                         the episode's time cap\n"
        "  --push N               with --policy: push force every 4 s for 25 ms, default 0\n"
-       "  --model PATH           COMAN URDF; default: $CPGWALK_ASSETS/coman/coman.urdf, else the\n"
-       "                         installed package's assets, else the source tree's\n"
+       "  --robot NAME|PATH      the robot: a name (its NAME.toml in $CPGWALK_ROBOTS, else the\n"
+       "                         installed package's robots, else the source tree's) or a robot\n"
+       "                         .toml file, default "
+    << GaitOptions{}.robot << "\n"
+       "  --model PATH           the robot's URDF; default: the one its robot file names (COMAN:\n"
+       "                         $CPGWALK_ASSETS/coman/coman.urdf, else the installed package's\n"
+       "                         assets, else the source tree's)\n"
        "  --summary FILE         write the JSON summary there (default: print it to stdout)\n"
        "  --csv FILE             write one row per engine update (columns below)\n"
        "  --csv-every K          only every K-th update, default 1\n"

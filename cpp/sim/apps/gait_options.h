@@ -4,11 +4,13 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "cpgwalk/sim/model/robot_spec.h"
 #include "cpgwalk/sim/physics/physics_settings.h"
 
 namespace cpgwalk::apps {
@@ -20,6 +22,10 @@ class UsageError : public std::runtime_error {
 };
 
 struct GaitOptions {
+  /// --robot: a robot name (its file in robot_directories()) or a robot file's path.
+  std::string robot = "coman";
+  /// The robot's spec, read and checked by the parser (the world's and the engine's robot).
+  std::shared_ptr<const sim::RobotSpec> robot_spec;
   std::string scenario = "a";
   std::uint64_t seed = 0;
   // Constant command, robot frame (ignored when a schedule is given).

@@ -41,7 +41,15 @@ int run(int argc, char** argv) {
   }
 
   std::string model = o.model_path;
-  if (model.empty()) {
+  if (model.empty() && o.robot_spec->name != "coman") {
+    // The URDF the robot file names. (COMAN keeps the search below, with its
+    // $CPGWALK_ASSETS override: the binary as it was before robots could be chosen.)
+    model = o.robot_spec->resolved_urdf_path();
+    if (!is_regular_file(model)) {
+      throw UsageError("--robot " + o.robot + ": its URDF '" + model + "' (" + o.robot_spec->source +
+                       ") is not a readable file; pass --model PATH");
+    }
+  } else if (model.empty()) {
     std::vector<std::string> searched;
     model = find_coman_model(&searched);
     if (model.empty()) {

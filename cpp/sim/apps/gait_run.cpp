@@ -172,6 +172,7 @@ GaitSummary run_gait(const GaitOptions& o, const std::vector<ScheduleEntry>& sch
   wc.scenario = o.scenario;
   wc.seed = o.seed;
   wc.model_path = model_path;
+  wc.robot = o.robot_spec.get();
   wc.physics = gait_physics(o);
   wc.observation_noise = o.noise;
   sim::World world(wc);

@@ -75,6 +75,7 @@ std::string gait_summary_json(const GaitSummary& s, const GaitOptions& o, const 
   j.key("noise").value(o.noise);
   j.key("schedule");
   if (o.schedule_path.empty()) j.null(); else j.value(o.schedule_path);
+  j.key("robot").value(o.robot_spec->name);
   j.key("model").value(model_path);
   j.key("params").begin_object();
   for (const auto& [name, value] : o.params) j.key(name).value(value);

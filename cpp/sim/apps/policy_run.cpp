@@ -24,6 +24,7 @@ PolicySummary run_policy(const GaitOptions& o, const std::string& model_path, st
   }
   sim::EnvConfig cfg;
   cfg.scenario = o.scenario;
+  cfg.robot = o.robot_spec;
   cfg.model_path = model_path;
   cfg.physics = gait_physics(o);
   cfg.max_episode_s = o.seconds;
@@ -72,6 +73,7 @@ std::string policy_summary_json(const PolicySummary& s, const GaitOptions& o, co
   w.key("policy").value(o.policy_path);
   w.key("scenario").value(o.scenario);
   w.key("seed").value(static_cast<unsigned long long>(o.seed));
+  w.key("robot").value(o.robot_spec->name);
   w.key("model").value(model_path);
   w.key("physics_preset").value(o.physics_preset);
   w.key("push_force_n").value(o.push_force_n);

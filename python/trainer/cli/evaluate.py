@@ -67,7 +67,7 @@ def _evaluate(args: argparse.Namespace) -> int:
     if cmd.ray:  # chunks as Ray tasks (evaluation/distributed.py); Ray imported only then
         from ..evaluation.distributed import ray_evaluator
         run_eval = ray_evaluator(cmd.ray)
-    policies = load_policies(cmd.policy)
+    policies = load_policies(cmd.policy, settings.robot)
     if "physics_preset" not in given:
         settings.physics_preset = policies_physics(policies)
         if not cmd.quiet:

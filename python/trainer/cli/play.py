@@ -12,7 +12,7 @@ from typing import Optional
 from ..envs.registry import DEFAULT_PHYSICS_PRESET
 from ..files import check_distinct, check_output_file
 from ..settings import setting
-from ..envs.shared_settings import (json_output, observation_noise, physics_preset, policy, push_force_n,
+from ..envs.shared_settings import (json_output, observation_noise, physics_preset, policy, push_force_n, robot,
                                     scenario, seconds, seed)
 from .common import policy_file
 from .flags import add_settings_flags, apply_defaults
@@ -22,6 +22,7 @@ from ..progress import ProgressBar
 @dataclass
 class PlayCommand:
     policy: str = policy("shipped")
+    robot: str = robot(detail="the policy must have been trained on it")
     scenario: str = scenario("b")
     seconds: float = seconds(30.0, of="of the episode (it ends earlier if COMAN falls)")
     seed: int = seed(0, of="the episode (terrain, pushes, noise)")
@@ -76,13 +77,13 @@ def _play(args: argparse.Namespace) -> int:
     check_distinct({"--replay": args.replay}, {"--policy": policy_file(args.policy)})
     if args.replay:
         check_output_file(args.replay, "--replay")  # before the episode, not after it
-    policy_, label = load_policy(args.policy)
+    policy_, label = load_policy(args.policy, args.robot)
     physics = args.physics_preset or trained_physics(policy_) or DEFAULT_PHYSICS_PRESET
     progress = EpisodeProgress(args.seconds)
     try:
         summary = play_episode(policy_, args.scenario, seconds=args.seconds, seed=args.seed,
                                push_force_n=args.push_force_n, observation_noise=args.observation_noise,
-                               replay=args.replay, physics_preset=physics, progress=progress)
+                               replay=args.replay, physics_preset=physics, progress=progress, robot=args.robot)
         progress(summary["episode_s"], last=True)  # where it ended, if between two redraws
     finally:
         progress.close()

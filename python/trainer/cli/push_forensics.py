@@ -47,7 +47,7 @@ def _push_forensics(args: argparse.Namespace) -> int:
     check_output_file(cmd.out, "--out")
     if cmd.markdown:
         check_output_file(cmd.markdown, "--markdown")
-    policies = load_policies(cmd.policy)
+    policies = load_policies(cmd.policy, settings.robot)
     if "physics_preset" not in given:
         settings.physics_preset = policies_physics(policies)
     result = {"settings": {k: v for k, v in vars(settings).items()}, "cells": []}

@@ -12,6 +12,7 @@ from typing import Any, Sequence
 
 from .registry import DEFAULT_PHYSICS_PRESET, PHYSICS_PRESETS, PRE_PRESET_PHYSICS, SCENARIO_HELP
 from ..paths import policy_choices_help
+from ..robots import DEFAULT_ROBOT, robot_help
 from ..settings import setting
 
 _NOISE_HELP = "multiplicative observation noise half-width (0.1 = U[0.9, 1.1])"
@@ -34,6 +35,11 @@ def seed(default: int, *, of: str, aliases: Sequence[str] = ()) -> Any:
 
 def seconds(default: float, *, of: str) -> Any:
     return setting(default, help=f"simulated time (s) {of}")
+
+
+def robot(default: str = DEFAULT_ROBOT, *, detail: str = "") -> Any:
+    """The robot a command runs (robots.py resolves the value: a name or a robot file)."""
+    return setting(default, help=_join(robot_help(), detail), metavar="NAME|PATH")
 
 
 def scenario(default: str, *, detail: str = "", aliases: Sequence[str] = ()) -> Any:

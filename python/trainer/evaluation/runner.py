@@ -38,6 +38,7 @@ import numpy as np
 
 from ..envs import FALL_REASONS, BatchedEnv
 from ..progress import ProgressBar
+from ..robots import DEFAULT_ROBOT
 from .pushes import push_stats
 from .results import ResultsFile, ResultsMismatch
 from .settings import EvalSettings, PolicySpec, chunk_ranges, chunk_seed, force_label, short_names
@@ -45,14 +46,15 @@ from .settings import EvalSettings, PolicySpec, chunk_ranges, chunk_seed, force_
 Z95 = 1.96  # normal approximation of the 95 % confidence interval: Z95 * s / sqrt(n)
 
 
-def load_policies(names: Sequence[str]) -> list[PolicySpec]:
+def load_policies(names: Sequence[str], robot: str = DEFAULT_ROBOT) -> list[PolicySpec]:
+    """The policies by name, each checked to be trained on `robot` (a robot value)."""
     from ..rl.policy_file import load_policy, trained_physics
     out = []
     for name in dict.fromkeys(names):
         if name != "baseline":
             import torch
             torch.set_num_threads(1)
-        policy, source = load_policy(name)
+        policy, source = load_policy(name, robot)
         digest = "baseline" if name == "baseline" else hashlib.sha256(Path(source).read_bytes()).hexdigest()
         out.append(PolicySpec(name, policy, source, digest, trained_physics=trained_physics(policy)))
     return out
@@ -173,7 +175,8 @@ def make_env(settings: EvalSettings, scenario: str, force_n: float, num_threads:
     and the push forensics (the construction seed does not matter: every chunk starts with a
     seeded reset; recording the pushes changes nothing in the episodes)."""
     n = settings.envs_per_chunk
-    return BatchedEnv(scenario, n, min(num_threads, n), 0, max_episode_s=settings.cap_s, push_force_n=force_n,
+    return BatchedEnv(scenario, n, min(num_threads, n), 0, robot=settings.robot, max_episode_s=settings.cap_s,
+                      push_force_n=force_n,
                       observation_noise=settings.noise, push_interval_s=settings.push_interval_s,
                       push_duration_s=settings.push_duration_s, physics_preset=settings.physics_preset,
                       record_pushes=record_pushes)

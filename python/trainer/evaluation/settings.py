@@ -15,7 +15,8 @@ from ..envs import MAX_ENVS
 from ..envs.registry import DEFAULT_PHYSICS_PRESET, PHYSICS_PRESETS, PRE_PRESET_PHYSICS, SCENARIO_HELP, SCENARIO_LETTERS
 from ..paths import POLICY_NAMES
 from ..settings import setting
-from ..envs.shared_settings import observation_noise
+from ..envs.shared_settings import observation_noise, robot as robot_setting
+from ..robots import DEFAULT_ROBOT, robot
 
 
 # Bounds that keep an evaluation finite (the paper: 1000 episodes, a 1000 s cap).
@@ -36,6 +37,7 @@ class EvalSettings:
                                   factory=lambda: [0.0, 300.0, 400.0], metavar="N", name="push_force_n",
                                   aliases=["--forces"])
     noise: float = observation_noise(0.1, aliases=["--noise"], name="observation_noise")
+    robot: str = robot_setting(detail="every policy must have been trained on it")
     episodes: int = setting(20, help="episodes per configuration (the paper: 1000)")
     episodes_short: int = setting(0, help="the paper-protocol top-up: a configuration whose mean duration over its "
                                   "first --episodes is under --short-s runs this many episodes in all (0: off)")
@@ -53,6 +55,10 @@ class EvalSettings:
                                   "baseline alone")
 
     def validate(self) -> "EvalSettings":
+        try:
+            robot(self.robot)
+        except ValueError as e:  # it names the value (and the known robots)
+            raise ValueError(f"--robot: {e}") from None
         if not self.scenarios:
             raise ValueError("--scenario: give at least one scenario")
         if self.physics_preset not in PHYSICS_PRESETS:
@@ -123,6 +129,10 @@ class EvalSettings:
         and read with another is refused at the chunk whose size differs)."""
         d = asdict(self)
         del d["scenarios"], d["forces"], d["episodes_short"], d["short_s"]  # any configurations, any top-up
+        if d["robot"] == DEFAULT_ROBOT:
+            # A results file written before robots could be chosen is COMAN's: its key has no
+            # robot, and COMAN's keeps that key so that such a file is still resumed.
+            del d["robot"]
         return d
 
 

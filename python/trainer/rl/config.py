@@ -11,7 +11,8 @@ from pathlib import Path
 from ..envs import MAX_ENVS, MAX_THREADS
 from ..envs.registry import DEFAULT_PHYSICS_PRESET, PHYSICS_PRESETS, SCENARIO_HELP, SCENARIO_LETTERS
 from ..settings import setting
-from ..envs.shared_settings import observation_noise
+from ..envs.shared_settings import observation_noise, robot as robot_setting
+from ..robots import robot
 
 ALGORITHMS = ("ppo", "ppo+msl", "ppo+psl")
 LR_SCHEDULES = ("constant", "linear", "kl")
@@ -39,6 +40,8 @@ class TrainConfig:
     """Everything a training run is, saved as its config.json. Each field is one flag of
     `cpgwalk train` (the help text below is its documentation)."""
     # Task and environments
+    robot: str = robot_setting(detail="a run's config.json without it (from before robots could be chosen) "
+                               "is COMAN's")
     scenario: str | list = setting("b", help=f"{SCENARIO_HELP}; b is the paper's; several: one per env "
                                    "(a mixed batch)", metavar="LETTER")
     algorithm: str = setting("ppo+psl", help="PPO alone, with the Mirror or the Proximal Symmetry Loss",
@@ -152,6 +155,12 @@ class TrainConfig:
         def force_ok(x, name: str) -> None:
             if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x) or x < 0:
                 bad(name, "must be a finite number >= 0 (N), or a list of them, one per env")
+        if not isinstance(self.robot, str):
+            bad("robot", "must be a robot name or a robot .toml file's path")
+        try:
+            robot(self.robot)  # its file exists and validates
+        except ValueError as e:
+            bad("robot", str(e))
         per_env("scenario", scenario_ok)
         per_env("push_force_n", force_ok)
         choice("physics_preset", PHYSICS_PRESETS)

@@ -10,6 +10,7 @@ import numpy as np
 import torch
 
 from ..paths import BASELINE, SHIPPED_POLICIES, named_policy_file
+from ..robots import DEFAULT_ROBOT, check_same_robot, robot
 from .checkpoint import read_torch_file, save_atomic
 from .config import TrainConfig
 from .networks import GaussianPolicy
@@ -19,7 +20,8 @@ FORMAT = "cpgwalk-policy-1"
 
 
 def export_policy(agent, config: TrainConfig, path: Path, note: str = "") -> None:
-    save_atomic({"format": FORMAT, "policy": agent.policy.state_dict(),
+    # The robot by name: the one load_policy compares, wherever its file is on this machine.
+    save_atomic({"format": FORMAT, "policy": agent.policy.state_dict(), "robot": robot(config.robot).name,
                  "normalizer": agent.normalizer.state_dict(), "config": json.loads(config.to_json()),
                  "obs_size": agent.policy.mean_net[0].in_features,
                  "act_size": agent.policy.log_std.numel(), "note": note}, Path(path))
@@ -57,6 +59,10 @@ class LoadedPolicy:
         self._check_values()
         self.policy.eval()
         self.note = d.get("note", "")
+        try:
+            self.robot = trained_robot(d)
+        except ValueError as e:
+            raise ValueError(f"{path}: {e}") from None
 
     def _check_values(self) -> None:
         """Numbers a trained policy can hold, checked once here (where the file is named),
@@ -89,16 +95,28 @@ class LoadedPolicy:
         return mean.numpy()
 
 
+def trained_robot(d: dict) -> str:
+    """The robot (by name) a policy file's policy was trained on: the file's `robot`; a file
+    from before robots could be chosen has none, nor has its config a robot field: COMAN."""
+    recorded = d.get("robot", d["config"].get("robot", DEFAULT_ROBOT))
+    if not isinstance(recorded, str) or not recorded:
+        raise ValueError(f"the policy file's robot must be a robot name, got {recorded!r}")
+    return recorded
+
+
 def trained_physics(policy) -> str | None:
     """The physics preset a loaded policy's training ended under (its config's, which a
     physics switch updates); None for the baseline, which was never trained."""
     return policy.config.physics_preset if isinstance(policy, LoadedPolicy) else None
 
 
-def load_policy(name: str):
+def load_policy(name: str, robot_value: str = DEFAULT_ROBOT):
     """A policy by name: 'baseline' (the walk engine alone), a shipped policy's name
-    (paths.SHIPPED_POLICIES) or a policy file's path. Returns (policy, where it came from)."""
+    (paths.SHIPPED_POLICIES) or a policy file's path, to run on the robot `robot_value` (a
+    robot name or file): a policy trained on another robot is refused, naming both.
+    Returns (policy, where it came from)."""
     from ..envs import ACTION_SIZE, OBSERVATION_SIZE, BaselinePolicy
+    robot(robot_value)  # an unknown robot is named before any policy file is read
     path = named_policy_file(name)
     if path is None:
         return BaselinePolicy(), BASELINE
@@ -106,6 +124,7 @@ def load_policy(name: str):
         raise FileNotFoundError(f"no shipped policy '{name}' in this installation ({path}); pass --policy "
                                 f"baseline or a file")
     policy = LoadedPolicy(path)
+    check_same_robot(policy.robot, robot_value, f"policy {path}")
     if (policy.obs_size, policy.act_size) != (OBSERVATION_SIZE, ACTION_SIZE):
         raise ValueError(f"{path}: the policy takes {policy.obs_size} observations and gives {policy.act_size} "
                          f"actions; this environment has {OBSERVATION_SIZE} and {ACTION_SIZE}")

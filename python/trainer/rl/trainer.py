@@ -56,7 +56,8 @@ def env_seed(run_seed: int, updates_done: int) -> int:
 
 def make_env(config: TrainConfig):
     from ..envs import BatchedEnv
-    return BatchedEnv(scenario=config.scenario, num_envs=config.num_envs, num_threads=config.num_threads,
+    return BatchedEnv(scenario=config.scenario, robot=config.robot, num_envs=config.num_envs,
+                      num_threads=config.num_threads,
                       seed=config.seed, max_episode_s=config.max_episode_s,
                       observation_noise=config.observation_noise, push_force_n=config.push_force_n,
                       push_interval_jitter_s=config.push_interval_jitter_s,

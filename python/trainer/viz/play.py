@@ -7,16 +7,18 @@ import numpy as np
 
 from ..envs import FALL_REASONS, BatchedEnv
 from ..envs.registry import DEFAULT_PHYSICS_PRESET
+from ..robots import DEFAULT_ROBOT
 
 
 def play_episode(policy: Callable[[np.ndarray], np.ndarray], scenario: str, seconds: float = 30.0,
                  seed: int = 0, push_force_n: float = 0.0, observation_noise: float = 0.0,
                  replay: Optional[str] = None, physics_preset: str = DEFAULT_PHYSICS_PRESET,
-                 progress: Optional[Callable[[float], None]] = None) -> dict:
-    """One episode; `progress`, if given, is told the episode's simulated seconds after each step."""
+                 progress: Optional[Callable[[float], None]] = None, robot: str = DEFAULT_ROBOT) -> dict:
+    """One episode of `robot` (a name or a robot file); `progress`, if given, is told the
+    episode's simulated seconds after each step."""
     if not seconds > 0:
         raise ValueError(f"seconds must be > 0, got {seconds}")
-    env = BatchedEnv(scenario, 1, 1, seed, max_episode_s=float(seconds), push_force_n=push_force_n,
+    env = BatchedEnv(scenario, 1, 1, seed, robot=robot, max_episode_s=float(seconds), push_force_n=push_force_n,
                      observation_noise=observation_noise, physics_preset=physics_preset)
     obs = env.reset(seed)
     recorder = None

@@ -38,6 +38,11 @@ gait_expect_usage_error(flag.unknown_physics
   "--physics: unknown physics preset 'moon' \\(accepted: default, iterations20, anchor, dt200_rows, dt200_pruned\\)" --physics moon)
 gait_expect_usage_error(flag.iterations_out_of_range "--iterations" --iterations 0)
 gait_expect_usage_error(flag.model_missing "--model: cannot read" --model ${_gait_out_dir}/no_such.urdf)
+# A robot that does not exist is refused before any world is built, naming it and the known robots.
+gait_expect_usage_error(flag.unknown_robot "--robot: unknown robot 'nobot' \\(known: coman" --robot nobot)
+gait_expect_usage_error(flag.missing_robot_file "--robot: robot '${_gait_out_dir}/no_such.toml': no such robot file"
+  --robot ${_gait_out_dir}/no_such.toml)
+gait_expect_usage_error(flag.bad_robot_file "--robot: .*pendulum.urdf" --robot ${_gait_data_dir}/pendulum.urdf)
 
 gait_expect_usage_error(schedule.unreadable "no_such_schedule.txt: cannot read the schedule file"
   --schedule ${_gait_data_dir}/no_such_schedule.txt)
