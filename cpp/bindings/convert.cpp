@@ -69,6 +69,7 @@ pybind11::dict physics_dict(const sim::PhysicsSettings& p) {
   d["articulated_warmstarting_factor"] = p.articulated_warmstarting_factor;
   d["global_cfm"] = p.global_cfm;
   d["servo_rows_on_legs"] = p.servo_rows_on_legs;
+  d["servo_rows_from_mass_matrix"] = p.servo_rows_from_mass_matrix;
   d["self_collision_below_knees_only"] = p.self_collision_below_knees_only;
   d["robot_ignores_floor_under_terrain"] = p.robot_ignores_floor_under_terrain;
   return d;

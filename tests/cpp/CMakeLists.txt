@@ -21,6 +21,7 @@ if(CPGWALK_WITH_SIM)
     test_standing.cpp
     test_dynamics.cpp
     test_servo.cpp
+    test_servo_rows_mass.cpp
     test_determinism.cpp
     test_errors.cpp
     test_walking.cpp
@@ -40,7 +41,7 @@ if(CPGWALK_WITH_SIM)
   # and the zero action as the baseline (test_util.h reads CPGWALK_TEST_PHYSICS).
   set(CPGWALK_PHYSICS_PROOFS
       "*/StandingTest.*:TimeStep.*:WalkingTimeStep.*:Imu.*:Symmetry.Mirrored*:FrictionAnchors.Hold*:LocomotionEnv.TheZeroAction*")
-  foreach(preset iterations20 anchor dt200_rows dt200_pruned)
+  foreach(preset iterations20 anchor dt200_rows dt200_pruned dt200_fast)
     add_test(NAME PhysicsProofs.${preset}
              COMMAND cpgwalk_tests --gtest_filter=${CPGWALK_PHYSICS_PROOFS} --gtest_brief=1)
     set_tests_properties(PhysicsProofs.${preset} PROPERTIES ENVIRONMENT CPGWALK_TEST_PHYSICS=${preset}

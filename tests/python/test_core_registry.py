@@ -24,14 +24,15 @@ def test_a_world_accepts_letter_and_name(entry):
 
 
 def test_physics_presets_carry_every_setting():
-    assert list(_core.PHYSICS_PRESETS) == ["default", "iterations20", "anchor", "dt200_rows", "dt200_pruned"]
+    assert list(_core.PHYSICS_PRESETS) == ["default", "iterations20", "anchor", "dt200_rows", "dt200_pruned",
+                                           "dt200_fast"]
     d = _core.physics_settings()
-    assert not d["friction_anchor"] and not d["servo_rows_on_legs"]
+    assert not d["friction_anchor"] and not d["servo_rows_on_legs"] and not d["servo_rows_from_mass_matrix"]
     assert d["articulated_warmstarting_factor"] == 0.0 and d["global_cfm"] == 0.0
     assert d["time_step_s"] == _core.DEFAULT_TIME_STEP_S
     assert d["solver_iterations"] == _core.DEFAULT_SOLVER_ITERATIONS
     # The servo gains are the robot's (robots/coman.toml), no preset's.
-    assert not any("servo" in k and k != "servo_rows_on_legs" for k in d)
+    assert not any("servo" in k and not k.startswith("servo_rows_") for k in d)
     it20 = _core.physics_settings("iterations20")
     assert it20["solver_iterations"] == 20
     assert {k: v for k, v in it20.items() if k != "solver_iterations"} == \
@@ -45,6 +46,7 @@ def test_physics_presets_carry_every_setting():
                                                "articulated_warmstarting_factor", "global_cfm"}
     assert differs("dt200_pruned", "dt200_rows") == {"self_collision_below_knees_only",
                                                      "robot_ignores_floor_under_terrain"}
+    assert differs("dt200_fast", "dt200_pruned") == {"servo_rows_from_mass_matrix"}
     with pytest.raises(ValueError, match="accepted: default, iterations20, anchor"):
         _core.physics_settings("moon")
 

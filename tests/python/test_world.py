@@ -106,13 +106,14 @@ def test_step_releases_the_gil_and_threads_match_sequential():
 
 
 def test_physics_presets_select_the_solver_settings():
-    assert cpgwalk.PHYSICS_PRESETS == ["default", "iterations20", "anchor", "dt200_rows", "dt200_pruned"]
+    assert cpgwalk.PHYSICS_PRESETS == ["default", "iterations20", "anchor", "dt200_rows", "dt200_pruned",
+                                       "dt200_fast"]
     assert cpgwalk.World("a", 0).solver_iterations == cpgwalk.DEFAULT_SOLVER_ITERATIONS
     assert cpgwalk.World("a", 0, physics_preset="iterations20").solver_iterations == 20
     # An explicit field overrides the preset.
     assert cpgwalk.World("a", 0, physics_preset="iterations20", solver_iterations=12).solver_iterations == 12
     with pytest.raises(ValueError, match=r"unknown physics preset 'fast' \(accepted: default, iterations20, anchor, "
-                                         r"dt200_rows, dt200_pruned\)"):
+                                         r"dt200_rows, dt200_pruned, dt200_fast\)"):
         cpgwalk.World("a", 0, physics_preset="fast")
     with pytest.raises(ValueError, match="unknown physics preset"):
         envs.BatchedEnv("a", 1, 1, 0, physics_preset="fast")

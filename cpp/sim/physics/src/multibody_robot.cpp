@@ -65,7 +65,11 @@ Eigen::VectorXd checked(const Eigen::VectorXd& v, int n, const char* what) {
 
 MultiBodyRobot::MultiBodyRobot(const ArticulatedModel& model, btMultiBodyDynamicsWorld& world,
                                const PhysicsSettings& settings, const Options& options)
-    : model_(model), world_(world) {
+    : model_(model), world_(world), rows_from_mass_matrix_(settings.servo_rows_from_mass_matrix) {
+  if (settings.servo_rows_from_mass_matrix && !settings.servo_rows_on_legs) {
+    throw std::invalid_argument(
+        "physics.servo_rows_from_mass_matrix needs physics.servo_rows_on_legs (it sets up those rows)");
+  }
   const int n_bodies = static_cast<int>(model_.bodies.size());
   const int n_links = n_bodies - 1;
   inertia_diag_.resize(n_bodies);
@@ -278,6 +282,18 @@ void MultiBodyRobot::apply_servos(double dt_s, const std::vector<ContactPoint>& 
     servo_rows_->set_row(static_cast<int>(r), command_.qd_rad_s[t] + dt_s * qdd[nb + t], damping,
                          (-effort - tau[t]) * dt_s, (effort - tau[t]) * dt_s);
   }
+  if (!rows_from_mass_matrix_) return;
+  // M here is Bullet's at the state the step starts from, in its velocity coordinates
+  // (base twist about the base COM in world axes, then the joints in link order), so
+  // M^-1 e_joint is the velocity change Bullet's articulated pass finds for a unit
+  // impulse on that joint: one factorization serves all rows.
+  mass_llt_.compute(dynamics_.mass_matrix());
+  if (mass_llt_.info() != Eigen::Success) throw std::runtime_error("servo rows: mass matrix is not positive definite");
+  // On a fixed base Bullet's six base entries stay zero.
+  auto responses = row_responses_.bottomRows(row_unit_.rows());
+  responses = row_unit_;
+  mass_llt_.solveInPlace(responses);
+  servo_rows_->set_responses(&row_responses_);
 }
 
 void MultiBodyRobot::set_solver_servo_joints(const std::vector<int>& joints) {
@@ -295,7 +311,14 @@ void MultiBodyRobot::set_solver_servo_joints(const std::vector<int>& joints) {
   // Bullet link i carries tree joint i.
   servo_rows_ = new ServoRows(mb_, servo_row_tree_joint_);
   world_.addMultiBodyConstraint(servo_rows_);
+  if (!rows_from_mass_matrix_) return;
+  const int rows = static_cast<int>(servo_row_tree_joint_.size());
+  row_unit_ = Eigen::MatrixXd::Zero(dynamics_.num_dofs(), rows);
+  for (int r = 0; r < rows; ++r) row_unit_(dynamics_.base_dofs() + servo_row_tree_joint_[r], r) = 1.0;
+  row_responses_ = Eigen::MatrixXd::Zero(6 + mb_->getNumDofs(), rows);
 }
+
+btMultiBodyConstraint* MultiBodyRobot::solver_servo_rows() { return servo_rows_; }
 
 void MultiBodyRobot::evaluate_dynamics() {
   const int n_bodies = static_cast<int>(tree_bodies_.size());

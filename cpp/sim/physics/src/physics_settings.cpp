@@ -25,11 +25,14 @@ const std::vector<std::pair<std::string, PhysicsSettings>>& presets() {
     PhysicsSettings dt200_pruned = dt200_rows;
     dt200_pruned.self_collision_below_knees_only = true;
     dt200_pruned.robot_ignores_floor_under_terrain = true;
+    PhysicsSettings dt200_fast = dt200_pruned;
+    dt200_fast.servo_rows_from_mass_matrix = true;
     return std::vector<std::pair<std::string, PhysicsSettings>>{{kDefaultPhysicsPreset, PhysicsSettings{}},
                                                                 {"iterations20", iterations20},
                                                                 {"anchor", anchor},
                                                                 {"dt200_rows", dt200_rows},
-                                                                {"dt200_pruned", dt200_pruned}};
+                                                                {"dt200_pruned", dt200_pruned},
+                                                                {"dt200_fast", dt200_fast}};
   }();
   return table;
 }

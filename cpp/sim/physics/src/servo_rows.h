@@ -12,6 +12,7 @@
 
 #include <BulletDynamics/Featherstone/btMultiBodyConstraint.h>
 
+#include <Eigen/Core>
 #include <vector>
 
 namespace cpgwalk::sim {
@@ -23,6 +24,13 @@ class ServoRows : public btMultiBodyConstraint {
 
   /// Per row: target joint rate (rad/s), damping D (N m s/rad), impulse bounds (N m s).
   void set_row(int row, double target_rate, double damping, double lower, double upper);
+  /// The rows' velocity responses to a unit impulse for the coming step, one column per
+  /// row in Bullet's velocity order (base angular then linear velocity, world axes; then
+  /// the joints): M^-1 times the row's unit Jacobian, i.e. the mass matrix's inverse
+  /// column of its joint. Given, the rows are filled from them; nullptr (the default):
+  /// Bullet fills each row with an articulated-body pass of its own. The caller keeps
+  /// them alive and current (the same state the step starts from).
+  void set_responses(const Eigen::MatrixXd* responses) { responses_ = responses; }
 
   void finalizeMultiDof() override;
   int getIslandIdA() const override;
@@ -36,7 +44,12 @@ class ServoRows : public btMultiBodyConstraint {
     int link = 0;
     double target = 0.0, damping = 0.0, lower = 0.0, upper = 0.0;
   };
+  /// What fillMultiBodyConstraint sets for a unit joint row against the world, with the
+  /// velocity response taken from responses_ instead of an articulated-body pass.
+  void fill_from_response(btMultiBodySolverConstraint& c, btMultiBodyJacobianData& data, int row);
+
   std::vector<Row> rows_;
+  const Eigen::MatrixXd* responses_ = nullptr;
 };
 
 }  // namespace cpgwalk::sim

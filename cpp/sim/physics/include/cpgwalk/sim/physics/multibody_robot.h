@@ -7,6 +7,7 @@
 // half of every step (docs/servo_history.md).
 #pragma once
 
+#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <memory>
 #include <string>
@@ -19,6 +20,7 @@
 #include "cpgwalk/sim/physics/tree_dynamics.h"
 
 class btMultiBody;
+class btMultiBodyConstraint;
 class btMultiBodyDynamicsWorld;
 class btMultiBodyJointLimitConstraint;
 class btMultiBodyLinkCollider;
@@ -70,6 +72,9 @@ class MultiBodyRobot {
   /// Actuated joints whose servo law Bullet's solver also enforces, for the contacts it
   /// really finds (ServoRows, physics/src/servo_rows.h); empty (the default): none.
   void set_solver_servo_joints(const std::vector<int>& joints);
+  /// Those rows as Bullet's solver sees them (nullptr without any), for tests that set
+  /// them up beside Bullet's own.
+  btMultiBodyConstraint* solver_servo_rows();
 
   Eigen::VectorXd joint_positions() const;
   Eigen::VectorXd joint_velocities() const;
@@ -111,6 +116,12 @@ class MultiBodyRobot {
   std::vector<btMultiBodyJointLimitConstraint*> limits_;
   ServoRows* servo_rows_ = nullptr;
   std::vector<int> servo_row_tree_joint_;              // solver row -> tree joint
+  /// PhysicsSettings::servo_rows_from_mass_matrix: the rows' velocity responses are
+  /// columns of M^-1 (factored here each step), not Bullet's articulated pass per row.
+  bool rows_from_mass_matrix_ = false;
+  Eigen::LLT<Eigen::MatrixXd> mass_llt_;
+  Eigen::MatrixXd row_unit_;       // tree dofs x rows: each row's unit joint
+  Eigen::MatrixXd row_responses_;  // Bullet's 6 + links x rows: M^-1 of each unit joint
   std::vector<int> joint_body_;                        // actuated joint -> body
   std::vector<std::string> joint_names_;
   Eigen::VectorXd target_q_;                           // clamped, per actuated joint

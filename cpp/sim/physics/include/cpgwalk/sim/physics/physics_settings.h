@@ -65,6 +65,11 @@ struct PhysicsSettings {
   /// rows), so that the servo law holds under the contacts the solver finds, not only the
   /// predicted ones: what lets the servos run at 1/200 s.
   bool servo_rows_on_legs = false;
+  /// Those rows' velocity responses from the inverse of the mass matrix the servo already
+  /// evaluates (one Cholesky factorization per step, a column per row), instead of one
+  /// articulated-body pass of Bullet's per row; the same responses to rounding
+  /// (ServoRowsFromMassMatrix.* in tests/cpp). Needs servo_rows_on_legs.
+  bool servo_rows_from_mass_matrix = false;
 
   // Collision pairs (docs/physics_speed.md, the census of docs/results/collision_pairs):
   // the pairs below never touched in the census, yet Bullet tests them every step.
@@ -83,7 +88,8 @@ struct PhysicsSettings {
 /// with it); "anchor" (the defaults with friction anchors on the feet); "dt200_rows"
 /// (1/200 s, the leg servos as solver rows, articulated warm starting 0.85, global CFM
 /// 1e-4, anchors, 12 iterations); "dt200_pruned" (dt200_rows testing only the collision
-/// pairs that can matter: the two switches above). A run records its preset by name, so a preset's settings
+/// pairs that can matter: the two switches above); "dt200_fast" (dt200_pruned with the
+/// servo rows' responses from the mass matrix). A run records its preset by name, so a preset's settings
 /// never change once runs use it. Measured in docs/physics_anchor.md.
 /// Throws std::invalid_argument naming the accepted presets.
 PhysicsSettings physics_preset(const std::string& name);
