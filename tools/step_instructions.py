@@ -24,6 +24,7 @@ WATCHED = {
     "articulated passes, one per solver row": "btMultiBody::calcAccelerationDeltasMultiDof",
     "contact rows set-up": "btMultiBodyConstraintSolver::convertMultiBodyContact",
     "leg servo rows set-up": "cpgwalk::sim::ServoRows::createConstraintRows",
+    "servo (tree dynamics, stable PD, rows' responses)": "cpgwalk::sim::MultiBodyRobot::apply_servos",
     "solver iterations": "btSequentialImpulseConstraintSolver::solveGroupCacheFriendlyIterations",
     "walk engine": "cpgwalk::engine::WalkEngine::update",
 }
