@@ -182,6 +182,29 @@ TEST(ServoRowsFromMassMatrix, EqualBulletsOwnRowsWhileWalking) {
   std::printf("largest relative difference of a response entry: %.3g\n", worst);
 }
 
+// On a fixed base (the pendulum of tests/cpp/data), where Bullet's six base entries are
+// zero: one step under a push it did not predict ends at the same rate either way.
+TEST(ServoRowsFromMassMatrix, HoldTheSameRateOnAFixedBase) {
+  auto rate_after_push = [](bool from_mass_matrix) {
+    WorldConfig c = test::pendulum_config();
+    c.physics.servo_rows_on_legs = from_mass_matrix;  // the setting needs it; no legs here
+    c.physics.servo_rows_from_mass_matrix = from_mass_matrix;
+    World w(c);
+    w.robot().set_gains(Eigen::VectorXd::Constant(1, 1e4), Eigen::VectorXd::Constant(1, 100.0));
+    w.robot().set_effort_limits(Eigen::VectorXd::Constant(1, 1e5));
+    w.robot().set_solver_servo_joints({0});
+    w.robot().set_targets(Eigen::VectorXd::Constant(1, 0.1), Eigen::VectorXd::Zero(1));
+    w.step(10);
+    const Eigen::Isometry3d joint = w.robot().body_pose(1);
+    w.robot().add_force(1, Eigen::Vector3d(0, 0, 50.0), joint * Eigen::Vector3d(0.5, 0, 0));
+    w.step(1);
+    return w.robot().joint_velocities()[0];
+  };
+  const double bullet = rate_after_push(false), ours = rate_after_push(true);
+  EXPECT_NE(bullet, 0.0);
+  EXPECT_NEAR(ours, bullet, 1e-10 * std::abs(bullet));
+}
+
 TEST(ServoRowsFromMassMatrix, NeedTheServoRows) {
   WorldConfig c = config("dt200_pruned");
   c.physics.servo_rows_from_mass_matrix = true;

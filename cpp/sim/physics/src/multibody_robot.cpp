@@ -17,6 +17,7 @@
 
 #include "cpgwalk/sim/physics/bullet_eigen.h"
 #include "servo_rows.h"
+#include "tree_mass_factor.h"
 
 namespace cpgwalk::sim {
 namespace {
@@ -171,6 +172,18 @@ MultiBodyRobot::MultiBodyRobot(const ArticulatedModel& model, btMultiBodyDynamic
   std::vector<int> parents;
   for (const RigidBody& body : model_.bodies) parents.push_back(body.parent);
   dynamics_.set_structure(parents, !options.fixed_base);
+  {
+    // The dofs' tree: a floating base's six as a chain, each joint on its parent body's
+    // last dof (the base's sixth, or the parent joint's).
+    const int nb = dynamics_.base_dofs();
+    std::vector<int> dof_parent;
+    for (int k = 0; k < nb; ++k) dof_parent.push_back(k - 1);
+    for (int b = 1; b < n_bodies; ++b) {
+      const int p = model_.bodies[b].parent;
+      dof_parent.push_back(p == 0 ? nb - 1 : nb + p - 1);
+    }
+    mass_factor_ = std::make_unique<TreeMassFactor>(std::move(dof_parent));
+  }
   tree_bodies_.resize(n_bodies);
   for (int b = 0; b < n_bodies; ++b) tree_bodies_[b].mass_kg = model_.bodies[b].mass_kg;
   gravity_mps2_ = Eigen::Vector3d(0, 0, -settings.gravity_mps2);
@@ -287,12 +300,14 @@ void MultiBodyRobot::apply_servos(double dt_s, const std::vector<ContactPoint>& 
   // (base twist about the base COM in world axes, then the joints in link order), so
   // M^-1 e_joint is the velocity change Bullet's articulated pass finds for a unit
   // impulse on that joint: one factorization serves all rows.
-  mass_llt_.compute(dynamics_.mass_matrix());
-  if (mass_llt_.info() != Eigen::Success) throw std::runtime_error("servo rows: mass matrix is not positive definite");
+  if (!mass_factor_->compute(dynamics_.mass_matrix())) {
+    throw std::runtime_error("servo rows: mass matrix is not positive definite");
+  }
   // On a fixed base Bullet's six base entries stay zero.
-  auto responses = row_responses_.bottomRows(row_unit_.rows());
-  responses = row_unit_;
-  mass_llt_.solveInPlace(responses);
+  const int nd = dynamics_.num_dofs(), top = static_cast<int>(row_responses_.rows()) - nd;
+  for (size_t r = 0; r < row_dof_.size(); ++r) {
+    mass_factor_->solve_unit(row_dof_[r], row_responses_.col(static_cast<Eigen::Index>(r)).segment(top, nd));
+  }
   servo_rows_->set_responses(&row_responses_);
 }
 
@@ -312,10 +327,9 @@ void MultiBodyRobot::set_solver_servo_joints(const std::vector<int>& joints) {
   servo_rows_ = new ServoRows(mb_, servo_row_tree_joint_);
   world_.addMultiBodyConstraint(servo_rows_);
   if (!rows_from_mass_matrix_) return;
-  const int rows = static_cast<int>(servo_row_tree_joint_.size());
-  row_unit_ = Eigen::MatrixXd::Zero(dynamics_.num_dofs(), rows);
-  for (int r = 0; r < rows; ++r) row_unit_(dynamics_.base_dofs() + servo_row_tree_joint_[r], r) = 1.0;
-  row_responses_ = Eigen::MatrixXd::Zero(6 + mb_->getNumDofs(), rows);
+  row_dof_.clear();
+  for (int t : servo_row_tree_joint_) row_dof_.push_back(dynamics_.base_dofs() + t);
+  row_responses_ = Eigen::MatrixXd::Zero(6 + mb_->getNumDofs(), static_cast<Eigen::Index>(row_dof_.size()));
 }
 
 btMultiBodyConstraint* MultiBodyRobot::solver_servo_rows() { return servo_rows_; }

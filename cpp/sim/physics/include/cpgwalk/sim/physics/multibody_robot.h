@@ -7,7 +7,6 @@
 // half of every step (docs/servo_history.md).
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <memory>
 #include <string>
@@ -30,6 +29,7 @@ class btCollisionObject;
 namespace cpgwalk::sim {
 
 class ServoRows;
+class TreeMassFactor;
 
 class MultiBodyRobot {
  public:
@@ -119,8 +119,8 @@ class MultiBodyRobot {
   /// PhysicsSettings::servo_rows_from_mass_matrix: the rows' velocity responses are
   /// columns of M^-1 (factored here each step), not Bullet's articulated pass per row.
   bool rows_from_mass_matrix_ = false;
-  Eigen::LLT<Eigen::MatrixXd> mass_llt_;
-  Eigen::MatrixXd row_unit_;       // tree dofs x rows: each row's unit joint
+  std::unique_ptr<TreeMassFactor> mass_factor_;
+  std::vector<int> row_dof_;       // solver row -> its joint's tree dof
   Eigen::MatrixXd row_responses_;  // Bullet's 6 + links x rows: M^-1 of each unit joint
   std::vector<int> joint_body_;                        // actuated joint -> body
   std::vector<std::string> joint_names_;

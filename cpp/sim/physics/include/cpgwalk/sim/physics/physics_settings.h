@@ -66,8 +66,8 @@ struct PhysicsSettings {
   /// predicted ones: what lets the servos run at 1/200 s.
   bool servo_rows_on_legs = false;
   /// Those rows' velocity responses from the inverse of the mass matrix the servo already
-  /// evaluates (one Cholesky factorization per step, a column per row), instead of one
-  /// articulated-body pass of Bullet's per row; the same responses to rounding
+  /// evaluates (one factorization per step that follows the tree, a column per row),
+  /// instead of one articulated-body pass of Bullet's per row; the same responses to rounding
   /// (ServoRowsFromMassMatrix.* in tests/cpp). Needs servo_rows_on_legs.
   bool servo_rows_from_mass_matrix = false;
 
