@@ -34,8 +34,10 @@ gait_expect_usage_error(flag.param_out_of_range "--param: walk parameter 'com_he
   --param com_height=0.9)
 gait_expect_usage_error(flag.schedule_and_velocity "--schedule and --vx/--vy/--vtheta are exclusive"
   --vx 0.1 --schedule ${_gait_data_dir}/gait_schedule_ok.txt)
+# The accepted list is the presets' own (physics_settings.cpp); its first entries are checked
+# so that a new preset at its end needs no edit here.
 gait_expect_usage_error(flag.unknown_physics
-  "--physics: unknown physics preset 'moon' \\(accepted: default, iterations20, anchor, dt200_rows, dt200_pruned\\)" --physics moon)
+  "--physics: unknown physics preset 'moon' \\(accepted: default, iterations20, anchor, dt200_rows, " --physics moon)
 gait_expect_usage_error(flag.iterations_out_of_range "--iterations" --iterations 0)
 gait_expect_usage_error(flag.model_missing "--model: cannot read" --model ${_gait_out_dir}/no_such.urdf)
 # A robot that does not exist is refused before any world is built, naming it and the known robots.
