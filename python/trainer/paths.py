@@ -32,6 +32,8 @@ BASELINE = "baseline"
 SHIPPED_POLICIES = {
     "shipped": ShippedPolicy("coman_b_ppo_psl.pt", "Ours (shipped)",
                              "(b) only, no pushes or noise: the paper's protocol"),
+    "robust": ShippedPolicy("coman_robust_ppo_psl.pt", "Ours (robust)",
+                            "(a)-(d) mixed, pushes up to 400 N every 3-5 s, 10 % noise: beyond the paper"),
 }
 POLICY_NAMES = (BASELINE, *SHIPPED_POLICIES)
 # The policy of the README's figures and of the commands' defaults.

@@ -15,14 +15,15 @@ import pytest
 torch = pytest.importorskip("torch")
 
 from cpgwalk import cli  # noqa: E402
-from cpgwalk.paths import SHIPPED_POLICY  # noqa: E402
+from cpgwalk.paths import SHIPPED_POLICIES  # noqa: E402
 from cpgwalk.rl import checkpoint as ckpt  # noqa: E402
 from cpgwalk.rl.config import TrainConfig  # noqa: E402
 from cpgwalk.rl.policy_file import FORMAT, LoadedPolicy  # noqa: E402
 from cpgwalk.rl.trainer import Trainer  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
-COMMITTED_PT = sorted(p for p in (REPO / "docs" / "results").rglob("*.pt")) + [SHIPPED_POLICY]
+COMMITTED_PT = (sorted(p for p in (REPO / "docs" / "results").rglob("*.pt"))
+                + [p.path for p in SHIPPED_POLICIES.values()])
 TINY = dict(scenario="a", total_steps=4 * 2 * 64, num_envs=2, num_threads=1, steps_per_env=64, epochs=1,
             minibatches=2, checkpoint_every=2, hidden=[16, 16], tensorboard=False, seed=5)
 
