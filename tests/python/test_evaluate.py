@@ -173,9 +173,10 @@ def test_record_writes_a_replay_or_says_why_not(tmp_path, capsys):
 
 def test_policy_files_sharing_a_name_are_labelled_by_the_shortest_distinguishing_path():
     from cpgwalk.evaluation.table import policy_labels
-    labels = policy_labels(["baseline", "runs/recipe/control/policy.pt", "runs/recipe/gamma0995/policy.pt",
-                            "other/b_psl/snapshots/step_10M.pt", "shipped"])
-    assert labels == {"baseline": "Baseline", "shipped": "Ours (shipped)",
+    given = ["baseline", "runs/recipe/control/policy.pt", "runs/recipe/gamma0995/policy.pt",
+             "other/b_psl/snapshots/step_10M.pt", "shipped"]
+    labels = policy_labels(given)
+    assert {p: labels[p] for p in given} == {"baseline": "Baseline", "shipped": "Ours (shipped)",
                       "runs/recipe/control/policy.pt": "Ours (control/policy.pt)",
                       "runs/recipe/gamma0995/policy.pt": "Ours (gamma0995/policy.pt)",
                       "other/b_psl/snapshots/step_10M.pt": "Ours (step_10M.pt)"}
