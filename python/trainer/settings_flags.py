@@ -116,7 +116,8 @@ def add_settings_flags(parser, cls) -> None:
         canonical = flag_name(name)
         names = [canonical, *md["aliases"]]
         shown = f"default: {_show(default_of(f))}" if _has_default(f) else "required"
-        help_text = f"{md['help']} ({shown}{alias_note(canonical, md['aliases'])})"
+        # argparse %-formats help texts; ours are plain text (a "10 %" would break --help).
+        help_text = f"{md['help']} ({shown}{alias_note(canonical, md['aliases'])})".replace("%", "%%")
         t = hints[f.name]
         if t is bool:
             parser.add_argument(*names, f"--no-{name.replace('_', '-')}", dest=name, action=_Switch,

@@ -132,3 +132,17 @@ def test_bad_policy_files(tmp_path):
     (tmp_path / "empty.pt").write_bytes(b"")
     _error(run("export-policy", str(tmp_path / "empty.pt"), "--out", str(tmp_path / "p.txt")),
            "empty.pt: empty file, not a cpgwalk policy file")
+
+
+def test_every_command_prints_its_help():
+    # argparse %-formats help texts: a plain "10 %" in one of them broke `evaluate --help`.
+    import argparse
+    from cpgwalk.cli import build_parser
+    parser = build_parser()
+    parser.format_help()
+    commands = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    assert commands
+    for name, sub in commands[0].choices.items():
+        text = sub.format_help()
+        assert "usage:" in text, name
+    assert "10 % noise" in commands[0].choices["evaluate"].format_help()
