@@ -3,7 +3,8 @@
 # .venv, torch (CPU wheel) and this package. Safe to run again; skips what is there.
 #   ./scripts/setup.sh          what the main job needs (scripts/demo.sh)
 #   ./scripts/setup.sh --test   that plus the test tools: GoogleTest, Chromium (the replay
-#                               test), pytest and stable-baselines3 (scripts/test.sh)
+#                               test), pytest and stable-baselines3 (scripts/test.sh), and
+#                               icub-models (the iCub robot's URDF, for its tests)
 #   --editable                  (with either) install the package editable: edits to
 #                               python/trainer are live without reinstalling; a C++ change
 #                               needs this script (or `pip install -e .`) again
@@ -39,7 +40,8 @@ PYTHON=${PYTHON:-python3}
 python -m pip install -q --upgrade pip
 python -c "import torch" 2>/dev/null || python -m pip install -q torch==2.13.0
 if [ "$WITH_TESTS" = 1 ]; then
-  python -m pip install -q ${EDITABLE[@]+"${EDITABLE[@]}"} ".[test]"
+  # icub: the tests load and stand iCub from the icub-models package, and fail without it.
+  python -m pip install -q ${EDITABLE[@]+"${EDITABLE[@]}"} ".[test,icub]"
 else
   python -m pip install -q ${EDITABLE[@]+"${EDITABLE[@]}"} .
 fi
