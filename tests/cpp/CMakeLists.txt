@@ -17,6 +17,7 @@ if(CPGWALK_WITH_SIM)
   add_executable(cpgwalk_tests
     test_model.cpp
     test_robot_file.cpp
+    test_icub_model.cpp
     test_robot_wiring.cpp
     test_env_robot.cpp
     test_standing.cpp

@@ -136,7 +136,7 @@ TEST(RobotLookup, TheFirstDirectoryHoldingTheRobotWins) {
 }
 
 TEST(RobotLookup, AnUnknownNameNamesItTheKnownRobotsAndTheDirectories) {
-  for (const std::string name : {"icub", "../robots/coman", ""}) {
+  for (const std::string name : {"nobot", "../robots/coman", ""}) {
     try {
       sim::find_robot_file(name, {kRobotsDir, "/nonexistent"});
       ADD_FAILURE() << "found '" << name << "'";
@@ -160,7 +160,7 @@ TEST(RobotLookup, ARobotValueIsANameOrARobotFilesPath) {
       EXPECT_NE(std::string(e.what()).find("robot '" + value + "': no such robot file"), std::string::npos) << e.what();
     }
   }
-  EXPECT_THROW(sim::resolve_robot_file("icub", {kRobotsDir}), std::invalid_argument);  // a name: find_robot_file's error
+  EXPECT_THROW(sim::resolve_robot_file("nobot", {kRobotsDir}), std::invalid_argument);  // a name: find_robot_file's error
 }
 
 }  // namespace

@@ -15,7 +15,7 @@ def test_coman_is_found_by_name_and_is_the_installed_robot_file():
     assert "coman" in paths.robot_names()
 
 
-@pytest.mark.parametrize("name", ["icub", "../robots/coman", ""])
+@pytest.mark.parametrize("name", ["nobot", "../robots/coman", ""])
 def test_an_unknown_robot_names_itself_and_the_known_ones(name):
     with pytest.raises(ValueError) as e:
         paths.robot_file(name)

@@ -96,11 +96,22 @@ double positive(const Context& ctx, const XMLElement* e, const char* attr) {
   return v;
 }
 
-CollisionShape parse_collision(const Context& ctx, const XMLElement* col) {
+/// One <collision> into the link: a primitive into `collisions`, a mesh into `meshes`.
+void parse_collision(const Context& ctx, const XMLElement* col, UrdfLink& link) {
   CollisionShape s;
   s.origin = parse_origin(ctx, col);
   const XMLElement* geom = col->FirstChildElement("geometry");
   if (!geom) ctx.fail(describe(col), "missing <geometry>");
+  if (const XMLElement* mesh = geom->FirstChildElement("mesh")) {
+    MeshCollision m;
+    const char* file = mesh->Attribute("filename");
+    if (!file || !*file) ctx.fail(describe(mesh), "missing attribute 'filename'");
+    m.filename = file;
+    m.scale = parse_vec3(ctx, mesh, "scale", Eigen::Vector3d::Ones());
+    m.origin = s.origin;
+    link.meshes.push_back(std::move(m));
+    return;
+  }
   if (const XMLElement* b = geom->FirstChildElement("box")) {
     s.type = ShapeType::kBox;
     if (!b->Attribute("size")) ctx.fail(describe(b), "missing attribute 'size'");
@@ -118,9 +129,9 @@ CollisionShape parse_collision(const Context& ctx, const XMLElement* col) {
     s.radius_m = positive(ctx, c2, "radius");
     s.length_m = positive(ctx, c2, "length");
   } else {
-    ctx.fail(describe(geom), "unsupported geometry (use box, sphere, cylinder or capsule)");
+    ctx.fail(describe(geom), "unsupported geometry (use box, sphere, cylinder, capsule or mesh)");
   }
-  return s;
+  link.collisions.push_back(s);
 }
 
 UrdfLink parse_link(const Context& ctx, const XMLElement* e) {
@@ -151,7 +162,7 @@ UrdfLink parse_link(const Context& ctx, const XMLElement* e) {
   }
   for (const XMLElement* c = e->FirstChildElement("collision"); c;
        c = c->NextSiblingElement("collision")) {
-    link.collisions.push_back(parse_collision(ctx, c));
+    parse_collision(ctx, c, link);
   }
   return link;
 }
@@ -183,8 +194,13 @@ UrdfJoint parse_joint(const Context& ctx, const XMLElement* e) {
   j.origin = parse_origin(ctx, e);
   if (const XMLElement* a = e->FirstChildElement("axis")) {
     j.axis = parse_vec3(ctx, a, "xyz", Eigen::Vector3d::UnitX());
-    if (j.axis.norm() < 1e-9) ctx.fail(describe(a), "joint axis has zero length");
-    j.axis.normalize();
+    // A fixed joint never turns, so its axis means nothing (iCub's fixed joints write
+    // xyz="0 0 0"); a moving joint needs a direction.
+    if (j.axis.norm() < 1e-9) {
+      if (j.type != JointType::kFixed) ctx.fail(describe(a), "joint axis has zero length");
+    } else {
+      j.axis.normalize();
+    }
   }
   if (j.type == JointType::kRevolute || j.type == JointType::kPrismatic) {
     const XMLElement* l = e->FirstChildElement("limit");

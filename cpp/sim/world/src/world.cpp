@@ -82,7 +82,9 @@ World::World(const WorldConfig& config) : config_(config), rng_(config.seed) {
                                 std::to_string(config_.observation_noise));
   }
   scenario_ = make_scenario(config_.scenario);  // validates the name before any work
-  const ArticulatedModel model = build_articulated_model(parse_urdf_file(config_.model_path));
+  // The robot file's changes to its URDF's model (none for COMAN: its model is the URDF's).
+  const ArticulatedModel model =
+      build_articulated_model(parse_urdf_file(config_.model_path), config_.robot ? config_.robot->model : ModelOptions{});
 
   collision_config_ = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher_ = std::make_unique<btCollisionDispatcher>(collision_config_.get());

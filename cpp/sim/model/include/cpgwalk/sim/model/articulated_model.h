@@ -44,8 +44,48 @@ struct ArticulatedModel {
   const NamedFrame& frame(const std::string& name) const;          // throws ModelError
 };
 
-/// Merges fixed joints. Throws ModelError for unsupported joint types or a moving body
-/// that ends up without mass.
-ArticulatedModel build_articulated_model(const UrdfModel& urdf);
+/// A revolute joint held at one angle: built as a fixed joint, its child merged into the
+/// parent (iCub's neck and wrists; unlocked, an unlisted joint would hang limp).
+struct LockedJoint {
+  std::string joint;
+  double angle_rad = 0.0;
+};
+
+/// A box replacing a link's collisions, in that link's frame.
+struct CollisionBox {
+  std::string link;
+  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();  // full extents
+  Eigen::Isometry3d pose_in_link = Eigen::Isometry3d::Identity();
+};
+
+/// A named frame that the URDF lacks (a contact sole, an IMU), fixed on a URDF link.
+struct AddedFrame {
+  std::string name;
+  std::string parent;  // a URDF link
+  Eigen::Isometry3d pose_in_parent = Eigen::Isometry3d::Identity();
+};
+
+/// What a robot file changes in its URDF's model (robot file sections [base], [lock],
+/// [collision] and the table form of [frames]). The defaults change nothing, so a model
+/// built without options is the URDF's, bit for bit.
+struct ModelOptions {
+  std::string source;  // the robot file, for messages
+  /// The base body's new frame in the URDF root link's frame: every pose on body 0 is
+  /// re-expressed in it once, here, so that nothing downstream knows (iCub's root_link
+  /// is x backward; a half turn about z makes the base x forward).
+  bool rebase = false;
+  Eigen::Isometry3d base_in_root = Eigen::Isometry3d::Identity();
+  std::vector<LockedJoint> locked;
+  /// Links whose collisions (meshes and primitives) are replaced by these boxes, and links
+  /// left without collisions. Every link with a <mesh> must be in one of the two.
+  std::vector<CollisionBox> boxes;
+  std::vector<std::string> drop_collisions;
+  std::vector<AddedFrame> frames;
+};
+
+/// Merges fixed joints (and locked ones). Throws ModelError for unsupported joint types, a
+/// moving body that ends up without mass, a mesh collision without a replacement, or an
+/// option that names no link or joint of the URDF (naming the robot file's field).
+ArticulatedModel build_articulated_model(const UrdfModel& urdf, const ModelOptions& options = {});
 
 }  // namespace cpgwalk::sim

@@ -9,6 +9,7 @@
 
 #include "cpgwalk/engine/joint_layout.h"
 #include "cpgwalk/engine/leg_kinematics.h"
+#include "cpgwalk/sim/model/articulated_model.h"
 
 namespace cpgwalk::sim {
 
@@ -38,7 +39,13 @@ struct RobotSpec {
   std::string gym_name;   // "Coman" in cpgwalk/Coman-Flat-v0
   std::string urdf_path;  // as written in the file: relative to `directory` unless absolute
   std::string directory;  // the robot file's directory ("" if parsed from text)
+  /// Or the URDF comes from an installed package ([urdf] package, model; urdf_path "").
+  std::string urdf_package;  // "icub-models"
+  std::string urdf_model;    // "iCubErzelli02"
   std::string base_link;
+  /// What the file changes in the URDF's model: [base] rotation, [lock], [collision] and
+  /// the frames [frames] adds (the sole, IMU and torso frame names above may be theirs).
+  ModelOptions model;
   std::string right_sole_frame, left_sole_frame, imu_frame, torso_frame;
   double default_kp_nm_per_rad = 0.0;  // [servo], for joints without their own
   double default_kd_nms_per_rad = 0.0;
@@ -52,7 +59,9 @@ struct RobotSpec {
   std::array<double, kJointCount> upper_body_pose_rad{};
   std::vector<ParamOverride> params;  // sorted by name (TOML tables are unordered)
 
-  /// The URDF's path: urdf_path joined to `directory` unless it is absolute.
+  /// The URDF's path: urdf_path joined to `directory` unless it is absolute; for a package
+  /// source, the package's file under default_package_prefixes() (package_urdf.h), or
+  /// RobotFileError naming the package, how to install it and where it was looked for.
   std::string resolved_urdf_path() const;
   /// Index of the joint named `joint` in `joints`, -1 if absent.
   int joint_index(const std::string& joint) const;

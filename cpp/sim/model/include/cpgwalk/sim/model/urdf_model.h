@@ -26,6 +26,15 @@ struct CollisionShape {
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();
 };
 
+/// A <mesh> collision, recorded but never simulated: the model builder refuses it unless
+/// the robot file replaces the link's collisions (ModelOptions), since Bullet handles
+/// moving triangle meshes poorly (docs/design/icub/README.md section 2.7).
+struct MeshCollision {
+  std::string filename;  // as written (package://...)
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();
+};
+
 struct UrdfLink {
   std::string name;
   bool has_inertial = false;
@@ -33,6 +42,7 @@ struct UrdfLink {
   Eigen::Isometry3d inertial_origin = Eigen::Isometry3d::Identity();  // in link frame
   Eigen::Matrix3d inertia_kgm2 = Eigen::Matrix3d::Zero();  // about COM, inertial axes
   std::vector<CollisionShape> collisions;
+  std::vector<MeshCollision> meshes;
 };
 
 enum class JointType { kFixed, kRevolute, kContinuous, kPrismatic, kFloating, kPlanar };
@@ -42,7 +52,7 @@ struct UrdfJoint {
   JointType type = JointType::kFixed;
   std::string parent, child;
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // child frame in parent frame
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();           // unit, in child frame
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();           // unit, in child frame (fixed: may be zero)
   double lower_rad = 0.0, upper_rad = 0.0;
   double effort_nm = 0.0, velocity_rad_s = 0.0;
   bool has_limits = false;

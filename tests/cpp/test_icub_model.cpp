@@ -1,0 +1,405 @@
+// iCub's URDF (from the installed icub-models package) in our articulated model through
+// robots/icub.toml: its meshes replaced by boxes, the neck and wrists locked, the base
+// turned x forward; and the model builder's and robot file's errors for what iCub needs
+// (a mesh without a replacement, a bad lock, a missing package). COMAN's model is checked
+// to be the same with and without its (empty) model options. The figures are the design
+// report's measurements of the URDF (docs/design/icub/README.md sections 2.1-2.5).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <cstdio>
+#include <functional>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "cpgwalk/engine/joint_layout.h"
+#include "cpgwalk/sim/model/articulated_model.h"
+#include "cpgwalk/sim/model/package_urdf.h"
+#include "cpgwalk/sim/model/robot_file.h"
+#include "cpgwalk/sim/model/urdf_model.h"
+#include "test_util.h"
+
+namespace cpgwalk {
+namespace {
+
+#define EXPECT_HAS(msg, part) EXPECT_NE((msg).find(part), std::string::npos) << (msg)
+
+const std::string kIcubFile = std::string(CPGWALK_ROBOTS_DIR) + "/icub.toml";
+
+std::string icub_text() {
+  std::ifstream in(kIcubFile);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// iCub's text with the first `from` replaced by `to` (which must occur), parsed as
+/// robots/icub.toml would be.
+sim::RobotSpec edited_icub(const std::string& from, const std::string& to) {
+  std::string t = icub_text();
+  const auto at = t.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) t.replace(at, from.size(), to);
+  return sim::parse_robot_file(t, "edited_icub.toml", CPGWALK_ROBOTS_DIR);
+}
+
+/// The installed package's URDF (the tests need icub-models: scripts/setup.sh --test).
+const sim::UrdfModel& icub_urdf() {
+  static const sim::UrdfModel urdf = sim::parse_urdf_file(sim::load_robot_file(kIcubFile).resolved_urdf_path());
+  return urdf;
+}
+
+sim::ArticulatedModel icub_model() {
+  return sim::build_articulated_model(icub_urdf(), sim::load_robot_file(kIcubFile).model);
+}
+
+/// Each body's pose in the base frame at q = 0 (parents precede children).
+std::vector<Eigen::Isometry3d> body_poses(const sim::ArticulatedModel& m) {
+  std::vector<Eigen::Isometry3d> pose(m.bodies.size(), Eigen::Isometry3d::Identity());
+  for (std::size_t b = 1; b < m.bodies.size(); ++b) pose[b] = pose[m.bodies[b].parent] * m.bodies[b].joint_origin;
+  return pose;
+}
+
+Eigen::Vector3d frame_in_base(const sim::ArticulatedModel& m, const std::string& name,
+                              const Eigen::Vector3d& point = Eigen::Vector3d::Zero()) {
+  const sim::NamedFrame& f = m.frame(name);
+  return body_poses(m)[f.body] * f.pose_in_body * point;
+}
+
+std::string model_error(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const sim::ModelError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no ModelError";
+  return "";
+}
+
+std::string robot_file_error(const std::string& from, const std::string& to) {
+  try {
+    edited_icub(from, to);
+  } catch (const sim::RobotFileError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "the edited file parsed";
+  return "";
+}
+
+// ---- iCub loads ----
+
+TEST(IcubModel, TheRobotFileNamesThePackagesModel) {
+  const sim::RobotSpec s = sim::load_robot_file(kIcubFile);
+  EXPECT_EQ(s.name, "icub");
+  EXPECT_EQ(s.gym_name, "ICub");
+  EXPECT_EQ(s.urdf_package, "icub-models");
+  EXPECT_EQ(s.urdf_model, "iCubErzelli02");
+  EXPECT_TRUE(s.urdf_path.empty());
+  const std::filesystem::path urdf = s.resolved_urdf_path();
+  EXPECT_EQ(urdf.filename(), "model.urdf");
+  EXPECT_EQ(urdf.parent_path().filename(), "iCubErzelli02");
+  EXPECT_TRUE(std::filesystem::is_regular_file(urdf)) << urdf;
+}
+
+TEST(IcubModel, Has23ActuatedJointsInComansRoleOrder) {
+  const sim::RobotSpec s = sim::load_robot_file(kIcubFile);
+  const sim::ArticulatedModel m = icub_model();
+  ASSERT_EQ(s.joints.size(), kJointCount);
+  for (std::size_t j = 0; j < kJointCount; ++j) EXPECT_EQ(s.joints[j].role, static_cast<int>(j)) << s.joints[j].name;
+  // 32 revolute joints less 9 locked: the model's moving joints are exactly the file's.
+  EXPECT_EQ(m.bodies.size(), kJointCount + 1);
+  std::set<std::string> moving, listed;
+  for (std::size_t b = 1; b < m.bodies.size(); ++b) moving.insert(m.bodies[b].joint_name);
+  for (const sim::JointSpec& j : s.joints) listed.insert(j.name);
+  EXPECT_EQ(moving, listed);
+  for (const sim::LockedJoint& l : s.model.locked) EXPECT_EQ(m.body_of_joint(l.joint), -1) << l.joint;
+  // The locked links ride on their parents' bodies: the head on the chest, the hands on the forearms.
+  EXPECT_EQ(m.frame("head").body, m.frame("chest").body);
+  EXPECT_EQ(m.frame("r_hand").body, m.body_of_joint("r_elbow"));
+}
+
+TEST(IcubModel, LockingAndReplacingShapesKeepTheUrdfsMass) {
+  double urdf_mass = 0.0;
+  for (const sim::UrdfLink& l : icub_urdf().links) urdf_mass += l.mass_kg;
+  const sim::ArticulatedModel m = icub_model();
+  EXPECT_NEAR(urdf_mass, 33.062, 0.001);  // the design's figure for every v2 model
+  EXPECT_NEAR(m.total_mass_kg(), urdf_mass, 1e-9);
+  EXPECT_NEAR(m.bodies[0].mass_kg, 5.09143, 1e-9);  // root_link alone: the torso pitch is a joint
+}
+
+TEST(IcubModel, EveryShapeIsABoxOfTheRobotFile) {
+  const sim::RobotSpec s = sim::load_robot_file(kIcubFile);
+  const sim::ArticulatedModel m = icub_model();
+  std::size_t boxes = 0;
+  for (const sim::RigidBody& b : m.bodies) {
+    for (const sim::CollisionShape& c : b.collisions) {
+      EXPECT_EQ(c.type, sim::ShapeType::kBox) << b.name;
+      ++boxes;
+    }
+  }
+  EXPECT_EQ(boxes, s.model.boxes.size());
+  // Every URDF link with a mesh is boxed or dropped (else the build would have thrown).
+  std::size_t with_meshes = 0;
+  for (const sim::UrdfLink& l : icub_urdf().links) with_meshes += l.meshes.empty() ? 0 : 1;
+  EXPECT_EQ(with_meshes, 39u);
+  // The sole boxes are on the foot bodies, the bodies of the ankle roll joints.
+  for (const char* side : {"r", "l"}) {
+    const int foot = m.body_of_joint(std::string(side) + "_ankle_roll");
+    ASSERT_GE(foot, 0);
+    ASSERT_EQ(m.bodies[foot].collisions.size(), 1u) << side;
+    EXPECT_NEAR(m.bodies[foot].collisions[0].box_size_m.x(), 0.195, 1e-12);
+    EXPECT_NEAR(m.bodies[foot].collisions[0].box_size_m.y(), 0.095, 1e-12);
+  }
+}
+
+TEST(IcubModel, TheBaseIsXForwardYLeftZUp) {
+  const sim::ArticulatedModel m = icub_model();
+  for (const char* side : {"right", "left"}) {
+    const std::string sole = std::string(side) + "_sole";
+    const std::string ankle = side == std::string("right") ? "r_ankle_2" : "l_ankle_2";
+    // The toes (the sole box's front, 0.129 m ahead of the ankle) at +x from the ankle.
+    const Eigen::Vector3d toe = frame_in_base(m, sole, Eigen::Vector3d(0.129, 0.0, 0.0));
+    const Eigen::Vector3d ankle_at = frame_in_base(m, ankle);
+    EXPECT_NEAR(toe.x() - ankle_at.x(), 0.129, 1e-3) << side;
+    // The ankle straight above its contact sole.
+    const Eigen::Vector3d contact = frame_in_base(m, sole);
+    EXPECT_NEAR(ankle_at.z() - contact.z(), 0.075, 1e-3) << side;
+    EXPECT_NEAR(ankle_at.x() - contact.x(), 0.0, 1e-3) << side;
+  }
+  // The right leg on -y.
+  EXPECT_LT(frame_in_base(m, "right_sole").y(), -0.06);
+  EXPECT_GT(frame_in_base(m, "left_sole").y(), 0.06);
+  // The IMU has the base's axes, and the head is above the base.
+  const sim::NamedFrame& imu = m.frame("imu");
+  EXPECT_EQ(imu.body, 0);
+  EXPECT_TRUE(imu.pose_in_body.linear().isApprox(Eigen::Matrix3d::Identity(), 1e-12));
+  EXPECT_GT(frame_in_base(m, "head").z(), 0.2);
+}
+
+TEST(IcubModel, TheSolesLieWhereTheUrdfPutsThem) {
+  // Straight legs: hip centre 0.1199 below the base, thigh 0.23453, shank 0.2005, ankle to
+  // contact plane 0.075; the soles 7.4 mm behind the base origin, 0.0701 to the sides.
+  const sim::ArticulatedModel m = icub_model();
+  const Eigen::Vector3d r = frame_in_base(m, "right_sole"), l = frame_in_base(m, "left_sole");
+  for (const Eigen::Vector3d& p : {r, l}) {
+    EXPECT_NEAR(p.z(), -(0.1199 + 0.23453 + 0.2005 + 0.075), 1e-3);
+    EXPECT_NEAR(p.x(), -0.0073, 0.5e-3);
+  }
+  EXPECT_NEAR(r.y(), -0.07009, 0.2e-3);
+  EXPECT_NEAR(l.y(), 0.07018, 0.2e-3);
+  // The contact plane is 10.5 mm below the URDF's r_sole.
+  EXPECT_NEAR(frame_in_base(m, "r_sole").z() - r.z(), 0.0105, 1e-12);
+}
+
+TEST(IcubModel, TheWholeBodyComIsWhereTheDesignMeasuredIt) {
+  // COM at (-0.0121, 0, -0.0767) in the x-forward base (design section 2.5): the base's
+  // turn applies to its own mass properties as well as its children.
+  const sim::ArticulatedModel m = icub_model();
+  const std::vector<Eigen::Isometry3d> pose = body_poses(m);
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  for (std::size_t b = 0; b < m.bodies.size(); ++b) com += m.bodies[b].mass_kg * (pose[b] * m.bodies[b].com_in_body_m);
+  com /= m.total_mass_kg();
+  EXPECT_NEAR(com.x(), -0.0121, 1e-3);
+  EXPECT_NEAR(com.y(), 0.0, 1e-3);
+  EXPECT_NEAR(com.z(), -0.0767, 1e-3);
+}
+
+// ---- iCub in Bullet ----
+
+TEST(IcubStanding, HoldsAStraightLegPoseForThreeSecondsOnFlatGround) {
+  // A joint hold at a simple pose (legs straight, arms slightly out, elbows bent inside
+  // their URDF range [0.262, 1.85]) under the robot file's servo gains and the default
+  // physics: the box feet carry the robot, the base stays up and level. The engine's pose
+  // (the IK, the joints' signs) is the engine side's; this checks the model and contacts.
+  sim::RobotSpec spec = sim::load_robot_file(kIcubFile);
+  // STOPGAP until the engine side's leg geometry (issue 30, branch issue30-leg-geometry):
+  // today's IK puts the hips at the base origin, where iCub's are 0.12 m lower, so the
+  // World's nominal pose for iCub's COM height is out of its reach. A base set lower lets it
+  // place that pose; this test then sets its own pose and places the robot itself.
+  spec.com_above_base_m = 0.03;
+  sim::WorldConfig c;
+  c.physics = test::test_physics();
+  c.scenario = "a";
+  c.model_path = spec.resolved_urdf_path();
+  c.robot = &spec;
+  sim::World w(c);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(spec.joints.size()));
+  for (const char* j : {"r_shoulder_roll", "l_shoulder_roll"}) q[spec.joint_index(j)] = 0.15;
+  for (const char* j : {"r_elbow", "l_elbow"}) q[spec.joint_index(j)] = 0.4;
+  const sim::ArticulatedModel& m = w.robot().model();
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.translation().z() = 1.0;
+  w.robot().reset(base, q);
+  const double sole_z = std::min(w.robot().frame_pose(m.frame(spec.right_sole_frame)).translation().z(),
+                                 w.robot().frame_pose(m.frame(spec.left_sole_frame)).translation().z());
+  base.translation().z() = 1.0 - sole_z + 1e-3;  // 1 mm above the flat ground
+  w.robot().reset(base, q);
+  w.robot().set_targets(q, Eigen::VectorXd::Zero(q.size()));
+  const double start_z = base.translation().z();
+  EXPECT_NEAR(start_z, 0.1199 + 0.23453 + 0.2005 + 0.075 + 1e-3, 2e-3);  // the straight leg
+  const int steps_per_s = static_cast<int>(std::lround(1.0 / w.time_step_s()));
+  double min_z = INFINITY, max_z = -INFINITY, max_tilt = 0.0;
+  for (int s = 0; s < 3 * steps_per_s; ++s) {
+    ASSERT_EQ(w.step(1), 1) << "diverged at step " << s;
+    const sim::BaseState b = w.base_state();
+    if (s >= steps_per_s / 2) {  // after the drop onto the ground has settled
+      min_z = std::min(min_z, b.position_m.z());
+      max_z = std::max(max_z, b.position_m.z());
+    }
+    const Eigen::Vector3d up = b.orientation * Eigen::Vector3d::UnitZ();
+    max_tilt = std::max(max_tilt, std::acos(std::clamp(up.z(), -1.0, 1.0)));
+  }
+  EXPECT_GT(min_z, start_z - 0.01);   // the soles' boxes carry it (no sinking, no fall)
+  EXPECT_LT(max_z - min_z, 2e-3);     // at rest
+  EXPECT_LT(max_tilt, 0.05);          // upright
+  const Eigen::Vector3d p = w.base_state().position_m;
+  EXPECT_LT(std::hypot(p.x(), p.y()), 0.01);  // no drift on the ground
+  const sim::SensorReadings r = w.sensors();
+  std::printf("iCub stand 3 s: base z %.4f m (start %.4f), range %.3f mm, max tilt %.4f rad, drift %.2f mm, "
+              "feet %.1f + %.1f N\n", p.z(), start_z, 1e3 * (max_z - min_z), max_tilt, 1e3 * std::hypot(p.x(), p.y()),
+              r.right_foot.force_world_n.z(), r.left_foot.force_world_n.z());
+  EXPECT_TRUE(r.right_foot.in_contact && r.left_foot.in_contact);
+  // Both feet share the weight (33.06 kg), within 20 %.
+  const double weight = m.total_mass_kg() * c.physics.gravity_mps2;
+  EXPECT_NEAR(r.right_foot.force_world_n.z() + r.left_foot.force_world_n.z(), weight, 0.05 * weight);
+  EXPECT_GT(std::min(r.right_foot.force_world_n.z(), r.left_foot.force_world_n.z()), 0.3 * weight);
+  EXPECT_FALSE(w.non_foot_contact());
+}
+
+// ---- what iCub needs of the loader, refused when wrong ----
+
+TEST(IcubModelErrors, AMeshWithoutAReplacementNamesTheLinkTheMeshAndTheRobotFile) {
+  const sim::RobotSpec s = edited_icub("  { link = \"r_lower_leg\",", "  # { link = \"r_lower_leg\",");
+  const std::string e = model_error([&] { sim::build_articulated_model(icub_urdf(), s.model); });
+  EXPECT_HAS(e, "<link name=\"r_lower_leg\">");
+  EXPECT_HAS(e, "sim_sea_2-5_r_shank_prt-binary.stl");
+  EXPECT_HAS(e, "edited_icub.toml [collision]");
+  // Without a robot file's options, the first mesh stops the build.
+  const std::string plain = model_error([&] { sim::build_articulated_model(icub_urdf()); });
+  EXPECT_HAS(plain, "mesh collision");
+  EXPECT_HAS(plain, "has no replacement");
+}
+
+TEST(IcubModelErrors, ALockedJointMustBeAMovingJointOfTheUrdfInsideItsLimits) {
+  const std::string unknown = model_error([&] {
+    sim::build_articulated_model(icub_urdf(), edited_icub("neck_pitch = 0.0", "neck_pich = 0.0").model);
+  });
+  EXPECT_HAS(unknown, "edited_icub.toml [lock] neck_pich: no joint 'neck_pich'");
+  const std::string fixed = model_error([&] {
+    sim::build_articulated_model(icub_urdf(), edited_icub("neck_pitch = 0.0", "r_sole_fixed_joint = 0.0").model);
+  });
+  EXPECT_HAS(fixed, "[lock] r_sole_fixed_joint: joint 'r_sole_fixed_joint' is not revolute");
+  const std::string limits = model_error([&] {
+    sim::build_articulated_model(icub_urdf(), edited_icub("neck_pitch = 0.0", "neck_pitch = 1.0").model);
+  });
+  EXPECT_HAS(limits, "[lock] neck_pitch = 1.000000: outside the joint's URDF limits [-0.698132, 0.383972] rad");
+  // An actuated joint cannot be locked; an angle beyond a half turn is no angle.
+  EXPECT_HAS(robot_file_error("neck_pitch = 0.0", "r_knee = 0.0"),
+             "[lock] r_knee: joint 'r_knee' is in [[joints]]: a joint is actuated or locked, not both");
+  EXPECT_HAS(robot_file_error("neck_pitch = 0.0", "neck_pitch = 4.0"), "[lock] neck_pitch: 4 must be in [-3.14159");
+}
+
+TEST(IcubModelErrors, ABadBoxOrFrameIsRefusedNamingTheField) {
+  EXPECT_HAS(robot_file_error("size = [0.195, 0.095, 0.02]", "size = [0.195, 0.0, 0.02]"),
+             "[collision] boxes #1 size: 0 must be in (0, 2] m");
+  EXPECT_HAS(robot_file_error("size = [0.195, 0.095, 0.02]", "size = [0.195, 0.095]"),
+             "[collision] boxes #1 size: expected three numbers, got 2");
+  EXPECT_HAS(robot_file_error("\"r_foot\", \"l_foot\",", "\"r_foot\", \"r_foot\","),
+             "[collision] drop: link 'r_foot' is named twice");
+  EXPECT_HAS(robot_file_error("rpy = [0.0, 0.0, 3.141592653589793]\n", "rpy = [0.0, 0.0, 7.0]\n"),
+             "[base] rpy: 7 must be in [-3.14159");
+  const std::string no_parent = model_error([&] {
+    sim::build_articulated_model(icub_urdf(), edited_icub("parent = \"r_sole\"", "parent = \"r_soul\"").model);
+  });
+  EXPECT_HAS(no_parent, "[frames] right_sole: no parent link 'r_soul'");
+  const std::string no_link = model_error([&] {
+    sim::build_articulated_model(icub_urdf(), edited_icub("link = \"r_sole\"", "link = \"r_soul\"").model);
+  });
+  EXPECT_HAS(no_link, "[collision] boxes: no link 'r_soul'");
+}
+
+TEST(IcubModelErrors, TheUrdfSourceIsAPathOrAKnownPackagesModel) {
+  EXPECT_HAS(robot_file_error("package = \"icub-models\"", "package = \"icub-modles\""),
+             "[urdf] package: 'icub-modles': unknown URDF package 'icub-modles' (known: icub-models)");
+  EXPECT_HAS(robot_file_error("model = \"iCubErzelli02\"", "model = \"../../etc\""),
+             "[urdf] model: '../../etc' must be a model's name, not a path");
+  EXPECT_HAS(robot_file_error("model = \"iCubErzelli02\"", "model = \"iCubErzelli02\"\npath = \"x.urdf\""),
+             "give either path or package + model, not both");
+}
+
+TEST(IcubModelErrors, AMissingPackageIsNamedWithItsPipCommandAndWhereItWasLooked) {
+  const std::filesystem::path empty = std::filesystem::temp_directory_path() / "cpgwalk_no_icub_models";
+  std::filesystem::create_directories(empty);
+  try {
+    sim::find_package_urdf("icub-models", "iCubErzelli02", {empty.string()});
+    ADD_FAILURE() << "found a URDF in an empty prefix";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_HAS(m, "needs the icub-models package");
+    EXPECT_HAS(m, "pip install 'cpgwalk[icub]'");
+    EXPECT_HAS(m, (empty / "share/iCub/robots/iCubErzelli02/model.urdf").string());
+  }
+  // A model the package does not have is refused the same way.
+  const sim::RobotSpec s = edited_icub("model = \"iCubErzelli02\"", "model = \"iCubNowhere01\"");
+  try {
+    (void)s.resolved_urdf_path();
+    ADD_FAILURE() << "resolved a model the package lacks";
+  } catch (const sim::RobotFileError& e) {
+    EXPECT_HAS(std::string(e.what()), "edited_icub.toml: [urdf]: robot 'icub': the URDF 'iCubNowhere01' needs the icub-models package");
+  }
+  std::filesystem::remove_all(empty);
+}
+
+// ---- the URDF reader ----
+
+TEST(UrdfMeshes, AreRecordedAndAFixedJointMayHaveAZeroAxis) {
+  const std::string urdf = R"(<robot name="m">
+    <link name="a"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1"/></inertial>
+      <collision><origin xyz="0 0 0.5"/><geometry><mesh filename="package://x/a.stl" scale="0.001 0.001 0.001"/></geometry></collision>
+      <collision><geometry><box size="1 1 1"/></geometry></collision></link>
+    <link name="b"/>
+    <joint name="j" type="fixed"><parent link="a"/><child link="b"/><axis xyz="0 0 0"/></joint>
+  </robot>)";
+  const sim::UrdfModel m = sim::parse_urdf_string(urdf, "mem");
+  ASSERT_EQ(m.links[0].meshes.size(), 1u);
+  EXPECT_EQ(m.links[0].meshes[0].filename, "package://x/a.stl");
+  EXPECT_NEAR(m.links[0].meshes[0].scale.x(), 0.001, 1e-15);
+  EXPECT_NEAR(m.links[0].meshes[0].origin.translation().z(), 0.5, 1e-15);
+  EXPECT_EQ(m.links[0].collisions.size(), 1u);
+  // A moving joint still needs an axis.
+  std::string revolute = urdf;
+  revolute.replace(revolute.find("type=\"fixed\">"), 13, "type=\"revolute\"><limit effort=\"1\" velocity=\"1\"/>");
+  try {
+    sim::parse_urdf_string(revolute, "mem");
+    ADD_FAILURE() << "a revolute joint without an axis parsed";
+  } catch (const sim::ModelError& e) {
+    EXPECT_HAS(std::string(e.what()), "joint axis has zero length");
+  }
+}
+
+// ---- COMAN unchanged ----
+
+TEST(ComanModelOptions, AreEmptyAndBuildTheSameModel) {
+  const sim::RobotSpec s = sim::load_robot_file(std::string(CPGWALK_ROBOTS_DIR) + "/coman.toml");
+  EXPECT_FALSE(s.model.rebase);
+  EXPECT_TRUE(s.model.locked.empty() && s.model.boxes.empty() && s.model.drop_collisions.empty() &&
+              s.model.frames.empty());
+  const sim::UrdfModel urdf = sim::parse_urdf_file(test::coman_urdf());
+  const sim::ArticulatedModel a = sim::build_articulated_model(urdf), b = sim::build_articulated_model(urdf, s.model);
+  ASSERT_EQ(a.bodies.size(), b.bodies.size());
+  for (std::size_t i = 0; i < a.bodies.size(); ++i) {
+    EXPECT_EQ(a.bodies[i].mass_kg, b.bodies[i].mass_kg);
+    EXPECT_EQ(a.bodies[i].com_in_body_m, b.bodies[i].com_in_body_m);
+    EXPECT_EQ(a.bodies[i].inertia_about_com_kgm2, b.bodies[i].inertia_about_com_kgm2);
+    EXPECT_EQ(a.bodies[i].joint_origin.matrix(), b.bodies[i].joint_origin.matrix());
+    ASSERT_EQ(a.bodies[i].collisions.size(), b.bodies[i].collisions.size());
+  }
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+}
+
+}  // namespace
+}  // namespace cpgwalk
