@@ -62,6 +62,9 @@ class BatchedEnv:
         # robot: a name or a robot file's path (robots.py); its file gives the C++ envs their
         # robot spec and, unless model_path is given, the URDF.
         self.robot = robot(kwargs.pop("robot", DEFAULT_ROBOT))
+        if self.robot.urdf_package and not kwargs.get("model_path"):
+            # C++ cannot ask a Python package where its files are: the package's own API does.
+            kwargs["model_path"] = self.robot.urdf_path
         self._env = _core.BatchedEnv(scenario, num_envs, num_threads, seed, robot_file=self.robot.file, **kwargs)
         self.scenario = scenario
         self.num_envs = num_envs
