@@ -89,8 +89,10 @@ void bind_command(py::module_& m) {
            "The steady body velocity this command walks at: dict vx_mps, vy_mps, vtheta_rad_s.")
       .def("__repr__", &command_repr);
 
-  py::class_<CommandLimits>(m, "CommandLimits", "Inclusive bounds of every command component.")
-      .def(py::init<>())
+  // COMAN's limits (its robot file's [engine.command_limits]) are the default everywhere here.
+  const CommandLimits& coman = coman_engine_config().robot.command_limits;
+  py::class_<CommandLimits>(m, "CommandLimits", "Inclusive bounds of every command component (COMAN's by default).")
+      .def(py::init([coman] { return coman; }))
       .def_readwrite("lower", &CommandLimits::lower)
       .def_readwrite("upper", &CommandLimits::upper)
       .def("__repr__", [](const CommandLimits& l) {
@@ -110,7 +112,7 @@ void bind_command(py::module_& m) {
           out["vtheta_rad_s"] = py::make_tuple(v.vtheta_rad_s.lower, v.vtheta_rad_s.upper);
           return out;
         },
-        py::arg("limits") = CommandLimits{}, py::arg("duration_s") = d.duration_s,
+        py::arg("limits") = coman, py::arg("duration_s") = d.duration_s,
         "Body velocities the command limits allow at a step duration: dict of (lower, upper).");
   m.def("command_limit_violation",
         [](const WalkCommand& c, const CommandLimits& l) -> std::optional<std::string> {
@@ -118,7 +120,7 @@ void bind_command(py::module_& m) {
           if (s.empty()) return std::nullopt;
           return s;
         },
-        py::arg("command"), py::arg("limits") = CommandLimits{},
+        py::arg("command"), py::arg("limits") = coman,
         "None if the command lies within the limits, else a message naming the first component out of range.");
 }
 

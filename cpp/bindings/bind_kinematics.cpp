@@ -7,6 +7,7 @@
 
 #include "bind.h"
 #include "checks.h"
+#include "convert.h"
 #include "cpgwalk/engine/leg_kinematics.h"
 #include "cpgwalk/engine/walk_state_machine.h"
 
@@ -33,7 +34,9 @@ py::dict geometry_dict(const LegGeometry& g) {
 
 void bind_kinematics(py::module_& m) {
   m.attr("LEG_JOINT_ORDER") = py::make_tuple("HipSag", "HipLat", "HipYaw", "KneeSag", "AnkLat", "AnkSag");
-  m.attr("LEG_GEOMETRY") = geometry_dict(coman_leg_geometry());
+  // COMAN's, from its robot file: leg_ik and leg_fk below work on COMAN's legs.
+  const LegGeometry& coman = coman_engine_config().robot.legs;
+  m.attr("LEG_GEOMETRY") = geometry_dict(coman);
 
   py::class_<IkResult>(m, "IkResult", "Result of leg_ik: ok, angles_rad (6,) in LEG_JOINT_ORDER, failure.")
       .def_readonly("ok", &IkResult::ok)
@@ -46,15 +49,15 @@ void bind_kinematics(py::module_& m) {
       });
 
   m.def("leg_ik",
-        [](const py::object& sole, Foot side) {
-          return solve_leg_ik(rigid_transform_arg(sole, "sole_in_waist"), side_of(side));
+        [coman](const py::object& sole, Foot side) {
+          return solve_leg_ik(rigid_transform_arg(sole, "sole_in_waist"), side_of(side), coman);
         },
         py::arg("sole_in_waist"), py::arg("side"),
         "Sole pose (4x4, Waist frame, m) -> IkResult. Unreachable poses and joint-limit violations give "
         "ok=False with the reason; bad matrices raise ValueError.");
   m.def("leg_fk",
-        [](const py::object& q, Foot side) {
-          return Eigen::Matrix4d(leg_fk(array_arg<kLegJointCount>(q, "angles_rad"), side_of(side)).matrix());
+        [coman](const py::object& q, Foot side) {
+          return Eigen::Matrix4d(leg_fk(array_arg<kLegJointCount>(q, "angles_rad"), side_of(side), coman).matrix());
         },
         py::arg("angles_rad"), py::arg("side"), "Joint angles (6,), LEG_JOINT_ORDER -> sole pose (4x4, Waist frame).");
 }

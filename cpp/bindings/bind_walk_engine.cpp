@@ -35,7 +35,10 @@ void bind_config(py::module_& m) {
       .def_readwrite("fit_samples", &EngineConfig::fit_samples, "ZMP reference samples per step")
       .def_readwrite("idle_com_rate_per_s", &EngineConfig::idle_com_rate_per_s)
       .def_readwrite("command_filter_gain", &EngineConfig::command_filter_gain, "first-order lag, per step")
-      .def_readwrite("limits", &EngineConfig::limits);
+      .def_property(
+          "limits", [](const EngineConfig& c) { return c.robot.command_limits; },
+          [](EngineConfig& c, const CommandLimits& l) { c.robot.command_limits = l; },
+          "the robot's command limits, from its robot file");
 }
 
 void bind_output(py::module_& m) {
@@ -111,7 +114,7 @@ void bind_engine(py::module_& m) {
            [](WalkEngine& e, const WalkCommand& c) {
              // The C++ filter clamps (the learning env's steering relies on it); a caller
              // asking for more than the limits is told, as cpgwalk-gait tells its user.
-             const std::string why = command_limit_violation(c, e.config().limits);
+             const std::string why = command_limit_violation(c, e.config().robot.command_limits);
              if (!why.empty()) throw py::value_error("command: " + why + " (the engine's CommandLimits)");
              e.set_command(c);
            },

@@ -22,9 +22,30 @@ inline constexpr RobotParamRow kComanParamRows[] = {
     {"touchdown_force", 60.0, 5.0, 400.0},
 };
 
+/// COMAN's legs ([legs.geometry]): the IK's idealisation of assets/coman/coman.urdf.
+inline engine::LegGeometry coman_test_legs() {
+  engine::LegGeometry g;
+  g.hip_pitch_offset_y_m = 0.023;
+  g.hip_roll_offset_y_m = 0.0496;
+  g.thigh_upper_m = 0.1024;
+  g.thigh_lower_m = 0.1234;
+  g.shank_m = 0.201;
+  g.ankle_to_sole_m = 0.11;
+  return g;
+}
+
+/// COMAN's [engine.command_limits].
+inline engine::CommandLimits coman_test_command_limits() {
+  engine::CommandLimits l;
+  l.lower = {-0.06, -0.04, 0.0, -0.35, 0.2};
+  l.upper = {0.08, 0.04, 0.08, 0.35, 0.5};
+  return l;
+}
+
 inline engine::RobotModel coman_test_robot() {
   engine::RobotModel m;
-  m.legs = engine::coman_leg_geometry();
+  m.legs = coman_test_legs();
+  m.command_limits = coman_test_command_limits();
   m.com_above_waist_m = 0.0318;
   m.upper_body_pose[kRShLat] = -0.15;
   m.upper_body_pose[kLShLat] = 0.15;

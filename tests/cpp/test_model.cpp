@@ -5,6 +5,7 @@
 
 #include "cpgwalk/engine/joint_layout.h"
 #include "cpgwalk/sim/model/articulated_model.h"
+#include "cpgwalk/sim/model/coman_robot.h"
 #include "leg_samples.h"
 #include "test_util.h"
 
@@ -93,7 +94,7 @@ TEST(LegKinematics, MatchesTheSimulatedModel) {
     const Eigen::Isometry3d base = robot.body_pose(0).inverse();
     for (int side : {-1, 1}) {
       const Eigen::Isometry3d sim_sole = base * robot.frame_pose(model.frame(side < 0 ? "r_sole" : "l_sole"));
-      const Eigen::Isometry3d eng_sole = engine::leg_fk(side < 0 ? qr : ql, side);
+      const Eigen::Isometry3d eng_sole = engine::leg_fk(side < 0 ? qr : ql, side, sim::coman_robot().leg_geometry);
       worst = std::max(worst, (sim_sole.matrix() - eng_sole.matrix()).cwiseAbs().maxCoeff());
     }
   }

@@ -83,7 +83,7 @@ TEST(RobotFile, ComanLegsStandingAndFallHeightAreTheLiterals) {
   EXPECT_EQ(s.ankle_order, sim::AnkleOrder::kRollPitch);
   EXPECT_EQ(s.right_leg_root, "RHipSag");
   EXPECT_EQ(s.left_leg_root, "LHipSag");
-  const engine::LegGeometry& g = engine::coman_leg_geometry();
+  const engine::LegGeometry g = test::coman_test_legs();
   EXPECT_BITS(s.leg_geometry.hip_pitch_offset_y_m, 0.023);
   EXPECT_BITS(s.leg_geometry.hip_roll_offset_y_m, 0.0496);
   EXPECT_BITS(s.leg_geometry.thigh_upper_m, 0.1024);
@@ -96,6 +96,12 @@ TEST(RobotFile, ComanLegsStandingAndFallHeightAreTheLiterals) {
   EXPECT_BITS(s.leg_geometry.thigh_lower_m, g.thigh_lower_m);
   EXPECT_BITS(s.leg_geometry.shank_m, g.shank_m);
   EXPECT_BITS(s.leg_geometry.ankle_to_sole_m, g.ankle_to_sole_m);
+  // World::place_robot_on_ground's former grid over the 0.2 x 0.1 m foot.
+  const double probe_x[] = {-0.07, -0.02, 0.03, 0.08, 0.13}, probe_y[] = {-0.05, 0.0, 0.05};
+  ASSERT_EQ(s.ground_probe_x_m.size(), 5u);
+  ASSERT_EQ(s.ground_probe_y_m.size(), 3u);
+  for (int i = 0; i < 5; ++i) EXPECT_BITS(s.ground_probe_x_m[i], probe_x[i]);
+  for (int i = 0; i < 3; ++i) EXPECT_BITS(s.ground_probe_y_m[i], probe_y[i]);
 
   EXPECT_BITS(s.fall_height_m, 0.30);
   EXPECT_BITS(s.com_above_base_m, 0.0318);
@@ -138,6 +144,25 @@ TEST(RobotFile, ComanWalkParametersFillTheRowsTheEngineLeavesToTheRobot) {
   }
 }
 
+TEST(RobotFile, ComanCommandLimitsAreTheFormerLiterals) {
+  // walk_command.h's CommandLimits held {-0.06, -0.04, 0.0, -0.35, 0.2} to {0.08, 0.04, 0.08, 0.35, 0.5}.
+  const sim::RobotSpec s = sim::load_robot_file(kComanFile);
+  const engine::CommandLimits& l = s.command_limits;
+  EXPECT_BITS(l.lower.step_length_m, -0.06);
+  EXPECT_BITS(l.upper.step_length_m, 0.08);
+  EXPECT_BITS(l.lower.step_width_m, -0.04);
+  EXPECT_BITS(l.upper.step_width_m, 0.04);
+  EXPECT_BITS(l.lower.step_height_m, 0.0);
+  EXPECT_BITS(l.upper.step_height_m, 0.08);
+  EXPECT_BITS(l.lower.rotation_rad, -0.35);
+  EXPECT_BITS(l.upper.rotation_rad, 0.35);
+  EXPECT_BITS(l.lower.duration_s, 0.2);
+  EXPECT_BITS(l.upper.duration_s, 0.5);
+  // The engine receives them with the rest of the robot.
+  const engine::WalkEngine e(sim::engine_config(s));
+  EXPECT_BITS(e.config().robot.command_limits.upper.rotation_rad, 0.35);
+}
+
 TEST(RobotFile, TheEngineTestRobotIsComansFile) {
   // The engine-only tests drive a hand-built COMAN (engine_test_robot.h): it must be
   // exactly what the robot file gives the engine.
@@ -151,6 +176,15 @@ TEST(RobotFile, TheEngineTestRobotIsComansFile) {
   EXPECT_BITS(file.legs.shank_m, hand.legs.shank_m);
   EXPECT_BITS(file.legs.ankle_to_sole_m, hand.legs.ankle_to_sole_m);
   for (std::size_t j = 0; j < kJointCount; ++j) EXPECT_BITS(file.upper_body_pose[j], hand.upper_body_pose[j]);
+  const engine::WalkCommand* file_limits[] = {&file.command_limits.lower, &file.command_limits.upper};
+  const engine::WalkCommand* hand_limits[] = {&hand.command_limits.lower, &hand.command_limits.upper};
+  for (int b = 0; b < 2; ++b) {
+    EXPECT_BITS(file_limits[b]->step_length_m, hand_limits[b]->step_length_m);
+    EXPECT_BITS(file_limits[b]->step_width_m, hand_limits[b]->step_width_m);
+    EXPECT_BITS(file_limits[b]->step_height_m, hand_limits[b]->step_height_m);
+    EXPECT_BITS(file_limits[b]->rotation_rad, hand_limits[b]->rotation_rad);
+    EXPECT_BITS(file_limits[b]->duration_s, hand_limits[b]->duration_s);
+  }
   for (std::size_t i = 0; i < engine::kParamCount; ++i) {
     SCOPED_TRACE(std::string((*file.params)[i].name));
     EXPECT_BITS((*file.params)[i].default_value, (*hand.params)[i].default_value);
@@ -264,6 +298,36 @@ TEST(RobotFileErrors, AParameterTheEngineLeavesToTheRobotMustBeSet) {
   const std::string e = error_of(edited("touchdown_force = [60.0, 5.0, 400.0]", ""));
   EXPECT_HAS(e, "bad.toml:");
   EXPECT_HAS(e, "[engine] touchdown_force: missing (the walk engine's table leaves its [default, lower, upper] to the robot)");
+}
+
+TEST(RobotFileErrors, GroundProbeNeedsNumbersInRange) {
+  const std::string t = edited("y = [-0.05, 0.0, 0.05]", "y = [-0.05, 0.0, 5.0]");
+  const std::size_t line = 1 + std::count(t.begin(), t.begin() + t.find("y = [-0.05, 0.0, 5.0]"), '\n');
+  const std::string e = error_of(t);
+  EXPECT_HAS(e, "bad.toml:" + std::to_string(line) + ":");
+  EXPECT_HAS(e, "[legs.ground_probe] y[2]: 5 must be in [-1, 1] m");
+  EXPECT_HAS(error_of(edited("y = [-0.05, 0.0, 0.05]", "y = []")),
+             "[legs.ground_probe] y: expected an array of 1 to 16 numbers in m, got 0 values");
+  EXPECT_HAS(error_of(edited("x = [-0.07,", "x = [\"front\",")),
+             "[legs.ground_probe] x[0]: expected a number, got a string");
+  EXPECT_HAS(error_of(edited("[legs.ground_probe]", "[legs.ground_probes]")),
+             "[legs] ground_probe: missing (a table)");
+}
+
+TEST(RobotFileErrors, CommandLimitsAreCheckedComponentByComponent) {
+  EXPECT_HAS(error_of(edited("rotation = [-0.35, 0.35]", "rotation = [0.35, -0.35]")),
+             "[engine.command_limits] rotation: lower 0.35 must not be above upper -0.35");
+  EXPECT_HAS(error_of(edited("step_length = [-0.06, 0.08]", "step_length = [-0.06, 3.0]")),
+             "[engine.command_limits] step_length[1]: 3 must be in [-1, 1] m");
+  EXPECT_HAS(error_of(edited("duration = [0.2, 0.5]", "duration = [0.2]")),
+             "[engine.command_limits] duration: expected an array of 2 to 2 numbers in s, got 1 values");
+  // The engine starts from a standing command (0.3 s steps, 0.04 m apex) inside the limits.
+  EXPECT_HAS(error_of(edited("duration = [0.2, 0.5]", "duration = [0.35, 0.5]")),
+             "[engine.command_limits] duration: [0.35, 0.5] must hold the engine's starting command 0.3");
+  EXPECT_HAS(error_of(edited("duration = [0.2, 0.5]", "")),
+             "[engine.command_limits] duration: missing");
+  EXPECT_HAS(error_of(edited("duration = [0.2, 0.5]", "duration = [0.2, 0.5]\nspeed = [0.0, 1.0]")),
+             "[engine.command_limits] speed: unknown field");
 }
 
 TEST(RobotFileErrors, UpperBodyPoseNeedsRoles) {

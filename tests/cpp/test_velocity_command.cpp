@@ -44,11 +44,11 @@ TEST(VelocityCommand, RejectsBadInput) {
   WalkCommand zero_duration;
   zero_duration.duration_s = 0.0;
   EXPECT_THROW(velocity_of_command(zero_duration), std::invalid_argument);
-  EXPECT_THROW(velocity_limits(CommandLimits{}, 0.0), std::invalid_argument);
+  EXPECT_THROW(velocity_limits(test::coman_test_command_limits(), 0.0), std::invalid_argument);
 }
 
 TEST(VelocityCommand, LimitsAsVelocitiesAreExactlyTheEdges) {
-  const CommandLimits l;
+  const CommandLimits l = test::coman_test_command_limits();
   const double t = 0.3;
   const VelocityLimits v = velocity_limits(l, t);
   EXPECT_NEAR(v.vx_mps.upper, l.upper.step_length_m / t, 1e-15);

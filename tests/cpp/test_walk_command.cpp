@@ -4,12 +4,13 @@
 #include <cmath>
 
 #include "cpgwalk/engine/walk_command.h"
+#include "engine_test_robot.h"
 
 namespace cpgwalk::engine {
 namespace {
 
 TEST(CommandFilter, StepResponseIsFirstOrder) {
-  CommandFilter f(0.2);
+  CommandFilter f(0.2, test::coman_test_command_limits());
   WalkCommand target = f.filtered();
   target.step_length_m = 0.05;
   f.set_target(target);
@@ -22,7 +23,7 @@ TEST(CommandFilter, StepResponseIsFirstOrder) {
 }
 
 TEST(CommandFilter, TargetsAreClampedToTheLimits) {
-  CommandFilter f;
+  CommandFilter f(0.2, test::coman_test_command_limits());
   WalkCommand big{1.0, -1.0, 1.0, 5.0, 9.0};
   f.set_target(big);
   const CommandLimits& l = f.limits();
@@ -35,9 +36,15 @@ TEST(CommandFilter, TargetsAreClampedToTheLimits) {
 }
 
 TEST(CommandFilter, RejectsBadInput) {
-  EXPECT_THROW(CommandFilter(0.0), std::invalid_argument);
-  EXPECT_THROW(CommandFilter(1.5), std::invalid_argument);
-  CommandFilter f;
+  const CommandLimits coman = test::coman_test_command_limits();
+  EXPECT_THROW(CommandFilter(0.0, coman), std::invalid_argument);
+  EXPECT_THROW(CommandFilter(1.5, coman), std::invalid_argument);
+  // Limits nobody set (NaN), or upside down, are refused: the robot must declare them.
+  EXPECT_THROW(CommandFilter(0.2, CommandLimits{}), std::invalid_argument);
+  CommandLimits flipped = coman;
+  std::swap(flipped.lower.rotation_rad, flipped.upper.rotation_rad);
+  EXPECT_THROW(CommandFilter(0.2, flipped), std::invalid_argument);
+  CommandFilter f(0.2, coman);
   WalkCommand bad;
   bad.rotation_rad = NAN;
   EXPECT_THROW(f.set_target(bad), std::invalid_argument);

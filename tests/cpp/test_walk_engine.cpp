@@ -58,7 +58,7 @@ GridResult walk_engine_only(const WalkCommand& cmd, int steps) {
 }
 
 TEST(WalkEngine, ZmpStaysInsideTheSupportSoleAcrossTheCommandRange) {
-  const CommandLimits lim;
+  const CommandLimits lim = test::coman_test_command_limits();
   for (double wx : {lim.lower.step_length_m, 0.0, 0.04, lim.upper.step_length_m}) {
     for (double wy : {lim.lower.step_width_m, 0.0, lim.upper.step_width_m}) {
       for (double wt : {lim.lower.rotation_rad, 0.0, lim.upper.rotation_rad}) {

@@ -23,9 +23,11 @@ Eigen::Vector3d LegGeometry::hip_centre(int side) const {
   return Eigen::Vector3d(0.0, side * (hip_pitch_offset_y_m + hip_roll_offset_y_m), 0.0);
 }
 
-const LegGeometry& coman_leg_geometry() {
-  static const LegGeometry g{};
-  return g;
+bool LegGeometry::is_set() const {
+  for (double v : {hip_pitch_offset_y_m, hip_roll_offset_y_m, thigh_upper_m, thigh_lower_m, shank_m, ankle_to_sole_m}) {
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
 }
 
 LegLimits coman_leg_limits(int side) {

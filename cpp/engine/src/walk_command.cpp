@@ -30,6 +30,13 @@ CommandFilter::CommandFilter(double gain, CommandLimits limits) : gain_(gain), l
   if (!(gain > 0.0 && gain <= 1.0)) {
     throw std::invalid_argument("command filter gain must be in (0, 1], got " + std::to_string(gain));
   }
+  WalkCommand check = limits_.lower;
+  for_each_field(check, limits_.lower, limits_.upper, [](double&, double lo, double hi) {
+    if (!(std::isfinite(lo) && std::isfinite(hi) && lo <= hi)) {
+      throw std::invalid_argument("command limits must be finite with lower <= upper, got [" + std::to_string(lo) +
+                                  ", " + std::to_string(hi) + "] (the robot's command_limits, unset?)");
+    }
+  });
   reset(WalkCommand{0.0, 0.0, WalkCommand{}.step_height_m, 0.0, WalkCommand{}.duration_s});
 }
 

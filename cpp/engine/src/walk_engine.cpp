@@ -36,10 +36,11 @@ JointTargets upper_body(const RobotModel& robot) {
 }  // namespace
 
 WalkEngine::WalkEngine(EngineConfig config)
-    : config_(config), params_(config.robot.params), filter_(config.command_filter_gain, config.limits) {
+    : config_(config), params_(config.robot.params), filter_(config.command_filter_gain, config.robot.command_limits) {
   if (!std::isfinite(config_.robot.com_above_waist_m)) {
     throw std::invalid_argument("engine config: robot.com_above_waist_m is not set");
   }
+  if (!config_.robot.legs.is_set()) throw std::invalid_argument("engine config: robot.legs is not set");
   if (config_.com_harmonics < 1 || config_.fit_samples < 8) {
     throw std::invalid_argument("engine config: com_harmonics >= 1 and fit_samples >= 8 required");
   }

@@ -11,6 +11,7 @@
 #include "cpgwalk/sim/control/fall_detector.h"
 #include "cpgwalk/sim/env/mlp_policy.h"
 #include "asset_locator.h"
+#include "cpgwalk/sim/model/coman_robot.h"
 #include "cpgwalk/sim/model/engine_robot.h"
 #include "cpgwalk/sim/model/robot_file.h"
 #include "cpgwalk/sim/model/robot_lookup.h"
@@ -77,8 +78,8 @@ void require(bool ok, const std::string& flag, double v, const std::string& rule
 
 }  // namespace
 
-std::string velocity_violation(double vx, double vy, double vtheta, double step_duration_s) {
-  const engine::CommandLimits limits = engine::EngineConfig{}.limits;
+std::string velocity_violation(double vx, double vy, double vtheta, double step_duration_s,
+                               const engine::CommandLimits& limits) {
   const engine::VelocityLimits v = engine::velocity_limits(limits, step_duration_s);
   struct Component {
     const char* name;
@@ -257,7 +258,7 @@ GaitOptions parse_gait_options(const std::vector<std::string>& args) {
   const sim::PhysicsSettings preset = sim::physics_preset(o.physics_preset);
   if (o.physics_dt_s == 0.0) o.physics_dt_s = preset.time_step_s;
   if (o.solver_iterations == 0) o.solver_iterations = preset.solver_iterations;
-  const engine::CommandLimits limits = engine::EngineConfig{}.limits;
+  const engine::CommandLimits& limits = o.robot_spec->command_limits;
   if (!(o.step_duration_s >= limits.lower.duration_s && o.step_duration_s <= limits.upper.duration_s)) {
     throw UsageError("--step-duration: " + fmt(o.step_duration_s) + " s is outside the engine's range [" +
                      fmt(limits.lower.duration_s) + ", " + fmt(limits.upper.duration_s) + "] s");
@@ -271,7 +272,7 @@ GaitOptions parse_gait_options(const std::vector<std::string>& args) {
   if (!o.schedule_path.empty() && velocity_given) {
     throw UsageError("--schedule and --vx/--vy/--vtheta are exclusive: the schedule sets the command");
   }
-  if (const std::string bad = velocity_violation(o.vx_mps, o.vy_mps, o.vtheta_rad_s, o.step_duration_s);
+  if (const std::string bad = velocity_violation(o.vx_mps, o.vy_mps, o.vtheta_rad_s, o.step_duration_s, limits);
       !bad.empty()) {
     throw UsageError("--" + bad);
   }
@@ -291,7 +292,7 @@ sim::PhysicsSettings gait_physics(const GaitOptions& o) {
 
 std::string gait_usage() {
   std::ostringstream s;
-  const engine::CommandLimits limits = engine::EngineConfig{}.limits;
+  const engine::CommandLimits& limits = sim::coman_robot().command_limits;  // the default --robot's
   const double t = engine::WalkCommand{}.duration_s;
   const engine::VelocityLimits v = engine::velocity_limits(limits, t);
   const sim::FallRule rule;

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "cpgwalk/engine/walk_command.h"
 #include "cpgwalk/sim/model/robot_spec.h"
 #include "cpgwalk/sim/physics/physics_settings.h"
 
@@ -64,8 +65,9 @@ sim::PhysicsSettings gait_physics(const GaitOptions& o);
 
 /// Empty if (vx, vy, vtheta) is a command the engine accepts at `step_duration_s`;
 /// otherwise a message naming the component (as `vx`, `vy` or `vtheta`) and its allowed
-/// range in the same units. Shared by the flags and the schedule file.
+/// range in the same units. Shared by the flags and the schedule file; `limits` are the
+/// robot's (RobotSpec::command_limits).
 std::string velocity_violation(double vx_mps, double vy_mps, double vtheta_rad_s,
-                               double step_duration_s);
+                               double step_duration_s, const engine::CommandLimits& limits);
 
 }  // namespace cpgwalk::apps

@@ -35,8 +35,9 @@ int run(int argc, char** argv) {
     schedule.push_back({0.0, {o.vx_mps, o.vy_mps, o.vtheta_rad_s}, 0});
   } else {
     const double t_step = o.step_duration_s;
-    schedule = load_schedule(o.schedule_path, [t_step](const cpgwalk::engine::BodyVelocity& v) {
-      return velocity_violation(v.vx_mps, v.vy_mps, v.vtheta_rad_s, t_step);
+    const cpgwalk::engine::CommandLimits& limits = o.robot_spec->command_limits;
+    schedule = load_schedule(o.schedule_path, [t_step, &limits](const cpgwalk::engine::BodyVelocity& v) {
+      return velocity_violation(v.vx_mps, v.vy_mps, v.vtheta_rad_s, t_step, limits);
     });
   }
 

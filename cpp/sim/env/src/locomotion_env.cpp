@@ -139,7 +139,7 @@ void LocomotionEnv::apply_action(const std::array<double, kActionSize>& a) {
   const Eigen::Vector3d r = robot_xy_yaw();
   const engine::BodyVelocity v = steer(task_->objective_in_robot(r.head<2>(), r.z()), config_.steering);
   const double duration = config_.nominal_step_duration_s + scale[act::kStepDuration] * a[act::kStepDuration];
-  const engine::CommandLimits& lim = eng.config().limits;
+  const engine::CommandLimits& lim = eng.config().robot.command_limits;
   engine::WalkCommand cmd = engine::command_from_velocity(
       v.vx_mps, v.vy_mps, v.vtheta_rad_s, std::clamp(duration, lim.lower.duration_s, lim.upper.duration_s));
   cmd.step_length_m += scale[act::kStepLength] * a[act::kStepLength];

@@ -30,6 +30,7 @@ engine::RobotModel engine_robot_model(const RobotSpec& spec) {
   m.com_above_waist_m = spec.com_above_base_m;
   m.upper_body_pose = spec.upper_body_pose_rad;
   m.params = std::make_shared<const engine::ParamTable>(robot_param_table(spec));
+  m.command_limits = spec.command_limits;
   return m;
 }
 

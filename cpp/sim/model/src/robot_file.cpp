@@ -177,6 +177,67 @@ std::string joint_name_of(Reader& r, const std::string& key, const RobotSpec& sp
   return name;
 }
 
+/// An array of `min_count` to `max_count` numbers, each in [lo, hi] `unit`.
+std::vector<double> numbers(Reader& r, const std::string& key, std::size_t min_count, std::size_t max_count,
+                            double lo, double hi, const char* unit) {
+  const std::string expected = "an array of " + std::to_string(min_count) + " to " + std::to_string(max_count) +
+                               " numbers in " + unit;
+  const toml::array& a = r.array(key, expected.c_str());
+  if (a.size() < min_count || a.size() > max_count) {
+    r.fail(&a, key, "expected " + expected + ", got " + std::to_string(a.size()) + " values");
+  }
+  std::vector<double> out;
+  for (std::size_t i = 0; i < a.size(); ++i) out.push_back(r.number_of(&a[i], key + "[" + std::to_string(i) + "]", lo, hi, unit));
+  return out;
+}
+
+/// [legs.ground_probe]: the grid, in the sole frame, over which World finds the ground
+/// under a foot when it puts the robot down (it should span the foot's contact surface).
+void read_ground_probe(Reader& legs, RobotSpec& spec) {
+  const toml::table& t = legs.table("ground_probe");
+  Reader r(legs.source(), t, "[legs.ground_probe]");
+  spec.ground_probe_x_m = numbers(r, "x", 1, 16, -1.0, 1.0, "m");
+  spec.ground_probe_y_m = numbers(r, "y", 1, 16, -1.0, 1.0, "m");
+  r.finish();
+}
+
+/// [engine.command_limits]: [lower, upper] of each step command component. The range must
+/// hold the command the engine starts from (no motion, WalkCommand's default height and
+/// duration), which it clamps into them.
+void read_command_limits(Reader& eng, RobotSpec& spec) {
+  const toml::table& t = eng.table("command_limits");
+  Reader r(eng.source(), t, "[engine.command_limits]");
+  const engine::WalkCommand start{0.0, 0.0, engine::WalkCommand{}.step_height_m, 0.0, engine::WalkCommand{}.duration_s};
+  struct Component {
+    const char* key;
+    double lo, hi;
+    const char* unit;
+    double engine::WalkCommand::*field;
+  };
+  const Component components[] = {
+      {"step_length", -1.0, 1.0, "m", &engine::WalkCommand::step_length_m},
+      {"step_width", -1.0, 1.0, "m", &engine::WalkCommand::step_width_m},
+      {"step_height", 0.0, 1.0, "m", &engine::WalkCommand::step_height_m},
+      {"rotation", -kPi, kPi, "rad", &engine::WalkCommand::rotation_rad},
+      {"duration", 0.0, 10.0, "s", &engine::WalkCommand::duration_s},
+  };
+  for (const Component& c : components) {
+    const std::vector<double> v = numbers(r, c.key, 2, 2, c.lo, c.hi, c.unit);
+    const toml::node* at = t.get(c.key);
+    if (!(v[0] <= v[1])) r.fail(at, c.key, "lower " + fmt(v[0]) + " must not be above upper " + fmt(v[1]));
+    const double s0 = start.*c.field;
+    if (s0 < v[0] || s0 > v[1]) {
+      r.fail(at, c.key, "[" + fmt(v[0]) + ", " + fmt(v[1]) + "] must hold the engine's starting command " + fmt(s0));
+    }
+    if (c.field == &engine::WalkCommand::duration_s && !(v[0] > 0.0)) {
+      r.fail(at, c.key, "lower " + fmt(v[0]) + " must be above 0 s");
+    }
+    spec.command_limits.lower.*c.field = v[0];
+    spec.command_limits.upper.*c.field = v[1];
+  }
+  r.finish();
+}
+
 void read_legs(Reader& top, RobotSpec& spec) {
   const toml::table& t = top.table("legs");
   Reader r(top.source(), t, "[legs]");
@@ -196,6 +257,7 @@ void read_legs(Reader& top, RobotSpec& spec) {
   lg.shank_m = g.number("shank", 0.0, 1.0, "m", true);
   lg.ankle_to_sole_m = g.number("ankle_to_sole", 0.0, 1.0, "m");
   g.finish();
+  read_ground_probe(r, spec);
   r.finish();
 }
 
@@ -221,11 +283,13 @@ void read_engine(Reader& top, RobotSpec& spec) {
   Reader r(top.source(), t, "[engine]");
   std::string accepted;
   for (const auto& info : engine::param_table()) accepted += (accepted.empty() ? "" : ", ") + std::string(info.name);
+  read_command_limits(r, spec);
   for (const auto& [k, v] : t) {
     const std::string name(k.str());
+    if (name == "command_limits") continue;  // read above
     bool known = false;
     for (const auto& info : engine::param_table()) known = known || info.name == name;
-    if (!known) r.fail(&v, name, "unknown walk parameter (accepted: " + accepted + ")");
+    if (!known) r.fail(&v, name, "unknown walk parameter (accepted: " + accepted + "; or the command_limits table)");
     const toml::array& a = r.array(name, "[default, lower, upper]");
     if (a.size() != 3) r.fail(&v, name, "expected [default, lower, upper], got " + std::to_string(a.size()) + " values");
     const double inf = std::numeric_limits<double>::max();

@@ -173,14 +173,14 @@ void World::place_robot_on_ground(double x, double y, double yaw, const Eigen::V
   base.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   base.translation() = Eigen::Vector3d(x, y, 0.0);
   robot_->reset(base, q);
-  // Highest ground under either sole (a 5 x 3 grid over each 0.2 x 0.1 m foot), lowest sole.
+  // Highest ground under either sole (the robot file's probe grid over each foot), lowest sole.
   const ArticulatedModel& m = robot_->model();
   double ground = -INFINITY, sole = INFINITY;
   for (const std::string& f : {config_.robot->right_sole_frame, config_.robot->left_sole_frame}) {
     const Eigen::Isometry3d s = robot_->frame_pose(m.frame(f));
     sole = std::min(sole, s.translation().z());
-    for (double dx : {-0.07, -0.02, 0.03, 0.08, 0.13}) {
-      for (double dy : {-0.05, 0.0, 0.05}) {
+    for (double dx : config_.robot->ground_probe_x_m) {
+      for (double dy : config_.robot->ground_probe_y_m) {
         const Eigen::Vector3d p = s * Eigen::Vector3d(dx, dy, 0.0);
         const double h = terrain_height(p.x(), p.y());
         if (std::isfinite(h)) ground = std::max(ground, h);

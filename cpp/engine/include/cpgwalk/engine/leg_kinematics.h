@@ -7,27 +7,30 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <limits>
 #include <string>
 
 #include "cpgwalk/engine/joint_layout.h"
 
 namespace cpgwalk::engine {
 
-/// Link lengths (m) of one leg; `side` is +1 for the left leg, -1 for the right.
+/// Link lengths (m) of one leg; `side` is +1 for the left leg, -1 for the right. The robot
+/// declares them (robots/<name>.toml [legs.geometry]): NaN until set, so that a geometry
+/// nobody filled in cannot pass for a robot's.
 struct LegGeometry {
-  double hip_pitch_offset_y_m = 0.023;  // Waist origin -> HipSag joint, along y
-  double hip_roll_offset_y_m = 0.0496;  // HipSag -> HipLat joint, along y
-  double thigh_upper_m = 0.1024;        // HipLat -> HipYaw joint, along -z
-  double thigh_lower_m = 0.1234;        // HipYaw -> KneeSag joint, along -z
-  double shank_m = 0.201;               // KneeSag -> ankle joints, along -z
-  double ankle_to_sole_m = 0.11;        // ankle joints -> sole frame, along -z
+  static constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
+  double hip_pitch_offset_y_m = kUnset;  // Waist origin -> HipSag joint, along y
+  double hip_roll_offset_y_m = kUnset;   // HipSag -> HipLat joint, along y
+  double thigh_upper_m = kUnset;         // HipLat -> HipYaw joint, along -z
+  double thigh_lower_m = kUnset;         // HipYaw -> KneeSag joint, along -z
+  double shank_m = kUnset;               // KneeSag -> ankle joints, along -z
+  double ankle_to_sole_m = kUnset;       // ankle joints -> sole frame, along -z
   double thigh_m() const { return thigh_upper_m + thigh_lower_m; }
   /// Hip-roll centre (fixed in the waist frame) of the leg on `side`.
   Eigen::Vector3d hip_centre(int side) const;
+  /// Every length is a finite number (what WalkEngine requires of its robot).
+  bool is_set() const;
 };
-
-/// COMAN's figures (from the published model, the same numbers as assets/coman/coman.urdf).
-const LegGeometry& coman_leg_geometry();
 
 /// Joint angles (rad) of one leg in IK order: HipSag, HipLat, HipYaw, KneeSag, AnkLat, AnkSag.
 using LegAngles = std::array<double, kLegJointCount>;
@@ -49,11 +52,10 @@ struct IkResult {
 /// Sole pose (position m, orientation) in the waist frame -> joint angles. Fails, without
 /// producing angles, if the ankle is beyond the leg's reach (or too close to the hip), or
 /// if a solution needs a joint outside `limits`.
-IkResult solve_leg_ik(const Eigen::Isometry3d& sole_in_waist, int side,
-                      const LegGeometry& g = coman_leg_geometry(),
+IkResult solve_leg_ik(const Eigen::Isometry3d& sole_in_waist, int side, const LegGeometry& g,
                       const LegLimits* limits = nullptr);
 
 /// Joint angles -> sole pose in the waist frame.
-Eigen::Isometry3d leg_fk(const LegAngles& q, int side, const LegGeometry& g = coman_leg_geometry());
+Eigen::Isometry3d leg_fk(const LegAngles& q, int side, const LegGeometry& g);
 
 }  // namespace cpgwalk::engine

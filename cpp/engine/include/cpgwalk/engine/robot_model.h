@@ -9,6 +9,7 @@
 
 #include "cpgwalk/engine/joint_layout.h"
 #include "cpgwalk/engine/leg_kinematics.h"
+#include "cpgwalk/engine/walk_command.h"
 #include "cpgwalk/engine/walk_parameters.h"
 
 namespace cpgwalk::engine {
@@ -22,6 +23,8 @@ struct RobotModel {
   std::array<double, kJointCount> upper_body_pose{};
   /// The robot's parameter table: param_table() with the robot_sets() rows filled.
   std::shared_ptr<const ParamTable> params;
+  /// Bounds of the step commands its legs can take (NaN until set).
+  CommandLimits command_limits;
 };
 
 }  // namespace cpgwalk::engine

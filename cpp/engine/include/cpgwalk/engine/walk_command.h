@@ -1,6 +1,8 @@
 // The walking command W = [w_x, w_y, w_z, w_theta, w_t] and its first-order lag filter.
 #pragma once
 
+#include <limits>
+
 namespace cpgwalk::engine {
 
 /// One stride, in the frame of the current support foot.
@@ -12,18 +14,22 @@ struct WalkCommand {
   double duration_s = 0.3;      // w_t, one step (single plus double support)
 };
 
-/// Bounds of every command component (inclusive).
+/// Bounds of every command component (inclusive). They depend on the legs' size, so the
+/// robot declares them (robots/<name>.toml [engine.command_limits]): NaN until set.
 struct CommandLimits {
-  WalkCommand lower{-0.06, -0.04, 0.0, -0.35, 0.2};
-  WalkCommand upper{0.08, 0.04, 0.08, 0.35, 0.5};
+  static constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
+  WalkCommand lower{kUnset, kUnset, kUnset, kUnset, kUnset};
+  WalkCommand upper{kUnset, kUnset, kUnset, kUnset, kUnset};
 };
 
 /// First-order lag, advanced once per step: filtered += gain * (clamp(target) - filtered).
 /// The authors' public code uses gain 0.2 (new = 0.8 old + 0.2 command).
 class CommandFilter {
  public:
-  explicit CommandFilter(double gain = 0.2, CommandLimits limits = {});
-  /// Throws std::invalid_argument for a gain outside (0, 1] or a non-finite command.
+  /// Throws std::invalid_argument for a gain outside (0, 1] or limits that are not finite
+  /// with lower <= upper.
+  CommandFilter(double gain, CommandLimits limits);
+  /// Throws std::invalid_argument for a non-finite command.
   void set_target(const WalkCommand& target);
   /// One filter update; the engine calls it at the start of Init Single Support.
   const WalkCommand& advance();

@@ -45,7 +45,6 @@ struct EngineConfig {
   int fit_samples = 48;           // ZMP reference samples per step
   double idle_com_rate_per_s = 6.0;  // first-order return of the COM to the feet midpoint in Idle
   double command_filter_gain = 0.2;
-  CommandLimits limits;
 };
 
 /// What the engine reads each control step.

@@ -9,6 +9,7 @@
 
 #include "cpgwalk/engine/joint_layout.h"
 #include "cpgwalk/engine/leg_kinematics.h"
+#include "cpgwalk/engine/walk_command.h"
 
 namespace cpgwalk::sim {
 
@@ -46,11 +47,15 @@ struct RobotSpec {
   AnkleOrder ankle_order = AnkleOrder::kRollPitch;
   std::string right_leg_root, left_leg_root;  // joint names
   engine::LegGeometry leg_geometry;
+  /// [legs.ground_probe]: where, in each sole frame (m), the terrain is probed to put the
+  /// robot down on it; the grid spans the foot.
+  std::vector<double> ground_probe_x_m, ground_probe_y_m;
   double fall_height_m = 0.0;
   double com_above_base_m = 0.0;
   /// Role space (index = `Joint`): the pose held outside the legs; unlisted roles 0.
   std::array<double, kJointCount> upper_body_pose_rad{};
   std::vector<ParamOverride> params;  // sorted by name (TOML tables are unordered)
+  engine::CommandLimits command_limits;  // [engine.command_limits]
 
   /// The URDF's path: urdf_path joined to `directory` unless it is absolute.
   std::string resolved_urdf_path() const;
