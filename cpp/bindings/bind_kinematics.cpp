@@ -21,12 +21,15 @@ int side_of(Foot f) { return f == Foot::kLeft ? 1 : -1; }
 
 py::dict geometry_dict(const LegGeometry& g) {
   py::dict d;
+  d["hip_centre_x_m"] = g.hip_centre_x_m;
+  d["hip_centre_z_m"] = g.hip_centre_z_m;
   d["hip_pitch_offset_y_m"] = g.hip_pitch_offset_y_m;
   d["hip_roll_offset_y_m"] = g.hip_roll_offset_y_m;
   d["thigh_upper_m"] = g.thigh_upper_m;
   d["thigh_lower_m"] = g.thigh_lower_m;
   d["shank_m"] = g.shank_m;
   d["ankle_to_sole_m"] = g.ankle_to_sole_m;
+  d["ankle_order"] = g.ankle_order == AnkleOrder::kRollPitch ? "roll_pitch" : "pitch_roll";
   return d;
 }
 

@@ -25,12 +25,15 @@ inline constexpr RobotParamRow kComanParamRows[] = {
 /// COMAN's legs ([legs.geometry]): the IK's idealisation of assets/coman/coman.urdf.
 inline engine::LegGeometry coman_test_legs() {
   engine::LegGeometry g;
+  g.hip_centre_x_m = 0.0;
+  g.hip_centre_z_m = 0.0;
   g.hip_pitch_offset_y_m = 0.023;
   g.hip_roll_offset_y_m = 0.0496;
   g.thigh_upper_m = 0.1024;
   g.thigh_lower_m = 0.1234;
   g.shank_m = 0.201;
   g.ankle_to_sole_m = 0.11;
+  g.ankle_order = engine::AnkleOrder::kRollPitch;
   return g;
 }
 

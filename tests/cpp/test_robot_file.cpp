@@ -80,10 +80,12 @@ TEST(RobotFile, ComanServoGainsAreStiffWithSofterAnkles) {
 
 TEST(RobotFile, ComanLegsStandingAndFallHeightAreTheLiterals) {
   const sim::RobotSpec s = sim::load_robot_file(kComanFile);
-  EXPECT_EQ(s.ankle_order, sim::AnkleOrder::kRollPitch);
+  EXPECT_EQ(s.leg_geometry.ankle_order, engine::AnkleOrder::kRollPitch);
   EXPECT_EQ(s.right_leg_root, "RHipSag");
   EXPECT_EQ(s.left_leg_root, "LHipSag");
   const engine::LegGeometry g = test::coman_test_legs();
+  EXPECT_BITS(s.leg_geometry.hip_centre_x_m, 0.0);
+  EXPECT_BITS(s.leg_geometry.hip_centre_z_m, 0.0);
   EXPECT_BITS(s.leg_geometry.hip_pitch_offset_y_m, 0.023);
   EXPECT_BITS(s.leg_geometry.hip_roll_offset_y_m, 0.0496);
   EXPECT_BITS(s.leg_geometry.thigh_upper_m, 0.1024);
@@ -169,6 +171,9 @@ TEST(RobotFile, TheEngineTestRobotIsComansFile) {
   const engine::RobotModel file = sim::engine_robot_model(sim::load_robot_file(kComanFile));
   const engine::RobotModel hand = test::coman_test_robot();
   EXPECT_BITS(file.com_above_waist_m, hand.com_above_waist_m);
+  EXPECT_EQ(file.legs.ankle_order, hand.legs.ankle_order);
+  EXPECT_BITS(file.legs.hip_centre_x_m, hand.legs.hip_centre_x_m);
+  EXPECT_BITS(file.legs.hip_centre_z_m, hand.legs.hip_centre_z_m);
   EXPECT_BITS(file.legs.hip_pitch_offset_y_m, hand.legs.hip_pitch_offset_y_m);
   EXPECT_BITS(file.legs.hip_roll_offset_y_m, hand.legs.hip_roll_offset_y_m);
   EXPECT_BITS(file.legs.thigh_upper_m, hand.legs.thigh_upper_m);
@@ -283,6 +288,11 @@ TEST(RobotFileErrors, LegRootMustBeAJointAndAnkleOrderKnown) {
              "[legs] right_root: 'RHip' is not a joint of [[joints]]");
   EXPECT_HAS(error_of(edited("ankle_order = \"roll_pitch\"", "ankle_order = \"yaw\"")),
              "[legs] ankle_order: 'yaw' is not roll_pitch or pitch_roll");
+  EXPECT_EQ(sim::parse_robot_file(edited("ankle_order = \"roll_pitch\"", "ankle_order = \"pitch_roll\""), "pr.toml")
+                .leg_geometry.ankle_order,
+            engine::AnkleOrder::kPitchRoll);
+  EXPECT_HAS(error_of(edited("hip_centre_z = 0.0", "hip_centre_z = -1.5")),
+             "[legs.geometry] hip_centre_z: -1.5 must be in [-1, 1] m");
 }
 
 TEST(RobotFileErrors, WalkParameterMustBeKnownAndItsDefaultInsideItsBounds) {

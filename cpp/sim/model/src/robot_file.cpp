@@ -242,14 +242,16 @@ void read_legs(Reader& top, RobotSpec& spec) {
   const toml::table& t = top.table("legs");
   Reader r(top.source(), t, "[legs]");
   const std::string order = r.string("ankle_order", "roll_pitch or pitch_roll");
-  if (order == "roll_pitch") spec.ankle_order = AnkleOrder::kRollPitch;
-  else if (order == "pitch_roll") spec.ankle_order = AnkleOrder::kPitchRoll;
+  if (order == "roll_pitch") spec.leg_geometry.ankle_order = engine::AnkleOrder::kRollPitch;
+  else if (order == "pitch_roll") spec.leg_geometry.ankle_order = engine::AnkleOrder::kPitchRoll;
   else r.fail(t.get("ankle_order"), "ankle_order", "'" + order + "' is not roll_pitch or pitch_roll");
   spec.right_leg_root = joint_name_of(r, "right_root", spec, t);
   spec.left_leg_root = joint_name_of(r, "left_root", spec, t);
   const toml::table& gt = r.table("geometry");
   Reader g(top.source(), gt, "[legs.geometry]");
   engine::LegGeometry& lg = spec.leg_geometry;
+  lg.hip_centre_x_m = g.number("hip_centre_x", -1.0, 1.0, "m");
+  lg.hip_centre_z_m = g.number("hip_centre_z", -1.0, 1.0, "m");
   lg.hip_pitch_offset_y_m = g.number("hip_pitch_offset_y", 0.0, 1.0, "m");
   lg.hip_roll_offset_y_m = g.number("hip_roll_offset_y", 0.0, 1.0, "m");
   lg.thigh_upper_m = g.number("thigh_upper", 0.0, 1.0, "m");

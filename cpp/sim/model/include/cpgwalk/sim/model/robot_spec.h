@@ -13,9 +13,6 @@
 
 namespace cpgwalk::sim {
 
-/// Which ankle joint comes first down the leg chain (COMAN: roll, iCub: pitch).
-enum class AnkleOrder { kRollPitch, kPitchRoll };
-
 /// One actuated joint, in the robot's vector order.
 struct JointSpec {
   std::string name;   // the URDF joint
@@ -44,9 +41,8 @@ struct RobotSpec {
   double default_kp_nm_per_rad = 0.0;  // [servo], for joints without their own
   double default_kd_nms_per_rad = 0.0;
   std::vector<JointSpec> joints;       // vector order; each with its gains resolved
-  AnkleOrder ankle_order = AnkleOrder::kRollPitch;
   std::string right_leg_root, left_leg_root;  // joint names
-  engine::LegGeometry leg_geometry;
+  engine::LegGeometry leg_geometry;  // with [legs] ankle_order
   /// [legs.ground_probe]: where, in each sole frame (m), the terrain is probed to put the
   /// robot down on it; the grid spans the foot.
   std::vector<double> ground_probe_x_m, ground_probe_y_m;
