@@ -9,12 +9,10 @@
 
 #include "cpgwalk/engine/joint_layout.h"
 #include "cpgwalk/engine/leg_kinematics.h"
+#include "cpgwalk/engine/walk_command.h"
 #include "cpgwalk/sim/model/articulated_model.h"
 
 namespace cpgwalk::sim {
-
-/// Which ankle joint comes first down the leg chain (COMAN: roll, iCub: pitch).
-enum class AnkleOrder { kRollPitch, kPitchRoll };
 
 /// One actuated joint, in the robot's vector order.
 struct JointSpec {
@@ -50,14 +48,17 @@ struct RobotSpec {
   double default_kp_nm_per_rad = 0.0;  // [servo], for joints without their own
   double default_kd_nms_per_rad = 0.0;
   std::vector<JointSpec> joints;       // vector order; each with its gains resolved
-  AnkleOrder ankle_order = AnkleOrder::kRollPitch;
   std::string right_leg_root, left_leg_root;  // joint names
-  engine::LegGeometry leg_geometry;
+  engine::LegGeometry leg_geometry;  // with [legs] ankle_order
+  /// [legs.ground_probe]: where, in each sole frame (m), the terrain is probed to put the
+  /// robot down on it; the grid spans the foot.
+  std::vector<double> ground_probe_x_m, ground_probe_y_m;
   double fall_height_m = 0.0;
   double com_above_base_m = 0.0;
   /// Role space (index = `Joint`): the pose held outside the legs; unlisted roles 0.
   std::array<double, kJointCount> upper_body_pose_rad{};
   std::vector<ParamOverride> params;  // sorted by name (TOML tables are unordered)
+  engine::CommandLimits command_limits;  // [engine.command_limits]
 
   /// The URDF's path: urdf_path joined to `directory` unless it is absolute; for a package
   /// source, the package's file under default_package_prefixes() (package_urdf.h), or
