@@ -12,7 +12,9 @@
 # its sha256 recorded in config.json) into TRACK's folder; once that leg has a checkpoint,
 # the next call forks it into TRACK_cpp (the C++ rollout); later calls resume TRACK_cpp exactly.
 # Environment: CPGWALK (the command, default cpgwalk), THREADS (env threads, default 1: the
-# two tracks share the machine's 2 cores), TOTAL_STEPS.
+# two tracks share the machine's 2 cores), TOTAL_STEPS, SWITCH_PHYSICS (with a resume: train
+# under this physics preset from now on, recorded in the run's physics_switches; e.g.
+# dt200_fast, whose proofs are ../physics_fast/).
 # Stop losslessly at the next checkpoint: pkill -USR1 -f "cpgwalk train --(resume|fork-from) .*tracks/TRACK"
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -38,12 +40,14 @@ here="$(pwd)"
 # switch, so the leg is a fork of the first leg's last checkpoint, recorded in its config.
 live="${name}_cpp"
 if [ -f "$live/checkpoint.pt" ]; then
+  switch=()
+  [ -n "${SWITCH_PHYSICS:-}" ] && switch=(--switch-physics "$SWITCH_PHYSICS")
   nohup "$CPGWALK" train --resume "$here/$live" --total-steps "${TOTAL_STEPS:-100000000}" \
-    --threads "${THREADS:-1}" --ray none --quiet >> "$live.log" 2>&1 &
+    --num-threads "${THREADS:-1}" --ray none --quiet ${switch[@]+"${switch[@]}"} >> "$live.log" 2>&1 &
   name="$live"
 elif [ -f "$name/checkpoint.pt" ]; then
   nohup "$CPGWALK" train --fork-from "$here/$name" --run-dir "$here/$live" --rollout cpp \
-    --total-steps "${TOTAL_STEPS:-100000000}" --threads "${THREADS:-1}" --ray none --quiet >> "$live.log" 2>&1 &
+    --total-steps "${TOTAL_STEPS:-100000000}" --num-threads "${THREADS:-1}" --ray none --quiet >> "$live.log" 2>&1 &
   name="$live"
 else
   src="$(mktemp -d)"
@@ -51,6 +55,6 @@ else
     "$SOURCE/config.json" | tar -x -C "$src"
   nohup "$CPGWALK" train --fork-from "$src/$SOURCE" --run-dir "$here/$name" \
     --total-steps "${TOTAL_STEPS:-100000000}" "${fork[@]}" --snapshot-every-steps 2500000 \
-    --threads "${THREADS:-1}" --ray none --workers 1 --quiet >> "$name.log" 2>&1 &
+    --num-threads "${THREADS:-1}" --ray none --workers 1 --quiet >> "$name.log" 2>&1 &
 fi
 echo "launched $name (pid $!), log $(pwd)/$name.log"

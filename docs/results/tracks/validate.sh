@@ -12,7 +12,7 @@ run="${1:?usage: validate.sh RUN STEPS}"; steps="${2:?usage: validate.sh RUN STE
 policy="$run/snapshots/policy_${steps}.pt"
 [ -f "$policy" ] || { echo "validate.sh: no snapshot $policy (ls $run/snapshots)" >&2; exit 2; }
 CPGWALK="${CPGWALK:-cpgwalk}"
-common=(--policy "$policy" --episodes 20 --cap 1000 --seed 123 --num-envs 4 --threads "${THREADS:-1}"
-        --physics dt200_rows --quiet)
-"$CPGWALK" evaluate "${common[@]}" --scenarios a b c d --forces 0 --results "validation_${run}_${steps}_0N.jsonl"
-"$CPGWALK" evaluate "${common[@]}" --scenarios a b --forces 300 --results "validation_${run}_${steps}_300N.jsonl"
+common=(--policy "$policy" --episodes 20 --cap-s 1000 --seed 123 --num-envs 4 --num-threads "${THREADS:-1}"
+        --physics-preset dt200_rows --quiet)
+"$CPGWALK" evaluate "${common[@]}" --scenario a b c d --push-force-n 0 --results "validation_${run}_${steps}_0N.jsonl"
+"$CPGWALK" evaluate "${common[@]}" --scenario a b --push-force-n 300 --results "validation_${run}_${steps}_300N.jsonl"
