@@ -12,12 +12,18 @@
 #include <cstdio>
 #include <functional>
 #include <fstream>
+#include <random>
 #include <set>
 #include <sstream>
 #include <string>
 
 #include "cpgwalk/engine/joint_layout.h"
+#include "cpgwalk/engine/leg_kinematics.h"
+#include "cpgwalk/sim/control/walk_controller.h"
+#include "cpgwalk/sim/env/locomotion_env.h"
 #include "cpgwalk/sim/model/articulated_model.h"
+#include "cpgwalk/sim/model/engine_robot.h"
+#include "cpgwalk/sim/model/joint_signs.h"
 #include "cpgwalk/sim/model/package_urdf.h"
 #include "cpgwalk/sim/model/robot_file.h"
 #include "cpgwalk/sim/model/urdf_model.h"
@@ -206,6 +212,157 @@ TEST(IcubModel, TheWholeBodyComIsWhereTheDesignMeasuredIt) {
   EXPECT_NEAR(com.x(), -0.0121, 1e-3);
   EXPECT_NEAR(com.y(), 0.0, 1e-3);
   EXPECT_NEAR(com.z(), -0.0767, 1e-3);
+}
+
+// ---- joint signs against the roles ----
+
+/// A frame's pose in the base frame with the actuated joints at `q` (vector order).
+Eigen::Isometry3d frame_at(const sim::ArticulatedModel& m, const sim::RobotSpec& spec, const Eigen::VectorXd& q,
+                           const std::string& name) {
+  std::vector<Eigen::Isometry3d> pose(m.bodies.size(), Eigen::Isometry3d::Identity());
+  for (std::size_t b = 1; b < m.bodies.size(); ++b) {
+    const double angle = q[spec.joint_index(m.bodies[b].joint_name)];
+    pose[b] = pose[m.bodies[b].parent] * m.bodies[b].joint_origin * Eigen::AngleAxisd(angle, m.bodies[b].axis_in_body);
+  }
+  const sim::NamedFrame& f = m.frame(name);
+  return pose[f.body] * f.pose_in_body;
+}
+
+TEST(JointSigns, ComansAreAllPlusOneByConstruction) {
+  // COMAN's roles are its own joints' axes: from its URDF in the source tree as from the
+  // compiled-in copy, every sign is +1.0 exactly, and so COMAN's targets, observations and
+  // residuals are the role values bit for bit (x * 1.0 == x).
+  const sim::RobotSpec& spec = sim::coman_robot();
+  const sim::ArticulatedModel m = sim::build_articulated_model(sim::parse_urdf_file(test::coman_urdf()), spec.model);
+  const sim::RoleAxes axes = sim::role_axes_in_base(spec, m);
+  const engine::JointSigns signs = sim::derive_joint_signs(spec, m);
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    EXPECT_EQ(signs[j], 1.0) << kJointNames[j];
+    EXPECT_EQ(sim::coman_joint_signs()[j], 1.0) << kJointNames[j];
+    EXPECT_EQ(axes[j], sim::coman_role_axes()[j]) << kJointNames[j];  // the compiled-in URDF is the file
+  }
+  EXPECT_NEAR(axes[kWaistLat].x(), 0.9397, 1e-4);  // COMAN's tilted waist roll
+  EXPECT_NEAR(axes[kRKneeSag].y(), 1.0, 1e-12);
+  sim::World w(test::coman_config("a"));
+  EXPECT_EQ(w.joint_signs(), engine::same_signs());
+}
+
+TEST(IcubJointSigns, ThirteenOfTwentyThreeTurnAgainstTheirRoles) {
+  // The design's measurement (docs/design/icub/mirror_roles_iCubErzelli02.txt, from the URDF
+  // by a separate Python tool): iCub's right and left legs are mirror images in their URDF
+  // axes, so hip roll, hip yaw and ankle roll differ between the sides; both hip pitches and
+  // knees turn against COMAN's.
+  const sim::RobotSpec s = sim::load_robot_file(kIcubFile);
+  const engine::JointSigns signs = sim::derive_joint_signs(s, icub_model());
+  std::set<std::string> negative;
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    ASSERT_TRUE(signs[j] == 1.0 || signs[j] == -1.0) << kJointNames[j];
+    if (signs[j] < 0) negative.insert(s.joints[s.joint_with_role(static_cast<int>(j))].name);
+  }
+  const std::set<std::string> expected = {"torso_roll", "torso_yaw", "r_hip_pitch", "r_hip_roll", "r_hip_yaw",
+                                          "r_knee", "r_ankle_roll", "l_hip_pitch", "l_knee", "r_shoulder_roll",
+                                          "r_elbow", "l_shoulder_yaw", "l_elbow"};
+  EXPECT_EQ(negative, expected);
+  EXPECT_EQ(negative.size(), 13u);
+  // The World derives the same from the model it simulates.
+  sim::WorldConfig c;
+  c.physics = test::test_physics();
+  c.model_path = s.resolved_urdf_path();
+  c.robot = &s;
+  sim::World w(c);
+  EXPECT_EQ(w.joint_signs(), signs);
+}
+
+TEST(IcubJointSigns, MakeTheEnginesLegKinematicsTheUrdfs) {
+  // The engine's leg FK (role space, iCub's [legs.geometry]) against the URDF's chain driven
+  // with joint = sign x role angle: over random leg poses the soles agree within the 0.94 mm
+  // the idealised leg leaves (design 2.5) and the orientations exactly. One wrong sign, and
+  // the sole lands centimetres away or turned.
+  const sim::RobotSpec s = sim::load_robot_file(kIcubFile);
+  const sim::ArticulatedModel m = icub_model();
+  const engine::JointSigns signs = sim::derive_joint_signs(s, m);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.4, 0.4), knee(0.0, 1.2);
+  double worst_mm = 0.0, worst_rot = 0.0;
+  for (int trial = 0; trial < 200; ++trial) {
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(kJointCount));
+    for (int side : {-1, 1}) {
+      engine::LegAngles a{};
+      for (int i = 0; i < kLegJointCount; ++i) a[i] = i == 3 ? knee(rng) : u(rng);
+      const int first = side < 0 ? kRightLegFirst : kLeftLegFirst;
+      for (int i = 0; i < kLegJointCount; ++i) q[first + i] = signs[first + i] * a[i];
+      const Eigen::Isometry3d engine_sole = engine::leg_fk(a, side, s.leg_geometry);
+      const Eigen::Isometry3d urdf_sole = frame_at(m, s, q, side < 0 ? s.right_sole_frame : s.left_sole_frame);
+      worst_mm = std::max(worst_mm, 1e3 * (engine_sole.translation() - urdf_sole.translation()).norm());
+      worst_rot = std::max(worst_rot, (engine_sole.linear() - urdf_sole.linear()).cwiseAbs().maxCoeff());
+    }
+  }
+  std::printf("iCub leg FK, engine vs URDF with the signs: %.3f mm, rotation entries %.2e\n", worst_mm, worst_rot);
+  EXPECT_LT(worst_mm, 1.5);
+  EXPECT_LT(worst_rot, 1e-9);
+  // Without the signs (all +1) the same check fails by far.
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(kJointCount));
+  const engine::LegAngles bent{-0.3, 0.1, 0.1, 0.6, 0.1, -0.3};
+  for (int i = 0; i < kLegJointCount; ++i) q[kRightLegFirst + i] = bent[i];
+  const Eigen::Isometry3d engine_sole = engine::leg_fk(bent, -1, s.leg_geometry);
+  const Eigen::Isometry3d unsigned_sole = frame_at(m, s, q, s.right_sole_frame);
+  EXPECT_GT((engine_sole.translation() - unsigned_sole.translation()).norm(), 0.02);
+  EXPECT_GT((engine_sole.linear() - unsigned_sole.linear()).cwiseAbs().maxCoeff(), 0.1);
+}
+
+TEST(IcubJointSigns, TheEnvObservesAndActsInRoleSpace) {
+  // At a reset the robot stands in the engine's pose, so the observed joint angles are the
+  // role-space standing pose exactly (sign x sign x role): knees flexed positive on both
+  // sides as COMAN's, the elbows at COMAN's -0.4. A joint residual is a role-space offset:
+  // on iCub's knee (sign -1) it lowers the knee joint's target.
+  auto spec = std::make_shared<const sim::RobotSpec>(sim::load_robot_file(kIcubFile));
+  sim::EnvConfig c;
+  c.scenario = "a";
+  c.physics = test::test_physics();
+  c.robot = spec;
+  c.residual_cutoff_hz = 0.0;  // unfiltered, to read the offset directly
+  sim::LocomotionEnv env(c, 4);
+  std::array<float, sim::kObservationSize> obs{};
+  env.reset(std::nullopt, obs.data());
+  const engine::JointSigns& signs = env.world().joint_signs();
+  engine::EngineConfig role = sim::engine_config(*spec, engine::same_signs());
+  const engine::JointTargets role_pose = engine::WalkEngine::standing_pose(role);
+  const int pos = sim::obs_offset(sim::ObsTerm::kJointPos);
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    EXPECT_EQ(obs[pos + j], static_cast<float>(role_pose[j])) << kJointNames[j];
+  }
+  EXPECT_GT(obs[pos + kRKneeSag], 0.3f);
+  EXPECT_GT(obs[pos + kLKneeSag], 0.3f);
+  EXPECT_FLOAT_EQ(obs[pos + kRElbj], -0.4f);
+  EXPECT_FLOAT_EQ(obs[pos + kLElbj], -0.4f);
+  EXPECT_EQ(signs[kRKneeSag], -1.0);
+
+  engine::JointTargets residual{};
+  residual[kRKneeSag] = 0.05;
+  residual[kLAnkSag] = 0.02;  // sign +1
+  env.controller().set_joint_residuals(residual);
+  env.controller().step();
+  const engine::JointTargets& sent = env.controller().last_targets();
+  const engine::JointTargets& engine_out = env.controller().last_output().joint_targets_rad;
+  EXPECT_EQ(sent[kRKneeSag], engine_out[kRKneeSag] - 0.05);
+  EXPECT_EQ(sent[kLAnkSag], engine_out[kLAnkSag] + 0.02);
+  EXPECT_EQ(sent[kLKneeSag], engine_out[kLKneeSag]);
+}
+
+TEST(IcubJointSignErrors, AJointAboutAnotherAxisThanItsRoleIsNamed) {
+  // r_hip_pitch and r_hip_roll given each other's roles: the hip roll joint turns about x,
+  // 90 degrees from the hip pitch role's y. Refused when the robot is built, naming it.
+  const sim::RobotSpec s = edited_icub("name = \"r_hip_pitch\"\nrole = \"RHipSag\"\n[[joints]]\nname = \"r_hip_roll\"\nrole = \"RHipLat\"",
+                  "name = \"r_hip_pitch\"\nrole = \"RHipLat\"\n[[joints]]\nname = \"r_hip_roll\"\nrole = \"RHipSag\"");
+  const std::string e = model_error([&] { sim::derive_joint_signs(s, icub_model()); });
+  EXPECT_HAS(e, "joint 'r_hip_roll' (role RHipSag) turns about (-1.000, ");
+  EXPECT_HAS(e, "90.0 degrees from its role's axis (0.000, 1.000, 0.000) or its opposite (at most 25.8 accepted");
+  EXPECT_HAS(e, "edited_icub.toml");
+  sim::WorldConfig c;
+  c.physics = test::test_physics();
+  c.model_path = s.resolved_urdf_path();
+  c.robot = &s;
+  EXPECT_HAS(model_error([&] { sim::World w(c); }), "joint 'r_hip_roll' (role RHipSag)");
 }
 
 // ---- iCub in Bullet ----

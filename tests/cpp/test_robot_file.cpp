@@ -161,14 +161,14 @@ TEST(RobotFile, ComanCommandLimitsAreTheFormerLiterals) {
   EXPECT_BITS(l.lower.duration_s, 0.2);
   EXPECT_BITS(l.upper.duration_s, 0.5);
   // The engine receives them with the rest of the robot.
-  const engine::WalkEngine e(sim::engine_config(s));
+  const engine::WalkEngine e(sim::engine_config(s, sim::coman_joint_signs()));
   EXPECT_BITS(e.config().robot.command_limits.upper.rotation_rad, 0.35);
 }
 
 TEST(RobotFile, TheEngineTestRobotIsComansFile) {
   // The engine-only tests drive a hand-built COMAN (engine_test_robot.h): it must be
   // exactly what the robot file gives the engine.
-  const engine::RobotModel file = sim::engine_robot_model(sim::load_robot_file(kComanFile));
+  const engine::RobotModel file = sim::engine_robot_model(sim::load_robot_file(kComanFile), sim::coman_joint_signs());
   const engine::RobotModel hand = test::coman_test_robot();
   EXPECT_BITS(file.com_above_waist_m, hand.com_above_waist_m);
   EXPECT_EQ(file.legs.ankle_order, hand.legs.ankle_order);

@@ -261,7 +261,48 @@ TEST(WalkEngine, AnUnreachableLegDegradesGracefully) {
   for (double q : o.joint_targets_rad) EXPECT_TRUE(std::isfinite(q));
 }
 
+TEST(WalkEngine, JointSignsMapTheRoleAnglesOntoTheRobotsJoints) {
+  // A COMAN whose right hip roll, left knee, right ankle pitch and one shoulder turn the
+  // other way (as 13 of iCub's joints do): the engine's targets for them are exactly the
+  // negated role angles, every other joint's are unchanged, at standing and while walking.
+  EngineConfig flipped = test::test_engine_config();
+  const int flip[] = {kRHipLat, kLKneeSag, kRAnkSag, kLShSag};
+  for (int j : flip) flipped.robot.joint_sign[j] = -1.0;
+  auto sign_of = [&flip](std::size_t j) {
+    for (int f : flip) if (static_cast<int>(j) == f) return -1.0;
+    return 1.0;
+  };
+  const JointTargets stand = WalkEngine::standing_pose(test::test_engine_config());
+  const JointTargets stand_flipped = WalkEngine::standing_pose(flipped);
+  for (std::size_t j = 0; j < kJointCount; ++j) EXPECT_EQ(stand_flipped[j], sign_of(j) * stand[j]) << kJointNames[j];
+
+  WalkEngine plain(test::test_engine_config()), other(flipped);
+  for (WalkEngine* e : {&plain, &other}) {
+    e->set_command(WalkCommand{0.04, 0.0, 0.04, 0.1, 0.3});
+    e->set_walking(true);
+  }
+  int compared = 0;
+  while (plain.output().steps < 4) {
+    const TorsoAttitude tilt{0.02, -0.01};  // with stabilizer offsets and the arm swing in play
+    const JointTargets& a = plain.update(input(tilt)).joint_targets_rad;
+    const JointTargets& b = other.update(input(tilt)).joint_targets_rad;
+    for (std::size_t j = 0; j < kJointCount; ++j) ASSERT_EQ(b[j], sign_of(j) * a[j]) << kJointNames[j];
+    ++compared;
+  }
+  EXPECT_GT(compared, 100);  // four steps of the engine's updates, all compared
+  EXPECT_NE(plain.output().joint_targets_rad[kLShSag], 0.0);  // the arm swing moved it
+}
+
 TEST(WalkEngine, BadInputIsRejected) {
+  EngineConfig bad_sign = test::test_engine_config();
+  bad_sign.robot.joint_sign[kRKneeSag] = 0.5;
+  try {
+    WalkEngine e(bad_sign);
+    ADD_FAILURE() << "a sign of 0.5 was accepted";
+  } catch (const std::invalid_argument& ex) {
+    EXPECT_NE(std::string(ex.what()).find("joint_sign[RKneeSag] = 0.500000, must be +1 or -1"), std::string::npos)
+        << ex.what();
+  }
   WalkEngine e(test::test_engine_config());
   EngineInput in = input();
   in.dt_s = 0.0;

@@ -35,12 +35,24 @@ JointTargets upper_body(const RobotModel& robot) {
 
 }  // namespace
 
+void check_joint_signs(const RobotModel& robot) {
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    const double s = robot.joint_sign[j];
+    // Exactly: a sign is a direction, and only +-1 keep the role angles bit for bit.
+    if (s != 1.0 && s != -1.0) {
+      throw std::invalid_argument("engine config: robot.joint_sign[" + std::string(kJointNames[j]) + "] = " +
+                                  std::to_string(s) + ", must be +1 or -1");
+    }
+  }
+}
+
 WalkEngine::WalkEngine(EngineConfig config)
     : config_(config), params_(config.robot.params), filter_(config.command_filter_gain, config.robot.command_limits) {
   if (!std::isfinite(config_.robot.com_above_waist_m)) {
     throw std::invalid_argument("engine config: robot.com_above_waist_m is not set");
   }
   if (!config_.robot.legs.is_set()) throw std::invalid_argument("engine config: robot.legs is not set");
+  check_joint_signs(config_.robot);
   if (config_.com_harmonics < 1 || config_.fit_samples < 8) {
     throw std::invalid_argument("engine config: com_harmonics >= 1 and fit_samples >= 8 required");
   }
@@ -79,6 +91,7 @@ JointTargets WalkEngine::standing_pose(const EngineConfig& config) {
 }
 
 JointTargets WalkEngine::standing_pose(const EngineConfig& config, const WalkParameters& params) {
+  check_joint_signs(config.robot);
   JointTargets q = upper_body(config.robot);
   const double half = 0.5 * params[Param::kFootSeparation];
   const double waist_z = params[Param::kComHeight] - config.robot.com_above_waist_m;
@@ -92,6 +105,7 @@ JointTargets WalkEngine::standing_pose(const EngineConfig& config, const WalkPar
     const int first = f == Foot::kRight ? kRightLegFirst : kLeftLegFirst;
     for (int i = 0; i < kLegJointCount; ++i) q[first + i] = ik.angles[i];
   }
+  for (std::size_t j = 0; j < kJointCount; ++j) q[j] *= config.robot.joint_sign[j];  // role -> joint
   return q;
 }
 
@@ -274,6 +288,7 @@ void WalkEngine::solve_joints(const TorsoAttitude& attitude) {
 
   out_.stabilizer = stabilize(attitude, params_);
   for (int j = 0; j < kNumJoints; ++j) q[j] += out_.stabilizer.joint_offsets_rad[j];
+  for (std::size_t j = 0; j < kJointCount; ++j) q[j] *= config_.robot.joint_sign[j];  // role -> joint
   out_.joint_targets_rad = q;
 }
 

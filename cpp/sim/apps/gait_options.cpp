@@ -240,7 +240,7 @@ GaitOptions parse_gait_options(const std::vector<std::string>& args) {
   }
   for (const auto& [name, v] : o.params) {
     try {
-      engine::WalkParameters check(sim::engine_robot_model(*o.robot_spec).params);
+      engine::WalkParameters check(std::make_shared<const engine::ParamTable>(sim::robot_param_table(*o.robot_spec)));
       check.set(engine::WalkParameters::from_name(name), v);
     } catch (const std::invalid_argument& e) {
       throw UsageError(std::string("--param: ") + e.what());

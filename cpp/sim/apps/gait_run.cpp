@@ -133,9 +133,12 @@ void write_csv_row(CsvWriter& csv, sim::WalkController& ctl, const engine::BodyV
     csv.cell(static_cast<long long>(f->in_contact)).cell(f->force_world_n.z());
     csv.cell(f->in_contact ? f->cop_world_m.x() : NAN).cell(f->in_contact ? f->cop_world_m.y() : NAN);
   }
+  // The columns are named by role, so they hold role-space angles: the robot's joint angles
+  // times its joint signs (COMAN's are +1, and x * 1.0 == x leaves its CSV as it was).
   const engine::JointTargets& targets = ctl.last_targets();
-  for (std::size_t j = 0; j < kJointCount; ++j) csv.cell(targets[j]);
-  for (std::size_t j = 0; j < kJointCount; ++j) csv.cell(s.joint_pos_rad[static_cast<Eigen::Index>(j)]);
+  const engine::JointSigns& sign = world.joint_signs();
+  for (std::size_t j = 0; j < kJointCount; ++j) csv.cell(sign[j] * targets[j]);
+  for (std::size_t j = 0; j < kJointCount; ++j) csv.cell(sign[j] * s.joint_pos_rad[static_cast<Eigen::Index>(j)]);
   csv.end_row();
 }
 

@@ -10,10 +10,11 @@
 namespace cpgwalk::sim {
 namespace {
 
-/// The engine drives the world's robot, so its robot model is that robot's spec.
+/// The engine drives the world's robot, so its robot model is that robot's spec with the
+/// joint signs of the model the world simulates.
 engine::EngineConfig engine_for(const World& world, const engine::EngineConfig& numerics) {
   if (!world.config().robot) throw std::invalid_argument("WalkController needs a world with a robot spec");
-  return engine_config(*world.config().robot, numerics);
+  return engine_config(*world.config().robot, world.joint_signs(), numerics);
 }
 
 }  // namespace
@@ -88,9 +89,13 @@ int WalkController::step() {
                            ? 1.0 - std::exp(-2.0 * M_PI * config_.residual_cutoff_hz * in.dt_s)
                            : 1.0;
   Eigen::VectorXd q(kJointCount);
+  // The residuals are in role space (the policy's actions mirror as COMAN's joints do); the
+  // engine's targets are already the robot's joints', so the residuals take the signs here.
+  // For COMAN, 1.0 * r == r: its targets are bit for bit what they were before the signs.
+  const engine::JointSigns& sign = engine_.config().robot.joint_sign;
   for (int j = 0; j < kNumJoints; ++j) {
     filtered_residuals_[j] += alpha * (residuals_[j] - filtered_residuals_[j]);
-    targets_[j] = out.joint_targets_rad[j] + filtered_residuals_[j];
+    targets_[j] = out.joint_targets_rad[j] + sign[j] * filtered_residuals_[j];
     q[j] = targets_[j];
   }
   world_.robot().set_targets(q, Eigen::VectorXd::Zero(kJointCount));

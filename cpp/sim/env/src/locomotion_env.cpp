@@ -227,6 +227,7 @@ ObservationInputs LocomotionEnv::observation_inputs() const {
   const double d = in.objective.head<2>().norm();
   if (d > config_.task.max_objective_distance_m) in.objective.head<2>() *= config_.task.max_objective_distance_m / d;
   in.previous_action = previous_action_.data();
+  in.joint_sign = &world_->joint_signs();
   return in;
 }
 

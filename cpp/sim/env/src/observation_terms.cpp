@@ -38,12 +38,12 @@ std::vector<ObservationTerm> make_terms() {
       {ObsTerm::kJointPos, "joint_pos", "rad", same(ObsTerm::kJointPos, 1.0), false, mirror(K::kJoints),
        "measured joint angles, Joint order",
        [](const ObservationInputs& in, double* raw) {
-         for (int j = 0; j < kNumJoints; ++j) raw[j] = in.sensors->joint_pos_rad[j];
+         for (int j = 0; j < kNumJoints; ++j) raw[j] = (*in.joint_sign)[j] * in.sensors->joint_pos_rad[j];
        }},
       {ObsTerm::kJointVel, "joint_vel", "rad/s", same(ObsTerm::kJointVel, 0.1), false, mirror(K::kJoints),
        "measured joint velocities",
        [](const ObservationInputs& in, double* raw) {
-         for (int j = 0; j < kNumJoints; ++j) raw[j] = in.sensors->joint_vel_rad_s[j];
+         for (int j = 0; j < kNumJoints; ++j) raw[j] = (*in.joint_sign)[j] * in.sensors->joint_vel_rad_s[j];
        }},
       {ObsTerm::kTorsoRollPitch, "torso_roll_pitch", "rad", same(ObsTerm::kTorsoRollPitch, 1.0), true,
        signed_mirror({-1.0, 1.0}), "waist roll and pitch from the IMU",

@@ -24,9 +24,10 @@ engine::ParamTable robot_param_table(const RobotSpec& spec) {
   return table;
 }
 
-engine::RobotModel engine_robot_model(const RobotSpec& spec) {
+engine::RobotModel engine_robot_model(const RobotSpec& spec, const engine::JointSigns& joint_sign) {
   engine::RobotModel m;
   m.legs = spec.leg_geometry;
+  m.joint_sign = joint_sign;
   m.com_above_waist_m = spec.com_above_base_m;
   m.upper_body_pose = spec.upper_body_pose_rad;
   m.params = std::make_shared<const engine::ParamTable>(robot_param_table(spec));
@@ -34,13 +35,14 @@ engine::RobotModel engine_robot_model(const RobotSpec& spec) {
   return m;
 }
 
-engine::EngineConfig engine_config(const RobotSpec& spec, engine::EngineConfig numerics) {
-  numerics.robot = engine_robot_model(spec);
+engine::EngineConfig engine_config(const RobotSpec& spec, const engine::JointSigns& joint_sign,
+                                   engine::EngineConfig numerics) {
+  numerics.robot = engine_robot_model(spec, joint_sign);
   return numerics;
 }
 
-engine::JointTargets standing_pose_rad(const RobotSpec& spec) {
-  return engine::WalkEngine::standing_pose(engine_config(spec));
+engine::JointTargets standing_pose_rad(const RobotSpec& spec, const engine::JointSigns& joint_sign) {
+  return engine::WalkEngine::standing_pose(engine_config(spec, joint_sign));
 }
 
 }  // namespace cpgwalk::sim

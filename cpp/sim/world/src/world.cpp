@@ -15,6 +15,7 @@
 
 #include "cpgwalk/engine/joint_layout.h"
 #include "cpgwalk/sim/model/engine_robot.h"
+#include "cpgwalk/sim/model/joint_signs.h"
 #include "cpgwalk/sim/physics/bullet_eigen.h"
 
 namespace cpgwalk::sim {
@@ -114,7 +115,9 @@ World::World(const WorldConfig& config) : config_(config), rng_(config.seed) {
 
   if (config_.robot) {
     const RobotSpec& spec = *config_.robot;
-    const engine::JointTargets pose = standing_pose_rad(spec);
+    // From the model simulated here (a --model URDF included), before anything is placed.
+    joint_signs_ = derive_joint_signs(spec, model);
+    const engine::JointTargets pose = standing_pose_rad(spec, joint_signs_);
     nominal_pose_ = Eigen::Map<const Eigen::VectorXd>(pose.data(), static_cast<Eigen::Index>(pose.size()));
     right_foot_body_ = model.frame(spec.right_sole_frame).body;
     left_foot_body_ = model.frame(spec.left_sole_frame).body;

@@ -48,14 +48,16 @@ class WalkController {
   /// physics steps taken (fewer if the world diverged).
   int step();
 
-  /// Joint-position offsets (rad, `Joint` order) added to the engine's targets after IK,
-  /// through the low-pass filter. Throws std::invalid_argument on non-finite values.
+  /// Joint-position offsets (rad, `Joint` order, role space: each times the robot's joint
+  /// sign) added to the engine's targets after IK, through the low-pass filter. Throws
+  /// std::invalid_argument on non-finite values.
   void set_joint_residuals(const engine::JointTargets& residuals_rad);
   const engine::JointTargets& joint_residuals() const { return residuals_; }
   const engine::JointTargets& filtered_residuals() const { return filtered_residuals_; }
 
   const engine::EngineOutput& last_output() const { return engine_.output(); }
-  /// The targets last sent to the servos (engine + residuals), rad.
+  /// The targets last sent to the servos (engine + residuals), rad, the robot's joint
+  /// directions (as the sensors' joint angles).
   const engine::JointTargets& last_targets() const { return targets_; }
   const SensorReadings& last_sensors() const { return sensors_; }
   /// The waist attitude the engine was given, derived from last_sensors() (IMU).

@@ -30,6 +30,9 @@ struct ObservationInputs {
   /// Objective x, y (m, robot frame, clipped to the task's distance) and heading error (rad).
   Eigen::Vector3d objective = Eigen::Vector3d::Zero();
   const float* previous_action = nullptr;       // kActionSize entries
+  /// The robot's joint signs (World::joint_signs()): joint readings times them are in role
+  /// space, the space the joint mirror and the actions are in.
+  const engine::JointSigns* joint_sign = nullptr;
 };
 
 /// How a term maps under the sagittal mirror (left <-> right).

@@ -4,6 +4,7 @@
 
 #include "cpgwalk/engine/robot_model.h"
 #include "cpgwalk/engine/walk_engine.h"
+#include "cpgwalk/sim/model/joint_signs.h"  // the signs every caller passes
 #include "cpgwalk/sim/model/robot_spec.h"
 
 namespace cpgwalk::sim {
@@ -12,16 +13,22 @@ namespace cpgwalk::sim {
 /// bounds). Throws std::invalid_argument if a row the robot must set is still unset.
 engine::ParamTable robot_param_table(const RobotSpec& spec);
 
-/// Leg geometry, COM above the base, upper-body pose and parameter table of `spec`.
-engine::RobotModel engine_robot_model(const RobotSpec& spec);
+/// Leg geometry, COM above the base, upper-body pose and parameter table of `spec`, with
+/// the joint signs derived from the model the robot is simulated from (derive_joint_signs,
+/// World::joint_signs(); COMAN's: coman_joint_signs()). They are an argument, not read from
+/// the spec, because the spec alone has no URDF: passing them keeps iCub from being driven
+/// with COMAN's directions by default.
+engine::RobotModel engine_robot_model(const RobotSpec& spec, const engine::JointSigns& joint_sign);
 
 /// The engine config that drives `spec`'s robot: `numerics` (gravity, fit sizes, limits)
-/// with its robot model replaced by engine_robot_model(spec).
-engine::EngineConfig engine_config(const RobotSpec& spec, engine::EngineConfig numerics = {});
+/// with its robot model replaced by engine_robot_model(spec, joint_sign).
+engine::EngineConfig engine_config(const RobotSpec& spec, const engine::JointSigns& joint_sign,
+                                   engine::EngineConfig numerics = {});
 
-/// The robot's standing pose (rad, vector order): the walk engine's Idle pose at the robot's
-/// default parameters (knees bent to the default COM height, feet flat, apart by the default
-/// separation), so that a world's reset starts where its engine starts.
-engine::JointTargets standing_pose_rad(const RobotSpec& spec);
+/// The robot's standing pose (rad, vector order, the robot's joint directions): the walk
+/// engine's Idle pose at the robot's default parameters (knees bent to the default COM
+/// height, feet flat, apart by the default separation), so that a world's reset starts
+/// where its engine starts.
+engine::JointTargets standing_pose_rad(const RobotSpec& spec, const engine::JointSigns& joint_sign);
 
 }  // namespace cpgwalk::sim

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "cpgwalk/engine/robot_model.h"
 #include "cpgwalk/sim/model/coman_robot.h"
 #include "cpgwalk/sim/model/robot_spec.h"
 #include "cpgwalk/sim/physics/multibody_robot.h"
@@ -109,6 +110,11 @@ class World {
   Eigen::Vector3d push_point_world_m() const { return robot_->frame_pose(torso_frame_) * push_point_in_torso_m_; }
 
   SensorReadings sensors(bool noisy = false);
+  /// The robot's joint signs against their roles (`Joint` order), derived from the model
+  /// this world simulates (derive_joint_signs): the engine that drives it needs them, and a
+  /// joint vector read from it times them is in role space. All +1 for COMAN and for a
+  /// world without a robot spec.
+  const engine::JointSigns& joint_signs() const { return joint_signs_; }
   /// Where the IMU sits on the base link (COMAN: mounted on the Waist).
   const Eigen::Isometry3d& imu_in_base() const { return imu_frame_.pose_in_body; }
   BaseState base_state() const;
@@ -141,6 +147,7 @@ class World {
   std::unique_ptr<MultiBodyRobot> robot_;
 
   int right_foot_body_ = -1, left_foot_body_ = -1, torso_body_ = -1;
+  engine::JointSigns joint_signs_ = engine::same_signs();
   Eigen::VectorXd nominal_pose_;  // the robot's standing pose, vector order
   NamedFrame imu_frame_, torso_frame_;
   double time_s_ = 0.0;
