@@ -19,6 +19,7 @@
 
 #include "cpgwalk/engine/joint_layout.h"
 #include "cpgwalk/engine/leg_kinematics.h"
+#include "cpgwalk/sim/control/fall_detector.h"
 #include "cpgwalk/sim/control/walk_controller.h"
 #include "cpgwalk/sim/env/locomotion_env.h"
 #include "cpgwalk/sim/model/articulated_model.h"
@@ -370,14 +371,12 @@ TEST(IcubJointSignErrors, AJointAboutAnotherAxisThanItsRoleIsNamed) {
 TEST(IcubStanding, HoldsAStraightLegPoseForThreeSecondsOnFlatGround) {
   // A joint hold at a simple pose (legs straight, arms slightly out, elbows bent inside
   // their URDF range [0.262, 1.85]) under the robot file's servo gains and the default
-  // physics: the box feet carry the robot, the base stays up and level. The engine's pose
-  // (the IK, the joints' signs) is the engine side's; this checks the model and contacts.
-  sim::RobotSpec spec = sim::load_robot_file(kIcubFile);
-  // STOPGAP until the engine side's leg geometry (issue 30, branch issue30-leg-geometry):
-  // today's IK puts the hips at the base origin, where iCub's are 0.12 m lower, so the
-  // World's nominal pose for iCub's COM height is out of its reach. A base set lower lets it
-  // place that pose; this test then sets its own pose and places the robot itself.
-  spec.com_above_base_m = 0.03;
+  // physics: the box feet carry the robot, the base stays up and level. This checks the
+  // model and contacts; IcubStandsUnderTheEngine stands it at the engine's pose.
+  // The robot file's spec as it is: the IK now places iCub's hips 0.12 m below the base
+  // ([legs.geometry] hip_centre_z), so the World's own nominal pose (built before this test
+  // sets its pose) is in reach, and the former stopgap com_above_base_m = 0.03 is not needed.
+  const sim::RobotSpec spec = sim::load_robot_file(kIcubFile);
   sim::WorldConfig c;
   c.physics = test::test_physics();
   c.scenario = "a";
@@ -426,6 +425,55 @@ TEST(IcubStanding, HoldsAStraightLegPoseForThreeSecondsOnFlatGround) {
   EXPECT_GT(std::min(r.right_foot.force_world_n.z(), r.left_foot.force_world_n.z()), 0.3 * weight);
   EXPECT_FALSE(w.non_foot_contact());
 }
+
+class IcubStandsUnderTheEngine : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(IcubStandsUnderTheEngine, FiveSecondsWithTheStabilizer) {
+  // The engine's own standing pose (its IK at iCub's default COM height, in role space,
+  // through the derived joint signs) and its IMU stabilizer, Idle, on each scenario's start:
+  // no fall by the env's rule, upright, both feet on the ground, the base where the engine
+  // puts it.
+  const sim::RobotSpec s = sim::load_robot_file(kIcubFile);
+  sim::WorldConfig c;
+  c.physics = test::test_physics();
+  c.scenario = GetParam();
+  c.seed = 7;
+  c.model_path = s.resolved_urdf_path();
+  c.robot = &s;
+  sim::World w(c);
+  sim::WalkController ctl(w);
+  const long updates = std::lround(5.0 / ctl.update_period_s());
+  double max_tilt = 0.0, min_height = INFINITY, max_height = -INFINITY;
+  sim::FallReason fall = sim::FallReason::kNone;
+  for (long k = 0; k < updates && fall == sim::FallReason::kNone; ++k) {
+    ctl.step();
+    fall = sim::check_fall(w);
+    const sim::BaseState b = w.base_state();
+    const Eigen::Vector3d up = b.orientation * Eigen::Vector3d::UnitZ();
+    max_tilt = std::max(max_tilt, std::acos(std::clamp(up.z(), -1.0, 1.0)));
+    if (k * ctl.update_period_s() >= 1.0) {  // after landing and settling
+      const double ground = w.terrain_height(b.position_m.x(), b.position_m.y());
+      const double h = b.position_m.z() - (std::isfinite(ground) ? ground : 0.0);
+      min_height = std::min(min_height, h);
+      max_height = std::max(max_height, h);
+    }
+  }
+  const sim::SensorReadings r = w.sensors();
+  std::printf("iCub stands 5 s on (%s) under the engine: %s, base %.4f-%.4f m above the ground, max tilt %.4f rad, "
+              "feet %.1f + %.1f N, ik failures %ld\n", GetParam().c_str(), std::string(sim::to_string(fall)).c_str(),
+              min_height, max_height, max_tilt, r.right_foot.force_world_n.z(), r.left_foot.force_world_n.z(),
+              ctl.last_output().ik_failures);
+  EXPECT_EQ(fall, sim::FallReason::kNone) << sim::to_string(fall);
+  EXPECT_LT(max_tilt, 0.1);
+  EXPECT_TRUE(r.right_foot.in_contact && r.left_foot.in_contact);
+  EXPECT_EQ(ctl.last_output().ik_failures, 0L);
+  // The engine's waist height over the soles (its COM height less the COM above the base),
+  // within the settling of the servos and the terrain under the feet.
+  EXPECT_NEAR(min_height, ctl.last_output().waist_height_m, 0.03);
+  EXPECT_LT(max_height - min_height, 0.02);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllScenarios, IcubStandsUnderTheEngine, ::testing::Values("a", "b", "c", "d"));
 
 // ---- what iCub needs of the loader, refused when wrong ----
 
