@@ -28,30 +28,18 @@
 #include "cpgwalk/sim/model/package_urdf.h"
 #include "cpgwalk/sim/model/robot_file.h"
 #include "cpgwalk/sim/model/urdf_model.h"
+#include "robot_file_test_util.h"
 #include "test_util.h"
 
 namespace cpgwalk {
 namespace {
 
-#define EXPECT_HAS(msg, part) EXPECT_NE((msg).find(part), std::string::npos) << (msg)
-
-const std::string kIcubFile = std::string(CPGWALK_ROBOTS_DIR) + "/icub.toml";
-
-std::string icub_text() {
-  std::ifstream in(kIcubFile);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+const std::string kIcubFile = test::robot_file_path("icub");
 
 /// iCub's text with the first `from` replaced by `to` (which must occur), parsed as
 /// robots/icub.toml would be.
 sim::RobotSpec edited_icub(const std::string& from, const std::string& to) {
-  std::string t = icub_text();
-  const auto at = t.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) t.replace(at, from.size(), to);
-  return sim::parse_robot_file(t, "edited_icub.toml", CPGWALK_ROBOTS_DIR);
+  return test::edited_robot("icub", from, to, "edited_icub.toml");
 }
 
 /// The installed package's URDF (the tests need icub-models: scripts/setup.sh --test).
@@ -88,13 +76,7 @@ std::string model_error(const std::function<void()>& f) {
 }
 
 std::string robot_file_error(const std::string& from, const std::string& to) {
-  try {
-    edited_icub(from, to);
-  } catch (const sim::RobotFileError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "the edited file parsed";
-  return "";
+  return test::robot_file_error(test::edited_text(test::robot_file_text("icub"), from, to), "edited_icub.toml");
 }
 
 // ---- iCub loads ----

@@ -17,18 +17,14 @@
 #include "cpgwalk/sim/model/engine_robot.h"
 #include "cpgwalk/sim/model/robot_file.h"
 #include "engine_test_robot.h"
+#include "robot_file_test_util.h"
 
 namespace cpgwalk {
 namespace {
 
 const std::string kComanFile = std::string(CPGWALK_ROBOTS_DIR) + "/coman.toml";
 
-std::string coman_text() {
-  std::ifstream in(kComanFile);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string coman_text() { return test::robot_file_text("coman"); }
 
 std::uint64_t bits(double v) {
   std::uint64_t b;
@@ -217,25 +213,11 @@ TEST(RobotFile, TheCompiledInComanFileIsTheInstalledOne) {
 
 /// COMAN's text with the first `from` replaced by `to` (which must occur).
 std::string edited(const std::string& from, const std::string& to) {
-  std::string t = coman_text();
-  const auto at = t.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) t.replace(at, from.size(), to);
-  return t;
+  return test::edited_text(coman_text(), from, to);
 }
 
 /// The message of parsing `text` as "bad.toml", which must fail.
-std::string error_of(const std::string& text) {
-  try {
-    sim::parse_robot_file(text, "bad.toml");
-  } catch (const sim::RobotFileError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "bad.toml parsed";
-  return "";
-}
-
-#define EXPECT_HAS(msg, part) EXPECT_NE((msg).find(part), std::string::npos) << (msg)
+std::string error_of(const std::string& text) { return test::robot_file_error(text, "bad.toml"); }
 
 TEST(RobotFileErrors, MissingFieldIsNamed) {
   const std::string e = error_of(edited("fall_height = 0.30", ""));

@@ -16,6 +16,7 @@
 #include "cpgwalk/sim/model/engine_robot.h"
 #include "cpgwalk/sim/model/robot_file.h"
 #include "cpgwalk/sim/model/robot_lookup.h"
+#include "robot_file_test_util.h"
 #include "test_util.h"
 
 namespace cpgwalk {
@@ -23,20 +24,11 @@ namespace {
 
 const std::string kRobotsDir = CPGWALK_ROBOTS_DIR;
 
-std::string coman_text() {
-  std::ifstream in(kRobotsDir + "/coman.toml");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string coman_text() { return test::robot_file_text("coman"); }
 
 /// COMAN's robot file with the first `from` replaced by `to` (which must occur).
 sim::RobotSpec edited_coman(const std::string& from, const std::string& to) {
-  std::string t = coman_text();
-  const auto at = t.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) t.replace(at, from.size(), to);
-  return sim::parse_robot_file(t, "edited.toml");
+  return test::edited_robot("coman", from, to, "edited.toml");
 }
 
 /// COMAN's world in scenario (a) as the spec `robot` describes it (which must outlive it).
