@@ -457,6 +457,43 @@ TEST_P(IcubStandsUnderTheEngine, FiveSecondsWithTheStabilizer) {
 
 INSTANTIATE_TEST_SUITE_P(AllScenarios, IcubStandsUnderTheEngine, ::testing::Values("a", "b", "c", "d"));
 
+TEST(IcubWalks, TenSecondsForwardOnFlatGroundNearItsCommand) {
+  // The engine's walk at iCub's robot-file parameters (COMAN's recipe, nothing tuned for
+  // iCub yet): 1 s standing, then 9 s at 0.1 m/s forward. No fall, no IK failure, and the
+  // mean forward velocity within 0.02 m/s of the command (COMAN's 5-minute walks are
+  // within 0.016).
+  const sim::RobotSpec s = sim::load_robot_file(kIcubFile);
+  sim::WorldConfig c;
+  c.physics = test::test_physics();
+  c.scenario = "a";
+  c.model_path = s.resolved_urdf_path();
+  c.robot = &s;
+  sim::World w(c);
+  sim::WalkController ctl(w);
+  const double period = ctl.update_period_s();
+  const long stand = std::lround(1.0 / period), total = std::lround(10.0 / period);
+  ctl.engine().set_command(engine::command_from_velocity(0.1, 0.0, 0.0, 0.3));
+  Eigen::Vector3d start = Eigen::Vector3d::Zero();
+  sim::FallReason fall = sim::FallReason::kNone;
+  for (long k = 0; k < total && fall == sim::FallReason::kNone; ++k) {
+    if (k == stand) {
+      start = w.base_state().position_m;
+      ctl.engine().set_walking(true);
+    }
+    ctl.step();
+    fall = sim::check_fall(w);
+  }
+  const Eigen::Vector3d end = w.base_state().position_m;
+  const double vx = (end.x() - start.x()) / (total * period - 1.0);
+  std::printf("iCub walks 9 s at 0.1 m/s: %s, %ld steps, vx %.4f m/s, y drift %.3f m, ik failures %ld\n",
+              std::string(sim::to_string(fall)).c_str(), ctl.last_output().steps, vx, end.y() - start.y(),
+              ctl.last_output().ik_failures);
+  EXPECT_EQ(fall, sim::FallReason::kNone) << sim::to_string(fall);
+  EXPECT_EQ(ctl.last_output().ik_failures, 0L);
+  EXPECT_GT(ctl.last_output().steps, 25);
+  EXPECT_NEAR(vx, 0.1, 0.02);
+}
+
 // ---- what iCub needs of the loader, refused when wrong ----
 
 TEST(IcubModelErrors, AMeshWithoutAReplacementNamesTheLinkTheMeshAndTheRobotFile) {
