@@ -17,18 +17,14 @@
 #include "cpgwalk/sim/model/engine_robot.h"
 #include "cpgwalk/sim/model/robot_file.h"
 #include "engine_test_robot.h"
+#include "robot_file_test_util.h"
 
 namespace cpgwalk {
 namespace {
 
 const std::string kComanFile = std::string(CPGWALK_ROBOTS_DIR) + "/coman.toml";
 
-std::string coman_text() {
-  std::ifstream in(kComanFile);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string coman_text() { return test::robot_file_text("coman"); }
 
 std::uint64_t bits(double v) {
   std::uint64_t b;
@@ -161,14 +157,14 @@ TEST(RobotFile, ComanCommandLimitsAreTheFormerLiterals) {
   EXPECT_BITS(l.lower.duration_s, 0.2);
   EXPECT_BITS(l.upper.duration_s, 0.5);
   // The engine receives them with the rest of the robot.
-  const engine::WalkEngine e(sim::engine_config(s));
+  const engine::WalkEngine e(sim::engine_config(s, sim::coman_joint_signs()));
   EXPECT_BITS(e.config().robot.command_limits.upper.rotation_rad, 0.35);
 }
 
 TEST(RobotFile, TheEngineTestRobotIsComansFile) {
   // The engine-only tests drive a hand-built COMAN (engine_test_robot.h): it must be
   // exactly what the robot file gives the engine.
-  const engine::RobotModel file = sim::engine_robot_model(sim::load_robot_file(kComanFile));
+  const engine::RobotModel file = sim::engine_robot_model(sim::load_robot_file(kComanFile), sim::coman_joint_signs());
   const engine::RobotModel hand = test::coman_test_robot();
   EXPECT_BITS(file.com_above_waist_m, hand.com_above_waist_m);
   EXPECT_EQ(file.legs.ankle_order, hand.legs.ankle_order);
@@ -217,25 +213,11 @@ TEST(RobotFile, TheCompiledInComanFileIsTheInstalledOne) {
 
 /// COMAN's text with the first `from` replaced by `to` (which must occur).
 std::string edited(const std::string& from, const std::string& to) {
-  std::string t = coman_text();
-  const auto at = t.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) t.replace(at, from.size(), to);
-  return t;
+  return test::edited_text(coman_text(), from, to);
 }
 
 /// The message of parsing `text` as "bad.toml", which must fail.
-std::string error_of(const std::string& text) {
-  try {
-    sim::parse_robot_file(text, "bad.toml");
-  } catch (const sim::RobotFileError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "bad.toml parsed";
-  return "";
-}
-
-#define EXPECT_HAS(msg, part) EXPECT_NE((msg).find(part), std::string::npos) << (msg)
+std::string error_of(const std::string& text) { return test::robot_file_error(text, "bad.toml"); }
 
 TEST(RobotFileErrors, MissingFieldIsNamed) {
   const std::string e = error_of(edited("fall_height = 0.30", ""));
