@@ -312,7 +312,7 @@ TEST(RobotFileErrors, CommandLimitsAreCheckedComponentByComponent) {
   EXPECT_HAS(error_of(edited("step_length = [-0.06, 0.08]", "step_length = [-0.06, 3.0]")),
              "[engine.command_limits] step_length[1]: 3 must be in [-1, 1] m");
   EXPECT_HAS(error_of(edited("duration = [0.2, 0.5]", "duration = [0.2]")),
-             "[engine.command_limits] duration: expected an array of 2 to 2 numbers in s, got 1 values");
+             "[engine.command_limits] duration: expected an array of 2 numbers in s, got 1 value");
   // The engine starts from a standing command (0.3 s steps, 0.04 m apex) inside the limits.
   EXPECT_HAS(error_of(edited("duration = [0.2, 0.5]", "duration = [0.35, 0.5]")),
              "[engine.command_limits] duration: [0.35, 0.5] must hold the engine's starting command 0.3");

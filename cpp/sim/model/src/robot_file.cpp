@@ -76,11 +76,12 @@ std::string joint_name_of(Reader& r, const std::string& key, const RobotSpec& sp
 /// An array of `min_count` to `max_count` numbers, each in [lo, hi] `unit`.
 std::vector<double> numbers(Reader& r, const std::string& key, std::size_t min_count, std::size_t max_count,
                             double lo, double hi, const char* unit) {
-  const std::string expected = "an array of " + std::to_string(min_count) + " to " + std::to_string(max_count) +
-                               " numbers in " + unit;
+  const std::string count = min_count == max_count ? std::to_string(min_count)
+                                                   : std::to_string(min_count) + " to " + std::to_string(max_count);
+  const std::string expected = "an array of " + count + " numbers in " + unit;
   const toml::array& a = r.array(key, expected.c_str());
   if (a.size() < min_count || a.size() > max_count) {
-    r.fail(&a, key, "expected " + expected + ", got " + std::to_string(a.size()) + " values");
+    r.fail(&a, key, "expected " + expected + ", got " + std::to_string(a.size()) + (a.size() == 1 ? " value" : " values"));
   }
   std::vector<double> out;
   for (std::size_t i = 0; i < a.size(); ++i) out.push_back(r.number_of(&a[i], key + "[" + std::to_string(i) + "]", lo, hi, unit));
