@@ -276,3 +276,60 @@ def test_evaluation_runs_under_the_physics_the_policies_were_trained_under(tmp_p
     torch.save(d, tmp_path / "other.pt")
     rc, _, err = run(capsys, *quick, "--quiet", "--policy", "shipped", str(tmp_path / "other.pt"))
     assert rc == 2 and "trained under different physics presets" in err and f"other.pt: {other}" in err, err
+
+
+@pytest.mark.slow
+def test_chunks_of_the_same_policy_bytes_are_adopted_from_other_results_files(tmp_path, capsys, monkeypatch):
+    """--reuse-results: a policy file's chunks in another results file (same settings) are
+    copied, whatever the policy was called there, and give the rows a rerun gives; the
+    other file is read only, even with a write under way; other bytes or settings rerun or
+    are refused."""
+    from cpgwalk.paths import SHIPPED_POLICIES
+    src = SHIPPED_POLICIES["shipped"].path
+    for d in ("one", "two"):
+        (tmp_path / d).mkdir()
+        (tmp_path / d / "policy.pt").write_bytes(src.read_bytes())
+    common = [*TINY, "--forces", "0", "--chunk-episodes", "2"]
+    first = tmp_path / "first.jsonl"
+    rc, out, err = run(capsys, *common, "--policy", "baseline", str(tmp_path / "one" / "policy.pt"),
+                       "--results", str(first))
+    assert rc == 0, err
+    reference = json.loads(out)["rows"]
+    with open(first, "a") as fh:  # another evaluation's write under way
+        fh.write('{"type": "chunk", "poli')
+    donor = first.read_bytes()
+
+    second = tmp_path / "second.jsonl"
+    stats = counting_env(monkeypatch)
+    rc, out, err = run(capsys, *common, "--policy", "baseline", str(tmp_path / "two" / "policy.pt"),
+                       "--results", str(second), "--reuse-results", str(first))
+    assert rc == 0, err
+    result = json.loads(out)
+    assert stats["constructed"] == 0 and result["episodes_run"] == 0 and result["episodes_reused"] == 6
+    assert first.read_bytes() == donor
+    strip = lambda rows: [{k: v for k, v in r.items() if k != "policy"} for r in rows]
+    assert strip(result["rows"]) == strip(reference)
+    records = [json.loads(line) for line in second.read_text().splitlines()]
+    chunks = [r for r in records if r["type"] == "chunk"]
+    assert len(chunks) == 4 and {r["policy"] for r in chunks} == {"baseline", str(tmp_path / "two" / "policy.pt")}
+    # The adopted file resumes on its own, with nothing to run.
+    stats = counting_env(monkeypatch)
+    rc, out, err = run(capsys, *common, "--policy", "baseline", str(tmp_path / "two" / "policy.pt"),
+                       "--results", str(second))
+    assert rc == 0 and stats["constructed"] == 0
+
+    # Other policy bytes are run, not adopted.
+    stats = counting_env(monkeypatch)
+    rc, out, err = run(capsys, *common, "--policy", "robust", "--results", str(tmp_path / "third.jsonl"),
+                       "--reuse-results", str(first))
+    assert rc == 0 and stats["constructed"] == 1 and json.loads(out)["episodes_run"] == 3
+
+    # Refused before any work: other settings, no --results, a missing file, the results file itself.
+    for args, message in [(["--cap", "6", "--results", str(tmp_path / "x.jsonl"), "--reuse-results", str(first)],
+                           "other settings"),
+                          (["--reuse-results", str(first)], "needs --results"),
+                          (["--results", str(tmp_path / "y.jsonl"), "--reuse-results", str(tmp_path / "none.jsonl")],
+                           "no such file"),
+                          (["--results", str(second), "--reuse-results", str(second)], "is the input")]:
+        rc, out, err = run(capsys, *common, "--policy", "baseline", *args)
+        assert rc == 2 and message in err, (args, err)

@@ -26,6 +26,9 @@ class EvaluateCommand:
     num_threads: Optional[int] = num_threads(None, detail="they do not change the results; not given: min(2, cpus)",
                                              aliases=["--threads"])
     results: Optional[str] = setting(None, help="JSON-lines file of finished chunks and rows; rerun to resume")
+    reuse_results: list[str] = setting(help="other --results files (read only, the same settings): chunks of "
+                                       "the same policy file (by its sha256) are copied from them, not rerun",
+                                       factory=list, metavar="FILE")
     markdown: Optional[str] = setting(None, help="write Table I (ours beside the paper's figures) here")
     record: Optional[str] = setting(None, help="write an HTML replay of each configuration's first episode "
                                     "into this folder", metavar="DIR")
@@ -56,7 +59,9 @@ def _evaluate(args: argparse.Namespace) -> int:
         raise ValueError(f"{flag} must be in [1, {MAX_THREADS}], got {threads}")
     # Fail before any policy is loaded or episode run, not after the evaluation.
     check_distinct({"--markdown": cmd.markdown, "--results": cmd.results},
-                   {"--policy": [policy_file(p) for p in cmd.policy]})
+                   {"--policy": [policy_file(p) for p in cmd.policy], "--reuse-results": cmd.reuse_results})
+    if cmd.reuse_results and not cmd.results:
+        raise ValueError("--reuse-results needs --results: the chunks it adopts are copied into that file")
     if cmd.markdown:
         check_output_file(cmd.markdown, "--markdown")
     if cmd.results:
@@ -76,7 +81,8 @@ def _evaluate(args: argparse.Namespace) -> int:
     try:
         result = run_eval(policies, settings, num_threads=threads,
                           results=Path(cmd.results) if cmd.results else None,
-                          record_dir=record, progress=not cmd.quiet)
+                          record_dir=record, progress=not cmd.quiet,
+                          reuse=[Path(p) for p in cmd.reuse_results])
     except KeyboardInterrupt:
         msg = "cpgwalk evaluate: interrupted"
         if cmd.results:

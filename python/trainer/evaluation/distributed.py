@@ -87,14 +87,14 @@ def ray_evaluator(address: str):
 
 def evaluate_on_ray(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads: int = 1,
                     results: Optional[Path] = None, record_dir: Optional[Path] = None,
-                    progress: bool = True, stream=None, address: str = "auto") -> dict:
+                    progress: bool = True, stream=None, reuse: Sequence[Path] = (), address: str = "auto") -> dict:
     from ..rl.distributed import connect, import_ray
     ray = import_ray("--ray")
-    Recorder, store, ranges, configs = prepare(policies, settings, num_threads, results, record_dir)
+    Recorder, store, ranges, configs = prepare(policies, settings, num_threads, results, record_dir, reuse)
     stream = stream or sys.stderr
     threads = min(num_threads, settings.envs_per_chunk)
     first_chunks = settings.first_chunks
-    reused = reused_chunks(store, configs, ranges, first_chunks)  # what is in the results file already
+    reused = reused_chunks(store, configs, ranges, first_chunks, settings.seed)  # in the results file already
     total_reused = sum(len(v) for v in reused.values())
 
     owns_ray = connect(ray, address)

@@ -86,6 +86,10 @@ class ResultsFile:
         self.chunks: dict[tuple[str, str, float, int], list[dict]] = {}
         self.digests: dict[str, str] = {}
         self.rows: set[str] = set()  # the config rows in the file, so that a rerun adds none twice
+        # Chunks of other results files (--reuse-results), by the policy file's sha256: the
+        # chunk seeds depend on the settings, scenario, force and chunk only, so the same bytes
+        # under the same settings give the same episodes whatever name the policy had there.
+        self.donors: dict[tuple[str, str, float, int], tuple[int, list[dict], Path]] = {}
         # One writer at a time: a second evaluation on this file is refused, naming the first.
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self.lock = WriterLock(self.path, f"--results {self.path}", per_process=False)
@@ -111,10 +115,45 @@ class ResultsFile:
         else:
             self._append({"type": "header", "format": RESULTS_FORMAT, "settings": self.key})
 
-    def _read_good_lines(self) -> list[dict]:
-        if not self.path.exists():
+    def reuse(self, paths) -> None:
+        """Read other results files (never written to; one may still be growing under another
+        evaluation) for chunks to adopt: they must have this file's settings."""
+        for other in map(Path, paths):
+            if not other.is_file():
+                raise ResultsMismatch(f"--reuse-results {other}: no such file")
+            lines = self._read_good_lines(other, truncate=False)
+            if not lines or lines[0].get("type") != "header" or lines[0].get("format") != RESULTS_FORMAT:
+                raise ResultsMismatch(f"--reuse-results {other}: not a cpgwalk evaluation results file")
+            theirs = dict(lines[0].get("settings", {}))
+            theirs.setdefault("physics_preset", PRE_PRESET_PHYSICS)
+            diff = [f"{k}: file {theirs.get(k)!r}, now {v!r}" for k, v in self.key.items() if theirs.get(k) != v]
+            if diff:
+                raise ResultsMismatch(f"--reuse-results {other} was written with other settings ({'; '.join(diff)}): "
+                                      "its episodes are not samples of these cells")
+            for line_no, rec in enumerate(lines[1:], start=2):
+                check_record(rec, f"{other}: line {line_no}", float(theirs["cap_s"]))
+                if rec.get("type") == "chunk":
+                    k = (rec["policy_sha256"], rec["scenario"], float(rec["force_n"]), int(rec["chunk"]))
+                    self.donors.setdefault(k, (rec["seed"], rec["episodes"], other))
+
+    def adopt(self, spec: PolicySpec, scenario: str, force_n: float, chunk: int, seed: int) -> Optional[list[dict]]:
+        """A chunk of a --reuse-results file run by the same policy bytes, copied into this
+        file under this evaluation's name; None when no such file holds it."""
+        got = self.donors.get((spec.digest, scenario, float(force_n), chunk))
+        if got is None:
+            return None
+        their_seed, episodes, other = got
+        if their_seed != seed:
+            raise ResultsMismatch(f"--reuse-results {other}: chunk {chunk} of {scenario}/{force_label(force_n)} N "
+                                  f"has seed {their_seed}, these settings give {seed} (an edited file?)")
+        self.add_chunk(spec, scenario, force_n, chunk, seed, episodes)
+        return episodes
+
+    def _read_good_lines(self, path: Optional[Path] = None, truncate: bool = True) -> list[dict]:
+        path = self.path if path is None else path
+        if not path.exists():
             return []
-        raw = self.path.read_bytes()
+        raw = path.read_bytes()
         out, pos = [], 0
         for line in raw.splitlines(keepends=True):
             try:
@@ -127,14 +166,16 @@ class ResultsFile:
             except ValueError:
                 if not out:
                     # Not even a header: someone else's file, which must not be truncated.
-                    raise ResultsMismatch(f"{self.path}: not a cpgwalk evaluation results file (line 1 is not "
+                    raise ResultsMismatch(f"{path}: not a cpgwalk evaluation results file (line 1 is not "
                                           "its JSON header); use another --results file") from None
                 if pos + len(line) == len(raw) and not line.endswith(b"\n"):
-                    # An interrupted last write: drop it, it is redone.
-                    with open(self.path, "r+b") as fh:
-                        fh.truncate(pos)
+                    # An interrupted last write (or, in a file being reused, one under way):
+                    # drop it; in our own file it is redone.
+                    if truncate:
+                        with open(path, "r+b") as fh:
+                            fh.truncate(pos)
                     break
-                raise ResultsMismatch(f"{self.path}: line {len(out) + 1} is not valid JSON") from None
+                raise ResultsMismatch(f"{path}: line {len(out) + 1} is not valid JSON") from None
             pos += len(line)
         return out
 

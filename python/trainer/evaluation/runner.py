@@ -152,7 +152,7 @@ def _make_recorder(Recorder, env, scenario: str, seed: int, label: str):
 
 
 def prepare(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads: int,
-            results: Optional[Path], record_dir: Optional[Path]):
+            results: Optional[Path], record_dir: Optional[Path], reuse: Sequence[Path] = ()):
     """Checks shared by the local and the Ray evaluator, before any episode runs: returns
     the replay recorder class (or None), the results file (or None), the chunk ranges and
     the (policy, scenario, force) configurations."""
@@ -160,10 +160,13 @@ def prepare(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads:
     if num_threads < 1:
         raise ValueError(f"--threads must be >= 1, got {num_threads}")
     Recorder = _record_dir_check(record_dir)
+    if reuse and not results:
+        raise ValueError("--reuse-results needs --results: the chunks it adopts are copied into that file")
     store = ResultsFile(results, settings) if results else None
     if store:
         for spec in policies:
             store.check_policy(spec)
+        store.reuse(reuse)
     ranges = chunk_ranges(settings.episodes, settings.chunk_episodes) + settings.top_up_ranges()
     configs = [(spec, s, f) for spec in policies for s in settings.scenarios for f in settings.forces]
     return Recorder, store, ranges, configs
@@ -183,15 +186,17 @@ def make_env(settings: EvalSettings, scenario: str, force_n: float, num_threads:
 
 
 def reused_chunks(store: Optional[ResultsFile], configs: list, ranges: list,
-                  first_chunks: int) -> dict[tuple[int, int], list[dict]]:
+                  first_chunks: int, seed: int) -> dict[tuple[int, int], list[dict]]:
     # `ranges`: the first chunks and, from index `first_chunks` on, the top-up's; a top-up
     # chunk is in the file only if it ran.
-    """The chunks already in the results file, by (configuration, chunk) index; a chunk of
-    the wrong size is an error."""
+    """The chunks already in the results file, or adopted into it from a --reuse-results
+    file, by (configuration, chunk) index; a chunk of the wrong size is an error."""
     reused: dict[tuple[int, int], list[dict]] = {}
     for c_i, (spec, scenario, force) in enumerate(configs if store else []):
         for ci_, (a, b) in enumerate(ranges):
             got = store.get_chunk(spec.name, scenario, force, ci_)
+            if got is None:
+                got = store.adopt(spec, scenario, force, ci_, chunk_seed(seed, scenario, force, ci_))
             if got is not None:
                 if len(got) != b - a:
                     top_up = ci_ >= first_chunks
@@ -248,11 +253,11 @@ def result(settings: EvalSettings, policies: Sequence[PolicySpec], rows: list, r
 
 def evaluate(policies: Sequence[PolicySpec], settings: EvalSettings, num_threads: int = 1,
              results: Optional[Path] = None, record_dir: Optional[Path] = None,
-             progress: bool = True, stream=None) -> dict:
-    Recorder, store, ranges, configs = prepare(policies, settings, num_threads, results, record_dir)
+             progress: bool = True, stream=None, reuse: Sequence[Path] = ()) -> dict:
+    Recorder, store, ranges, configs = prepare(policies, settings, num_threads, results, record_dir, reuse)
     stream = stream or sys.stderr
     first_chunks = settings.first_chunks
-    reused = reused_chunks(store, configs, ranges, first_chunks)
+    reused = reused_chunks(store, configs, ranges, first_chunks, settings.seed)
     total_reused = sum(len(v) for v in reused.values())
     total = bar_total(settings, configs, reused)
     bar = ProgressBar(total, start=total_reused, stream=stream, unit="episodes", per_minute=True) if progress else None
