@@ -42,6 +42,22 @@ def test_each_cell_against_the_reference(tmp_path, capsys):
     assert rows["new"].endswith(f"| {sc.fisher_exact(3, 1, 0, 4):.3f} |")
 
 
+def test_a_name_given_to_other_bytes_is_another_policy(tmp_path, capsys):
+    """A shipped name whose file was replaced: its rows in an older results file and in a
+    newer one are two policies, not one cell of mixed episodes."""
+    a = _file(tmp_path / "a.jsonl", {"ref": [1000.0] * 2, "robust": [100.0, 100.0]})
+    b = tmp_path / "b.jsonl"
+    lines = Path(a).read_text().splitlines()
+    chunk = dict(json.loads(lines[2]), policy_sha256="f" * 64, episodes=[
+        dict(json.loads(lines[2])["episodes"][0], index=i, duration_s=300.0) for i in range(2)])
+    b.write_text("\n".join([lines[0], json.dumps(chunk)]) + "\n")
+    assert sc.main(["--reference", "ref", a, str(b)]) == 0
+    rows = {line.split(" | ")[1]: line for line in capsys.readouterr().out.splitlines() if line.startswith("| (a)")}
+    old, new = "robust@" + ("robust" * 2)[:8], "robust@ffffffff"
+    assert set(rows) == {"ref", old, new}
+    assert "| 2 | 100.0 +- 0.0 |" in rows[old] and "| 2 | 300.0 +- 0.0 |" in rows[new]
+
+
 def test_refusals_name_the_problem(tmp_path, capsys):
     a = _file(tmp_path / "a.jsonl", {"p1": [10.0, 20.0], "p2": [30.0, 40.0]})
     assert sc.main(["--reference", "p", a]) == 2

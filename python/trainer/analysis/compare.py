@@ -41,10 +41,13 @@ SETTINGS_THAT_MATTER = ("noise", "cap_s", "seed", "push_interval_s", "push_durat
 def read_episodes(paths: list[str]) -> tuple[dict, dict]:
     """{(scenario, force): {policy: [episode, ...]}} from the files, each episode once
     (a resumed file holds no chunk twice; two files may both hold the baseline's), and
-    the shared settings."""
+    the shared settings. A policy is its file's bytes: a name that two files give to
+    different bytes (a shipped name whose file was replaced) is two policies, each labelled
+    with the start of its sha256."""
     cells: dict = {}
     seen: set = set()
     shared: dict | None = None
+    records = []
     for path in paths:
         lines = Path(path).read_text().splitlines()
         if not lines:
@@ -58,16 +61,19 @@ def read_episodes(paths: list[str]) -> tuple[dict, dict]:
         elif settings != shared:
             diff = {k: (shared[k], settings[k]) for k in settings if settings[k] != shared[k]}
             raise ValueError(f"{path}: other settings than {paths[0]} ({diff}): not one sample per cell")
-        for line in lines[1:]:
-            rec = json.loads(line)
-            if rec.get("type") != "chunk":
+        records += [rec for rec in map(json.loads, lines[1:]) if rec.get("type") == "chunk"]
+    digests: dict[str, set] = {}
+    for rec in records:
+        digests.setdefault(rec["policy"], set()).add(rec["policy_sha256"])
+    for rec in records:
+        name = rec["policy"]
+        label = name if len(digests[name]) == 1 else f"{name}@{rec['policy_sha256'][:8]}"
+        for e in rec["episodes"]:
+            key = (rec["policy_sha256"], rec["scenario"], rec["force_n"], e["index"])
+            if key in seen:
                 continue
-            for e in rec["episodes"]:
-                key = (rec["policy_sha256"], rec["scenario"], rec["force_n"], e["index"])
-                if key in seen:
-                    continue
-                seen.add(key)
-                cells.setdefault((rec["scenario"], rec["force_n"]), {}).setdefault(rec["policy"], []).append(e)
+            seen.add(key)
+            cells.setdefault((rec["scenario"], rec["force_n"]), {}).setdefault(label, []).append(e)
     return cells, shared or {}
 
 
