@@ -333,3 +333,19 @@ def test_chunks_of_the_same_policy_bytes_are_adopted_from_other_results_files(tm
                           (["--results", str(second), "--reuse-results", str(second)], "is the input")]:
         rc, out, err = run(capsys, *common, "--policy", "baseline", *args)
         assert rc == 2 and message in err, (args, err)
+
+
+def test_a_results_file_of_another_robot_is_neither_resumed_nor_reused(tmp_path, capsys):
+    """COMAN's key has no robot (older files are COMAN's): the robot is compared both ways."""
+    icub = tmp_path / "icub.jsonl"
+    header = {"type": "header", "format": "cpgwalk-evaluation-1",
+              "settings": {"noise": 0.1, "robot": "icub", "episodes": 3, "cap_s": CAP, "seed": 0, "num_envs": 2,
+                           "chunk_episodes": 8, "push_interval_s": 4.0, "push_duration_s": 0.025,
+                           "physics_preset": "default"}}
+    icub.write_text(json.dumps(header) + "\n")
+    rc, out, err = run(capsys, *TINY, "--forces", "0", "--seed", "0", "--physics-preset", "default",
+                       "--results", str(icub))
+    assert rc == 2 and "robot: file 'icub', now 'coman'" in err, err
+    rc, out, err = run(capsys, *TINY, "--forces", "0", "--seed", "0", "--physics-preset", "default",
+                       "--results", str(tmp_path / "coman.jsonl"), "--reuse-results", str(icub))
+    assert rc == 2 and "robot: file 'icub', now 'coman'" in err, err

@@ -66,6 +66,11 @@ def test_refusals_name_the_problem(tmp_path, capsys):
     assert sc.main(["--reference", "p1", a, b]) == 2
     err = capsys.readouterr().err
     assert "b.jsonl: other settings" in err and "'seed': (123, 7)" in err, err
+    icub = json.loads(Path(a).read_text().splitlines()[0])
+    icub["settings"]["robot"] = "icub"  # a file without a robot is COMAN's
+    (tmp_path / "i.jsonl").write_text(json.dumps(icub) + "\n")
+    assert sc.main(["--reference", "p1", a, str(tmp_path / "i.jsonl")]) == 2
+    assert "'robot': ('coman', 'icub')" in capsys.readouterr().err
     (tmp_path / "c.jsonl").write_text('{"type": "chunk"}\n')
     assert sc.main(["--reference", "p1", str(tmp_path / "c.jsonl")]) == 2
     assert "not a results header" in capsys.readouterr().err

@@ -29,6 +29,7 @@ import math
 import sys
 from pathlib import Path
 
+from ..robots import DEFAULT_ROBOT
 from ..settings import setting
 from ..settings_flags import add_settings_flags, apply_defaults
 from .stats import fisher_exact, sign_test, welch
@@ -56,6 +57,7 @@ def read_episodes(paths: list[str]) -> tuple[dict, dict]:
         if header.get("type") != "header":
             raise ValueError(f"{path}: first line is not a results header (a `cpgwalk evaluate --results` file?)")
         settings = {k: header["settings"].get(k) for k in SETTINGS_THAT_MATTER}
+        settings["robot"] = header["settings"].get("robot", DEFAULT_ROBOT)  # a file without one is COMAN's
         if shared is None:
             shared = settings
         elif settings != shared:

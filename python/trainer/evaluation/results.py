@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Optional
 
 from ..envs.registry import PRE_PRESET_PHYSICS
+from ..robots import DEFAULT_ROBOT
 from ..files import WriterLock
 from .settings import EvalSettings, PolicySpec, force_label
 
@@ -18,6 +19,19 @@ RESULTS_FORMAT = "cpgwalk-evaluation-1"
 
 class ResultsMismatch(ValueError):
     """The results file was written with other settings (or is not a results file)."""
+
+
+def settings_diff(theirs: dict, key: dict) -> list[str]:
+    """The result-affecting settings in which a file's header differs from `key`, as
+    "name: file X, now Y". A header without a physics preset is from before presets; one
+    without a robot is COMAN's (so is a key without one), and the robot is compared both
+    ways: an iCub file is not resumed by COMAN's evaluation, nor COMAN's by iCub's."""
+    theirs = dict(theirs)
+    theirs.setdefault("physics_preset", PRE_PRESET_PHYSICS)
+    mine = dict(key)
+    theirs.setdefault("robot", DEFAULT_ROBOT)
+    mine.setdefault("robot", DEFAULT_ROBOT)
+    return [f"{k}: file {theirs.get(k)!r}, now {v!r}" for k, v in mine.items() if theirs.get(k) != v]
 
 
 # A chunk record's fields and episode fields, with their types (a results file is read back
@@ -99,8 +113,7 @@ class ResultsFile:
             if header.get("type") != "header" or header.get("format") != RESULTS_FORMAT:
                 raise ResultsMismatch(f"{self.path}: not a cpgwalk evaluation results file")
             theirs = dict(header.get("settings", {}))
-            theirs.setdefault("physics_preset", PRE_PRESET_PHYSICS)  # files from before presets
-            diff = [f"{k}: file {theirs.get(k)!r}, now {v!r}" for k, v in self.key.items() if theirs.get(k) != v]
+            diff = settings_diff(theirs, self.key)
             if diff:
                 raise ResultsMismatch(f"{self.path} was written with other settings ({'; '.join(diff)}); "
                                       "rerun with the same settings to resume, or use another --results file")
@@ -125,8 +138,7 @@ class ResultsFile:
             if not lines or lines[0].get("type") != "header" or lines[0].get("format") != RESULTS_FORMAT:
                 raise ResultsMismatch(f"--reuse-results {other}: not a cpgwalk evaluation results file")
             theirs = dict(lines[0].get("settings", {}))
-            theirs.setdefault("physics_preset", PRE_PRESET_PHYSICS)
-            diff = [f"{k}: file {theirs.get(k)!r}, now {v!r}" for k, v in self.key.items() if theirs.get(k) != v]
+            diff = settings_diff(theirs, self.key)
             if diff:
                 raise ResultsMismatch(f"--reuse-results {other} was written with other settings ({'; '.join(diff)}): "
                                       "its episodes are not samples of these cells")
