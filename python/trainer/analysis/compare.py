@@ -17,7 +17,9 @@ of the long run reads off it: no fall on (a) at 0 N (the engine alone walks all 
 highest geometric mean over the full set of cells.
 
 --reference picks the policy whose name contains the string (one policy must match).
-The files must share their result-affecting settings (seed, cap, noise, physics...):
+A policy is its file's bytes: a name that the files give to different bytes (a shipped
+name whose file was replaced) is two policies, NAME@ and the start of each one's sha256.
+The files must share their result-affecting settings (robot, seed, cap, noise, physics...):
 episodes of different settings are not samples of one cell.
 """
 from __future__ import annotations
