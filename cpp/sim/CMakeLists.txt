@@ -32,26 +32,27 @@ endfunction()
 cpgwalk_wing(model   DEPS cpgwalk_engine Eigen3::Eigen PRIVATE_DEPS PkgConfig::TINYXML2)
 # toml++ header-only, for robot_file.cpp alone (SYSTEM: its headers are not ours to warn on).
 target_include_directories(cpgwalk_sim_model SYSTEM PRIVATE ${CPGWALK_TOMLPP_INCLUDE_DIR})
-# COMAN's robot file compiled into the model wing (coman_robot.h): an edit of the file
-# re-runs the configure step, which regenerates the source.
-set(_coman_robot_file ${PROJECT_SOURCE_DIR}/robots/coman.toml)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_coman_robot_file})
-file(READ ${_coman_robot_file} CPGWALK_COMAN_ROBOT_FILE_TEXT)
-if(CPGWALK_COMAN_ROBOT_FILE_TEXT MATCHES "\\)robot_toml")
-  message(FATAL_ERROR "robots/coman.toml contains the raw-string delimiter )robot_toml")
-endif()
-configure_file(model/src/coman_robot_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/coman_robot_text.cpp @ONLY)
-target_sources(cpgwalk_sim_model PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/coman_robot_text.cpp)
+# cpgwalk_embed_text(<target> <file> <template> <variable> <delimiter>): <file>'s text compiled
+# into <target> through <template> (a .cpp.in holding @<variable>@ inside a raw string ended
+# by )<delimiter>"), so that nothing is looked up at run time. An edit of the file re-runs
+# the configure step, which regenerates the source; a file holding the delimiter is refused.
+function(cpgwalk_embed_text target file template variable delimiter)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${file})
+  file(READ ${file} ${variable})
+  if(${variable} MATCHES "\\)${delimiter}")
+    message(FATAL_ERROR "${file} contains the raw-string delimiter )${delimiter}")
+  endif()
+  get_filename_component(name ${template} NAME_WE)
+  configure_file(${template} ${CMAKE_CURRENT_BINARY_DIR}/${name}.cpp @ONLY)
+  target_sources(${target} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/${name}.cpp)
+endfunction()
+# COMAN's robot file compiled into the model wing (coman_robot.h).
+cpgwalk_embed_text(cpgwalk_sim_model ${PROJECT_SOURCE_DIR}/robots/coman.toml
+                   model/src/coman_robot_text.cpp.in CPGWALK_COMAN_ROBOT_FILE_TEXT robot_toml)
 # COMAN's URDF compiled in as well: its joint axes are the roles' directions, against which
 # every robot's joint signs are derived (joint_signs.h), with no file looked up at run time.
-set(_coman_urdf_file ${PROJECT_SOURCE_DIR}/assets/coman/coman.urdf)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_coman_urdf_file})
-file(READ ${_coman_urdf_file} CPGWALK_COMAN_URDF_TEXT)
-if(CPGWALK_COMAN_URDF_TEXT MATCHES "\\)coman_urdf")
-  message(FATAL_ERROR "assets/coman/coman.urdf contains the raw-string delimiter )coman_urdf")
-endif()
-configure_file(model/src/coman_urdf_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/coman_urdf_text.cpp @ONLY)
-target_sources(cpgwalk_sim_model PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/coman_urdf_text.cpp)
+cpgwalk_embed_text(cpgwalk_sim_model ${PROJECT_SOURCE_DIR}/assets/coman/coman.urdf
+                   model/src/coman_urdf_text.cpp.in CPGWALK_COMAN_URDF_TEXT coman_urdf)
 cpgwalk_wing(physics DEPS cpgwalk_sim_model PkgConfig::BULLET)
 cpgwalk_wing(terrain DEPS cpgwalk_sim_physics)
 cpgwalk_wing(world   DEPS cpgwalk_sim_terrain)

@@ -79,6 +79,18 @@ std::string robot_file_error(const std::string& from, const std::string& to) {
   return test::robot_file_error(test::edited_text(test::robot_file_text("icub"), from, to), "edited_icub.toml");
 }
 
+/// The world config that simulates `spec` (iCub's, or an edit of it, which must outlive the
+/// world) from the URDF its file names, under the tests' physics.
+sim::WorldConfig icub_config(const sim::RobotSpec& spec, const std::string& scenario = "a", std::uint64_t seed = 0) {
+  sim::WorldConfig c;
+  c.physics = test::test_physics();
+  c.scenario = scenario;
+  c.seed = seed;
+  c.model_path = spec.resolved_urdf_path();
+  c.robot = &spec;
+  return c;
+}
+
 // ---- iCub loads ----
 
 TEST(IcubModel, TheRobotFileNamesThePackagesModel) {
@@ -248,11 +260,7 @@ TEST(IcubJointSigns, ThirteenOfTwentyThreeTurnAgainstTheirRoles) {
   EXPECT_EQ(negative, expected);
   EXPECT_EQ(negative.size(), 13u);
   // The World derives the same from the model it simulates.
-  sim::WorldConfig c;
-  c.physics = test::test_physics();
-  c.model_path = s.resolved_urdf_path();
-  c.robot = &s;
-  sim::World w(c);
+  sim::World w(icub_config(s));
   EXPECT_EQ(w.joint_signs(), signs);
 }
 
@@ -341,11 +349,7 @@ TEST(IcubJointSignErrors, AJointAboutAnotherAxisThanItsRoleIsNamed) {
   EXPECT_HAS(e, "joint 'r_hip_roll' (role RHipSag) turns about (-1.000, ");
   EXPECT_HAS(e, "90.0 degrees from its role's axis (0.000, 1.000, 0.000) or its opposite (at most 25.8 accepted");
   EXPECT_HAS(e, "edited_icub.toml");
-  sim::WorldConfig c;
-  c.physics = test::test_physics();
-  c.model_path = s.resolved_urdf_path();
-  c.robot = &s;
-  EXPECT_HAS(model_error([&] { sim::World w(c); }), "joint 'r_hip_roll' (role RHipSag)");
+  EXPECT_HAS(model_error([&] { sim::World w(icub_config(s)); }), "joint 'r_hip_roll' (role RHipSag)");
 }
 
 // ---- iCub in Bullet ----
@@ -359,11 +363,7 @@ TEST(IcubStanding, HoldsAStraightLegPoseForThreeSecondsOnFlatGround) {
   // ([legs.geometry] hip_centre_z), so the World's own nominal pose (built before this test
   // sets its pose) is in reach, and the former stopgap com_above_base_m = 0.03 is not needed.
   const sim::RobotSpec spec = sim::load_robot_file(kIcubFile);
-  sim::WorldConfig c;
-  c.physics = test::test_physics();
-  c.scenario = "a";
-  c.model_path = spec.resolved_urdf_path();
-  c.robot = &spec;
+  const sim::WorldConfig c = icub_config(spec);
   sim::World w(c);
   Eigen::VectorXd q = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(spec.joints.size()));
   for (const char* j : {"r_shoulder_roll", "l_shoulder_roll"}) q[spec.joint_index(j)] = 0.15;
@@ -416,13 +416,7 @@ TEST_P(IcubStandsUnderTheEngine, FiveSecondsWithTheStabilizer) {
   // no fall by the env's rule, upright, both feet on the ground, the base where the engine
   // puts it.
   const sim::RobotSpec s = sim::load_robot_file(kIcubFile);
-  sim::WorldConfig c;
-  c.physics = test::test_physics();
-  c.scenario = GetParam();
-  c.seed = 7;
-  c.model_path = s.resolved_urdf_path();
-  c.robot = &s;
-  sim::World w(c);
+  sim::World w(icub_config(s, GetParam(), 7));
   sim::WalkController ctl(w);
   const long updates = std::lround(5.0 / ctl.update_period_s());
   double max_tilt = 0.0, min_height = INFINITY, max_height = -INFINITY;
@@ -463,12 +457,7 @@ TEST(IcubWalks, TenSecondsForwardOnFlatGroundNearItsCommand) {
   // mean forward velocity within 0.02 m/s of the command (COMAN's 5-minute walks are
   // within 0.016).
   const sim::RobotSpec s = sim::load_robot_file(kIcubFile);
-  sim::WorldConfig c;
-  c.physics = test::test_physics();
-  c.scenario = "a";
-  c.model_path = s.resolved_urdf_path();
-  c.robot = &s;
-  sim::World w(c);
+  sim::World w(icub_config(s));
   sim::WalkController ctl(w);
   const double period = ctl.update_period_s();
   const long stand = std::lround(1.0 / period), total = std::lround(10.0 / period);
