@@ -39,10 +39,10 @@ if(CPGWALK_WITH_SIM)
   gtest_discover_tests(cpgwalk_tests DISCOVERY_TIMEOUT 60)
 
   # The physical proofs again under each preset besides the defaults: standing on every
-  # scenario, the time-step halvings, the IMU at rest, the mirror test, the anchors' stand
+  # scenario, the time-step halvings, the IMU at rest, COMAN's mirror test, the anchors' stand
   # and the zero action as the baseline (test_util.h reads CPGWALK_TEST_PHYSICS).
   set(CPGWALK_PHYSICS_PROOFS
-      "*/StandingTest.*:TimeStep.*:WalkingTimeStep.*:Imu.*:Symmetry.Mirrored*:FrictionAnchors.Hold*:LocomotionEnv.TheZeroAction*")
+      "*/StandingTest.*:TimeStep.*:WalkingTimeStep.*:Imu.*:Robots/MirrorTest.Mirrored*/Coman:FrictionAnchors.Hold*:LocomotionEnv.TheZeroAction*")
   foreach(preset iterations20 anchor dt200_rows dt200_pruned dt200_fast)
     add_test(NAME PhysicsProofs.${preset}
              COMMAND cpgwalk_tests --gtest_filter=${CPGWALK_PHYSICS_PROOFS} --gtest_brief=1)

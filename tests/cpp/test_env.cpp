@@ -4,6 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <memory>
+#include <ostream>
+#include <string>
 #include <random>
 
 #include "cpgwalk/sim/env/batched_env.h"
@@ -11,6 +15,7 @@
 #include "cpgwalk/sim/env/locomotion_env.h"
 #include "cpgwalk/sim/env/observation_terms.h"
 #include "cpgwalk/sim/model/engine_robot.h"
+#include "cpgwalk/sim/model/robot_file.h"
 #include "test_util.h"
 
 namespace cpgwalk::sim {
@@ -72,14 +77,17 @@ TEST(Symmetry, MapsAreSignedPermutationsAndInvolutions) {
 
 // The proof that the maps are right: a walk and its mirror image stay mirror images.
 // Scenario (a) is mirror-symmetric about the robot's start (x axis); the mirrored episode
-// starts on the other foot and walks to the mirrored objective under mirrored actions.
+// starts on the other foot and walks to the mirrored objective under mirrored actions. The
+// maps are in role space, so they are every robot's: each robot's run checks its joint
+// signs and its model's left-right symmetry as well.
 struct MirrorRun {
   double joint_pos = 0, torso = 0, objective = 0, base_xy = 0;  // worst over the run
   double mean_feet = 0, mean_rates = 0;  // worst entry of the time-averaged difference
 };
 
-MirrorRun run_mirrored(const SignedPermutation& f, const SignedPermutation& g, double seconds, float amplitude) {
-  LocomotionEnv a_env(env_config("a"), 1), b_env(env_config("a"), 1);
+MirrorRun run_mirrored(const EnvConfig& config, const SignedPermutation& f, const SignedPermutation& g,
+                       double seconds, float amplitude) {
+  LocomotionEnv a_env(config, 1), b_env(config, 1);
   Obs oa, ob;
   a_env.reset_with(engine::Foot::kRight, {2.0, 1.0, 0.6}, oa.data());
   b_env.reset_with(engine::Foot::kLeft, {2.0, -1.0, -0.6}, ob.data());
@@ -117,6 +125,24 @@ MirrorRun run_mirrored(const SignedPermutation& f, const SignedPermutation& g, d
   return r;
 }
 
+/// A robot whose mirror images are tested: its name and its env on scenario (a).
+struct MirrorCase {
+  std::string name;
+  EnvConfig (*config)();  // built in the test: iCub's needs the icub-models package
+};
+
+std::ostream& operator<<(std::ostream& o, const MirrorCase& c) { return o << c.name; }
+
+EnvConfig icub_env_config() {
+  EnvConfig c;
+  c.scenario = "a";
+  c.robot = std::make_shared<const RobotSpec>(load_robot_file(std::string(CPGWALK_ROBOTS_DIR) + "/icub.toml"));
+  c.physics = test::test_physics();
+  return c;
+}
+
+const MirrorCase kMirrorCases[] = {{"Coman", [] { return env_config("a"); }}, {"Icub", icub_env_config}};
+
 // Stated tolerances over 1.5 s of walking under random residual actions (|a| <= 0.1):
 // joint angles 0.04 rad, torso roll/pitch 0.02 rad, base position 1 cm, objective 0.1
 // (m, rad); impact-driven entries (joint rates, gyro, foot forces and CoP) differ at
@@ -124,30 +150,46 @@ MirrorRun run_mirrored(const SignedPermutation& f, const SignedPermutation& g, d
 // and 0.06 (feet). Larger actions make the gait more chaotic, and the gap grows. The runs
 // are not bitwise mirrors: Bullet's solver visits contacts in a fixed order (it also
 // gives every walk a slow counter-clockwise yaw drift) and the torso's inertials are
-// asymmetric by a few millimetres.
-TEST(Symmetry, MirroredEpisodesStayMirrorImagesInTheSimulator) {
+// asymmetric by a few millimetres. iCub keeps to COMAN's tolerances with the same margin
+// (default physics; COMAN, iCub: joints 0.0095, 0.0098 rad; torso 0.0033, 0.0017 rad;
+// base 2.6, 1.6 mm; objective 0.026, 0.019; mean rates 0.0028, 0.0058; mean feet 0.010,
+// 0.0095), so no robot gets a looser one; a wrong HipLat sign opens 0.12 and 0.14 rad.
+constexpr MirrorRun kMirrorTolerance{0.04, 0.02, 0.1, 0.01, 0.06, 0.03};
+
+class MirrorTest : public ::testing::TestWithParam<MirrorCase> {};
+
+TEST_P(MirrorTest, MirroredEpisodesStayMirrorImagesInTheSimulator) {
+  const MirrorCase& c = GetParam();
   const Symmetry& m = symmetries()[0];
-  const MirrorRun r = run_mirrored(m.observation, m.action, 1.5, 0.1f);
-  EXPECT_LT(r.joint_pos, 0.04);
-  EXPECT_LT(r.torso, 0.02);
-  EXPECT_LT(r.base_xy, 0.01);
-  EXPECT_LT(r.objective, 0.1);
-  EXPECT_LT(r.mean_rates, 0.03);
-  EXPECT_LT(r.mean_feet, 0.06);
+  const MirrorRun r = run_mirrored(c.config(), m.observation, m.action, 1.5, 0.1f);
+  std::printf("%s mirror gaps: joints %.4f rad, torso %.4f rad, base %.4f m, objective %.4f, mean rates %.4f, "
+              "mean feet %.4f\n", c.name.c_str(), r.joint_pos, r.torso, r.base_xy, r.objective, r.mean_rates,
+              r.mean_feet);
+  EXPECT_LT(r.joint_pos, kMirrorTolerance.joint_pos);
+  EXPECT_LT(r.torso, kMirrorTolerance.torso);
+  EXPECT_LT(r.base_xy, kMirrorTolerance.base_xy);
+  EXPECT_LT(r.objective, kMirrorTolerance.objective);
+  EXPECT_LT(r.mean_rates, kMirrorTolerance.mean_rates);
+  EXPECT_LT(r.mean_feet, kMirrorTolerance.mean_feet);
 }
 
 // The same check catches a wrong map: mirroring HipLat without flipping its sign.
-TEST(Symmetry, TheMirrorTestDetectsAWrongSign) {
+TEST_P(MirrorTest, TheMirrorTestDetectsAWrongSign) {
+  const MirrorCase& c = GetParam();
   const Symmetry& m = symmetries()[0];
   SignedPermutation f = m.observation, g = m.action;
   for (int leg : {kRHipLat, kLHipLat}) {
     f.sign[obs::kJointPos + leg] = 1.0;
     g.sign[act::kJointResiduals + leg] = 1.0;
   }
-  const MirrorRun r = run_mirrored(f, g, 1.5, 0.1f);
-  EXPECT_GT(r.joint_pos, 0.04) << "worst joint gap " << r.joint_pos;
+  const MirrorRun r = run_mirrored(c.config(), f, g, 1.5, 0.1f);
+  std::printf("%s with HipLat's sign wrong: worst joint gap %.4f rad\n", c.name.c_str(), r.joint_pos);
+  EXPECT_GT(r.joint_pos, kMirrorTolerance.joint_pos) << "worst joint gap " << r.joint_pos;
   RecordProperty("worst_joint_gap_rad", std::to_string(r.joint_pos));
 }
+
+INSTANTIATE_TEST_SUITE_P(Robots, MirrorTest, ::testing::ValuesIn(kMirrorCases),
+                         [](const ::testing::TestParamInfo<MirrorCase>& i) { return i.param.name; });
 
 TEST(LocomotionEnv, TheZeroActionIsTheBaseline) {
   EnvConfig cfg = env_config("a");
