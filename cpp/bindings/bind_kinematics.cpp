@@ -39,6 +39,7 @@ void bind_kinematics(py::module_& m) {
   m.attr("LEG_JOINT_ORDER") = py::make_tuple("HipSag", "HipLat", "HipYaw", "KneeSag", "AnkLat", "AnkSag");
   // COMAN's, from its robot file: leg_ik and leg_fk below work on COMAN's legs.
   const LegGeometry& coman = coman_engine_config().robot.legs;
+  const LegLimitsPair& coman_limits = coman_engine_config().robot.leg_limits;
   m.attr("LEG_GEOMETRY") = geometry_dict(coman);
 
   py::class_<IkResult>(m, "IkResult", "Result of leg_ik: ok, angles_rad (6,) in LEG_JOINT_ORDER, failure.")
@@ -52,8 +53,9 @@ void bind_kinematics(py::module_& m) {
       });
 
   m.def("leg_ik",
-        [coman](const py::object& sole, Foot side) {
-          return solve_leg_ik(rigid_transform_arg(sole, "sole_in_waist"), side_of(side), coman);
+        [coman, coman_limits](const py::object& sole, Foot side) {
+          return solve_leg_ik(rigid_transform_arg(sole, "sole_in_waist"), side_of(side), coman,
+                              coman_limits.of_side(side_of(side)));
         },
         py::arg("sole_in_waist"), py::arg("side"),
         "Sole pose (4x4, Waist frame, m) -> IkResult. Unreachable poses and joint-limit violations give "

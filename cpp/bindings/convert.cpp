@@ -45,7 +45,7 @@ pybind11::dict contact_counts_dict(const sim::ContactCounts& c) {
 }
 
 const engine::EngineConfig& coman_engine_config() {
-  static const engine::EngineConfig config = sim::engine_config(sim::coman_robot(), sim::coman_joint_signs());
+  static const engine::EngineConfig config = sim::engine_config(sim::coman_robot(), sim::coman_joint_signs(), sim::coman_leg_limits());
   return config;
 }
 

@@ -81,7 +81,7 @@ PYBIND11_MODULE(_core, m) {
         "else ''; num_joints), read and checked; RobotFileError (a ValueError) naming the file, line and field "
         "if it does not validate.");
   m.attr("NOMINAL_POSE_RAD") = Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(
-      standing_pose_rad(coman_robot(), coman_joint_signs()).data(), kJointCount));
+      standing_pose_rad(coman_robot(), coman_joint_signs(), coman_leg_limits()).data(), kJointCount));
 
   bindings::bind_world(m);
   bindings::bind_engine_types(m);

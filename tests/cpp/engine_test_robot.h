@@ -37,6 +37,18 @@ inline engine::LegGeometry coman_test_legs() {
   return g;
 }
 
+/// COMAN's leg joint limits in role space (its URDF's, its signs all +1): the values the IK
+/// had compiled in before the limits came from the URDF.
+inline engine::LegLimitsPair coman_test_leg_limits() {
+  engine::LegLimitsPair l;
+  l.right.lower = {-1.9199, -1.0472, -0.8727, -0.1745, -0.6109, -1.2217};
+  l.right.upper = {0.7854, 0.4363, 0.8727, 1.9199, 0.6109, 1.2217};
+  l.left = l.right;
+  l.left.lower[1] = -0.4363;  // HipLat abducts the left leg with positive angles
+  l.left.upper[1] = 1.0472;
+  return l;
+}
+
 /// COMAN's [engine.command_limits].
 inline engine::CommandLimits coman_test_command_limits() {
   engine::CommandLimits l;
@@ -48,6 +60,7 @@ inline engine::CommandLimits coman_test_command_limits() {
 inline engine::RobotModel coman_test_robot() {
   engine::RobotModel m;
   m.legs = coman_test_legs();
+  m.leg_limits = coman_test_leg_limits();
   m.command_limits = coman_test_command_limits();
   m.com_above_waist_m = 0.0318;
   m.upper_body_pose[kRShLat] = -0.15;

@@ -22,7 +22,7 @@ namespace {
 /// Steps a world with moving joint targets and a push; returns its final state.
 std::vector<double> run(const WorldConfig& cfg) {
   World w(cfg);
-  const engine::JointTargets nominal = standing_pose_rad(coman_robot(), coman_joint_signs());
+  const engine::JointTargets nominal = standing_pose_rad(coman_robot(), coman_joint_signs(), coman_leg_limits());
   Eigen::VectorXd q0 = Eigen::Map<const Eigen::VectorXd>(nominal.data(), nominal.size());
   for (int k = 0; k < 400; ++k) {
     Eigen::VectorXd target = q0;

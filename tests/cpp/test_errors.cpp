@@ -149,7 +149,7 @@ TEST(Errors, BatchedEnvResourceBounds) {
 }
 
 TEST(Errors, EngineUpdateBounds) {
-  engine::WalkEngine e(sim::engine_config(sim::coman_robot(), sim::coman_joint_signs()));
+  engine::WalkEngine e(sim::engine_config(sim::coman_robot(), sim::coman_joint_signs(), sim::coman_leg_limits()));
   e.set_walking(true);
   engine::EngineInput in;
   in.dt_s = 1e300;  // used to loop over the state machine's timer for ever

@@ -316,7 +316,7 @@ TEST(IcubJointSigns, TheEnvObservesAndActsInRoleSpace) {
   std::array<float, sim::kObservationSize> obs{};
   env.reset(std::nullopt, obs.data());
   const engine::JointSigns& signs = env.world().joint_signs();
-  engine::EngineConfig role = sim::engine_config(*spec, engine::same_signs());
+  engine::EngineConfig role = sim::engine_config(*spec, engine::same_signs(), env.world().leg_limits());
   const engine::JointTargets role_pose = engine::WalkEngine::standing_pose(role);
   const int pos = sim::obs_offset(sim::ObsTerm::kJointPos);
   for (std::size_t j = 0; j < kJointCount; ++j) {
@@ -453,9 +453,14 @@ INSTANTIATE_TEST_SUITE_P(AllScenarios, IcubStandsUnderTheEngine, ::testing::Valu
 
 TEST(IcubWalks, TenSecondsForwardOnFlatGroundNearItsCommand) {
   // The engine's walk at iCub's robot-file parameters (COMAN's recipe, nothing tuned for
-  // iCub yet): 1 s standing, then 9 s at 0.1 m/s forward. No fall, no IK failure, and the
-  // mean forward velocity within 0.02 m/s of the command (COMAN's 5-minute walks are
-  // within 0.016).
+  // iCub yet): 1 s standing, then 9 s at 0.1 m/s forward. No fall, and the mean forward
+  // velocity within 0.02 m/s of the command (COMAN's 5-minute walks are within 0.016).
+  // Not yet without IK failures: this recipe asks iCub's ankles for up to 0.69 rad of pitch
+  // (0.71 at 0.26 m/s), beyond its URDF's 0.611, so since the IK keeps to iCub's own limits
+  // it refuses those updates' poses (513 of the 1800 walking updates here), where with
+  // COMAN's 1.2217 it accepted them and Bullet's joint limit stopped the ankle at 0.611
+  // instead. Only the ankle pitch runs out of range; tuning the recipe for iCub is open
+  // (issue 30).
   const sim::RobotSpec s = sim::load_robot_file(kIcubFile);
   sim::World w(icub_config(s));
   sim::WalkController ctl(w);
@@ -471,6 +476,9 @@ TEST(IcubWalks, TenSecondsForwardOnFlatGroundNearItsCommand) {
     }
     ctl.step();
     fall = sim::check_fall(w);
+    if (!ctl.last_output().ik_ok && ctl.last_output().last_ik_failure.find("AnkSag") == std::string::npos) {
+      ADD_FAILURE() << "an IK failure other than the ankle pitch's: " << ctl.last_output().last_ik_failure;
+    }
   }
   const Eigen::Vector3d end = w.base_state().position_m;
   const double vx = (end.x() - start.x()) / (total * period - 1.0);
@@ -478,9 +486,92 @@ TEST(IcubWalks, TenSecondsForwardOnFlatGroundNearItsCommand) {
               std::string(sim::to_string(fall)).c_str(), ctl.last_output().steps, vx, end.y() - start.y(),
               ctl.last_output().ik_failures);
   EXPECT_EQ(fall, sim::FallReason::kNone) << sim::to_string(fall);
-  EXPECT_EQ(ctl.last_output().ik_failures, 0L);
+  EXPECT_LT(ctl.last_output().ik_failures, (total - stand) * 35 / 100);
   EXPECT_GT(ctl.last_output().steps, 25);
   EXPECT_NEAR(vx, 0.1, 0.02);
+}
+
+// ---- the IK's joint limits: iCub's URDF ranges in role space ----
+
+TEST(IcubLegLimits, AreItsUrdfRangesThroughItsJointSigns) {
+  // Each leg joint's <limit lower upper> in role space: as it is for a +1 joint, negated and
+  // swapped for a -1 joint (iCub's right knee [-2.164, 0.070] is [-0.070, 2.164], flexion
+  // positive as the IK computes it). The World derives the same, and its engine keeps to them.
+  const sim::RobotSpec s = sim::load_robot_file(kIcubFile);
+  const sim::ArticulatedModel m = icub_model();
+  const engine::JointSigns signs = sim::derive_joint_signs(s, m);
+  const engine::LegLimitsPair limits = sim::derive_leg_limits(s, m, signs);
+  for (int side : {-1, 1}) {
+    const int first = side < 0 ? kRightLegFirst : kLeftLegFirst;
+    for (int i = 0; i < kLegJointCount; ++i) {
+      const int role = first + i;
+      const std::string& name = s.joints[s.joint_with_role(role)].name;
+      const sim::UrdfJoint& j = *std::find_if(icub_urdf().joints.begin(), icub_urdf().joints.end(),
+                                              [&](const sim::UrdfJoint& u) { return u.name == name; });
+      const double lower = signs[role] > 0 ? j.lower_rad : -j.upper_rad;
+      const double upper = signs[role] > 0 ? j.upper_rad : -j.lower_rad;
+      EXPECT_EQ(limits.of_side(side).lower[i], lower) << name;
+      EXPECT_EQ(limits.of_side(side).upper[i], upper) << name;
+    }
+  }
+  // The design's figures (section 2.2), rounded: the ankle pitch half of COMAN's 1.2217.
+  EXPECT_NEAR(limits.right.lower[5], -0.611, 1e-3);
+  EXPECT_NEAR(limits.right.upper[5], 0.611, 1e-3);
+  EXPECT_NEAR(limits.right.lower[3], -0.070, 1e-3);
+  EXPECT_NEAR(limits.right.upper[3], 2.164, 1e-3);
+  EXPECT_NEAR(limits.left.lower[1], -0.349, 1e-3);   // HipLat, the left leg abducting positive
+  EXPECT_NEAR(limits.left.upper[1], 2.094, 1e-3);
+  EXPECT_NEAR(limits.right.lower[1], -2.094, 1e-3);
+  EXPECT_NEAR(limits.right.upper[1], 0.349, 1e-3);
+  sim::World w(icub_config(s));
+  sim::WalkController ctl(w);
+  for (const engine::LegLimitsPair* p : {&w.leg_limits(), &ctl.engine().config().robot.leg_limits}) {
+    EXPECT_EQ(p->right.lower, limits.right.lower);
+    EXPECT_EQ(p->right.upper, limits.right.upper);
+    EXPECT_EQ(p->left.lower, limits.left.lower);
+    EXPECT_EQ(p->left.upper, limits.left.upper);
+  }
+}
+
+TEST(IcubLegLimits, TheEnginesIkRefusesAnAnklePitchBeyondIcubsRange) {
+  // A sole pose that needs 0.7 rad of ankle pitch (reachable: COMAN's 1.2217 rad would take
+  // it) is refused by the IK of the engine that drives iCub, naming the joint, the angle
+  // and iCub's bound: the report COMAN's limits give (on which WalkEngine holds the leg's
+  // last solution and counts an IK failure).
+  const sim::RobotSpec s = sim::load_robot_file(kIcubFile);
+  sim::World w(icub_config(s));
+  sim::WalkController ctl(w);
+  const engine::RobotModel& robot = ctl.engine().config().robot;
+  for (int side : {-1, 1}) {
+    const Eigen::Isometry3d pitched = engine::leg_fk(engine::LegAngles{-0.5, 0.0, 0.0, 1.0, 0.0, 0.7}, side, robot.legs);
+    const engine::IkResult r = engine::solve_leg_ik(pitched, side, robot.legs, robot.leg_limits.of_side(side));
+    EXPECT_FALSE(r.ok);
+    EXPECT_HAS(r.failure, "AnkSag 0.7000 rad outside its limit (bound 0.6109 rad)");
+    EXPECT_TRUE(engine::solve_leg_ik(pitched, side, robot.legs, sim::coman_leg_limits().of_side(side)).ok);
+    const Eigen::Isometry3d inside = engine::leg_fk(engine::LegAngles{-0.5, 0.0, 0.0, 1.0, 0.0, 0.6}, side, robot.legs);
+    EXPECT_TRUE(engine::solve_leg_ik(inside, side, robot.legs, robot.leg_limits.of_side(side)).ok);
+  }
+}
+
+TEST(IcubModelErrors, AUrdfJointWithLowerAboveUpperNamesTheFileTheJointAndTheValues) {
+  // iCub's URDF with r_ankle_pitch's bounds swapped, read as a file: refused when parsed.
+  std::ifstream in(sim::load_robot_file(kIcubFile).resolved_urdf_path());
+  std::ostringstream text;
+  text << in.rdbuf();
+  std::string swapped = text.str();
+  const std::size_t joint = swapped.find("<joint name=\"r_ankle_pitch\"");
+  ASSERT_NE(joint, std::string::npos);
+  const std::string from = "lower=\"-0.6108652381980153\" upper=\"0.6108652381980153\"";
+  const std::size_t at = swapped.find(from, joint);
+  ASSERT_NE(at, std::string::npos);
+  swapped.replace(at, from.size(), "lower=\"0.6108652381980153\" upper=\"-0.6108652381980153\"");
+  const std::string path = testing::TempDir() + "swapped_limits.urdf";
+  std::ofstream(path) << swapped;
+  const std::string e = model_error([&] { sim::parse_urdf_file(path); });
+  EXPECT_HAS(e, path);
+  EXPECT_HAS(e, "<joint name=\"r_ankle_pitch\"> <limit>");
+  EXPECT_HAS(e, "lower 0.6109 above upper -0.6109");
+  std::remove(path.c_str());
 }
 
 // ---- what iCub needs of the loader, refused when wrong ----

@@ -15,6 +15,12 @@ using test::random_reachable_leg;
 
 // COMAN's legs, as its robot file declares them (RobotFile.TheEngineTestRobotIsComansFile).
 const LegGeometry kComan = test::coman_test_legs();
+const LegLimitsPair kComanLimits = test::coman_test_leg_limits();
+
+/// COMAN's IK on the leg on `side`, within COMAN's limits.
+IkResult coman_ik(const Eigen::Isometry3d& sole, int side) {
+  return solve_leg_ik(sole, side, kComan, kComanLimits.of_side(side));
+}
 
 TEST(LegKinematics, RoundTripBelowMicrometreOverRandomPoses) {
   std::mt19937 rng(42);
@@ -23,7 +29,7 @@ TEST(LegKinematics, RoundTripBelowMicrometreOverRandomPoses) {
     const int side = k % 2 ? 1 : -1;
     const LegAngles q = random_reachable_leg(rng, side);
     const Eigen::Isometry3d sole = leg_fk(q, side, kComan);
-    const IkResult ik = solve_leg_ik(sole, side, kComan);
+    const IkResult ik = coman_ik(sole, side);
     ASSERT_TRUE(ik.ok) << ik.failure;
     const Eigen::Isometry3d again = leg_fk(ik.angles, side, kComan);
     worst_pose = std::max(worst_pose, (sole.matrix() - again.matrix()).cwiseAbs().maxCoeff());
@@ -37,33 +43,33 @@ TEST(LegKinematics, UnreachableTargetsAreReportedNotSolved) {
   const LegGeometry& g = kComan;
   Eigen::Isometry3d too_far = Eigen::Isometry3d::Identity();
   too_far.translation() = g.hip_centre(-1) + Eigen::Vector3d(0, 0, -(g.thigh_m() + g.shank_m + g.ankle_to_sole_m + 0.01));
-  IkResult r = solve_leg_ik(too_far, -1, kComan);
+  IkResult r = coman_ik(too_far, -1);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.failure.find("out of reach"), std::string::npos) << r.failure;
 
   Eigen::Isometry3d too_close = Eigen::Isometry3d::Identity();
   too_close.translation() = g.hip_centre(1) + Eigen::Vector3d(0, 0, -g.ankle_to_sole_m);
-  r = solve_leg_ik(too_close, 1, kComan);
+  r = coman_ik(too_close, 1);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.failure.find("too close"), std::string::npos) << r.failure;
 
   // Reachable by the geometry but beyond a joint limit: the pose of a leg whose HipYaw is
   // 1.1 rad (limit 0.8727); the solution is unique, so IK must refuse it.
   const Eigen::Isometry3d yawed = leg_fk(LegAngles{-0.4, 0.0, 1.1, 0.9, 0.0, -0.5}, -1, kComan);
-  r = solve_leg_ik(yawed, -1, kComan);
+  r = coman_ik(yawed, -1);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.failure.find("HipYaw 1.1000 rad outside its limit"), std::string::npos) << r.failure;
 
   Eigen::Isometry3d nan_target = Eigen::Isometry3d::Identity();
   nan_target.translation().x() = NAN;
-  EXPECT_FALSE(solve_leg_ik(nan_target, 1, kComan).ok);
+  EXPECT_FALSE(coman_ik(nan_target, 1).ok);
 }
 
 // The stretched leg (all angles zero) is at the edge of reach: its FK distance comes out
 // a rounding error above thigh + shank, and IK must still solve it (the README's example).
 TEST(LegKinematics, FullyStretchedLegRoundTrips) {
   for (int side : {-1, 1}) {
-    const IkResult ik = solve_leg_ik(leg_fk(LegAngles{}, side, kComan), side, kComan);
+    const IkResult ik = coman_ik(leg_fk(LegAngles{}, side, kComan), side);
     ASSERT_TRUE(ik.ok) << ik.failure;
     for (int i = 0; i < kLegJointCount; ++i) EXPECT_NEAR(ik.angles[i], 0.0, 1e-6) << i;
   }
@@ -118,7 +124,7 @@ TEST(LegKinematicsIcub, RoundTripOnTheIdealisedLegForBothAnkleOrders) {
       const LegAngles q = random_icub_leg(rng, side);
       const LegLimits lim = icub_limits(side);
       const Eigen::Isometry3d sole = leg_fk(q, side, g);
-      const IkResult ik = solve_leg_ik(sole, side, g, &lim);
+      const IkResult ik = solve_leg_ik(sole, side, g, lim);
       ASSERT_TRUE(ik.ok) << ik.failure;
       const Eigen::Isometry3d again = leg_fk(ik.angles, side, g);
       worst_pose = std::max(worst_pose, (sole.matrix() - again.matrix()).cwiseAbs().maxCoeff());
@@ -162,9 +168,9 @@ TEST(LegKinematicsIcub, TheHipCentreIsOffsetInXAndZ) {
     // The straight leg hangs from it: thigh + shank + ankle-to-contact below.
     const Eigen::Isometry3d sole = leg_fk(LegAngles{}, side, g);
     EXPECT_LT((sole.translation() - (hip + Eigen::Vector3d(0, 0, -(0.23453 + 0.2005 + 0.075)))).norm(), 1e-12);
-    const IkResult ik = solve_leg_ik(sole, side, g, nullptr);
+    const IkResult ik = solve_leg_ik(sole, side, g, kComanLimits.of_side(side));
     const LegLimits lim = icub_limits(side);
-    const IkResult own = solve_leg_ik(sole, side, g, &lim);
+    const IkResult own = solve_leg_ik(sole, side, g, lim);
     ASSERT_TRUE(own.ok) << own.failure;
     for (int i = 0; i < kLegJointCount; ++i) EXPECT_NEAR(own.angles[i], 0.0, 1e-6) << i;
     EXPECT_TRUE(ik.ok) << ik.failure;  // the straight leg is inside COMAN's limits too
@@ -176,21 +182,21 @@ TEST(LegKinematicsIcub, ItsTighterAnkleLimitsAreReported) {
   // wider ones (1.2217, 0.6109) accept: the limits passed in are the ones checked.
   const LegGeometry g = icub_legs();
   const LegLimits lim = icub_limits(-1);
-  const LegLimits coman = coman_leg_limits(-1);
+  const LegLimits& coman = kComanLimits.right;
   const Eigen::Isometry3d pitched = leg_fk(LegAngles{-0.5, 0.0, 0.0, 1.0, 0.0, 0.7}, -1, g);
-  IkResult r = solve_leg_ik(pitched, -1, g, &lim);
+  IkResult r = solve_leg_ik(pitched, -1, g, lim);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.failure.find("AnkSag 0.7000 rad outside its limit (bound 0.6110 rad)"), std::string::npos) << r.failure;
-  EXPECT_TRUE(solve_leg_ik(pitched, -1, g, &coman).ok);
+  EXPECT_TRUE(solve_leg_ik(pitched, -1, g, coman).ok);
   const Eigen::Isometry3d rolled = leg_fk(LegAngles{-0.5, 0.0, 0.0, 1.0, -0.5, 0.2}, -1, g);
-  r = solve_leg_ik(rolled, -1, g, &lim);
+  r = solve_leg_ik(rolled, -1, g, lim);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.failure.find("AnkLat -0.5000 rad outside its limit (bound -0.4360 rad)"), std::string::npos) << r.failure;
-  EXPECT_TRUE(solve_leg_ik(rolled, -1, g, &coman).ok);
+  EXPECT_TRUE(solve_leg_ik(rolled, -1, g, coman).ok);
   // Out of reach for iCub's shorter leg (0.435 m hip to ankle).
   Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
   far.translation() = g.hip_centre(-1) + Eigen::Vector3d(0, 0, -(0.23453 + 0.2005 + 0.075 + 0.005));
-  r = solve_leg_ik(far, -1, g, &lim);
+  r = solve_leg_ik(far, -1, g, lim);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.failure.find("out of reach: hip-ankle distance 0.4400 m > 0.4350 m"), std::string::npos) << r.failure;
 }

@@ -157,14 +157,15 @@ TEST(RobotFile, ComanCommandLimitsAreTheFormerLiterals) {
   EXPECT_BITS(l.lower.duration_s, 0.2);
   EXPECT_BITS(l.upper.duration_s, 0.5);
   // The engine receives them with the rest of the robot.
-  const engine::WalkEngine e(sim::engine_config(s, sim::coman_joint_signs()));
+  const engine::WalkEngine e(sim::engine_config(s, sim::coman_joint_signs(), sim::coman_leg_limits()));
   EXPECT_BITS(e.config().robot.command_limits.upper.rotation_rad, 0.35);
 }
 
 TEST(RobotFile, TheEngineTestRobotIsComansFile) {
   // The engine-only tests drive a hand-built COMAN (engine_test_robot.h): it must be
   // exactly what the robot file gives the engine.
-  const engine::RobotModel file = sim::engine_robot_model(sim::load_robot_file(kComanFile), sim::coman_joint_signs());
+  const engine::RobotModel file =
+      sim::engine_robot_model(sim::load_robot_file(kComanFile), sim::coman_joint_signs(), sim::coman_leg_limits());
   const engine::RobotModel hand = test::coman_test_robot();
   EXPECT_BITS(file.com_above_waist_m, hand.com_above_waist_m);
   EXPECT_EQ(file.legs.ankle_order, hand.legs.ankle_order);
@@ -177,6 +178,13 @@ TEST(RobotFile, TheEngineTestRobotIsComansFile) {
   EXPECT_BITS(file.legs.shank_m, hand.legs.shank_m);
   EXPECT_BITS(file.legs.ankle_to_sole_m, hand.legs.ankle_to_sole_m);
   for (std::size_t j = 0; j < kJointCount; ++j) EXPECT_BITS(file.upper_body_pose[j], hand.upper_body_pose[j]);
+  // The leg limits from COMAN's URDF are the numbers the IK had compiled in, bit for bit.
+  for (int side : {-1, 1}) {
+    for (int i = 0; i < kLegJointCount; ++i) {
+      EXPECT_BITS(file.leg_limits.of_side(side).lower[i], hand.leg_limits.of_side(side).lower[i]);
+      EXPECT_BITS(file.leg_limits.of_side(side).upper[i], hand.leg_limits.of_side(side).upper[i]);
+    }
+  }
   const engine::WalkCommand* file_limits[] = {&file.command_limits.lower, &file.command_limits.upper};
   const engine::WalkCommand* hand_limits[] = {&hand.command_limits.lower, &hand.command_limits.upper};
   for (int b = 0; b < 2; ++b) {

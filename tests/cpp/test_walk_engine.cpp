@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "cpgwalk/engine/walk_engine.h"
 #include "engine_test_robot.h"
@@ -301,6 +302,20 @@ TEST(WalkEngine, BadInputIsRejected) {
     ADD_FAILURE() << "a sign of 0.5 was accepted";
   } catch (const std::invalid_argument& ex) {
     EXPECT_NE(std::string(ex.what()).find("joint_sign[RKneeSag] = 0.500000, must be +1 or -1"), std::string::npos)
+        << ex.what();
+  }
+  // Leg limits nobody set (NaN), or a range upside down, are refused: the IK would check nothing.
+  EngineConfig no_limits = test::test_engine_config();
+  no_limits.robot.leg_limits = LegLimitsPair{};
+  EXPECT_THROW(WalkEngine{no_limits}, std::invalid_argument);
+  EXPECT_THROW(WalkEngine::standing_pose(no_limits), std::invalid_argument);
+  EngineConfig upside_down = test::test_engine_config();
+  std::swap(upside_down.robot.leg_limits.left.lower[5], upside_down.robot.leg_limits.left.upper[5]);
+  try {
+    WalkEngine e(upside_down);
+    ADD_FAILURE() << "an upside-down AnkSag range was accepted";
+  } catch (const std::invalid_argument& ex) {
+    EXPECT_NE(std::string(ex.what()).find("robot.leg_limits.left AnkSag [1.221700, -1.221700]"), std::string::npos)
         << ex.what();
   }
   WalkEngine e(test::test_engine_config());

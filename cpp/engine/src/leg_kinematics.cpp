@@ -31,13 +31,11 @@ bool LegGeometry::is_set() const {
   return true;
 }
 
-LegLimits coman_leg_limits(int side) {
-  LegLimits l;
-  if (side > 0) {  // HipLat abducts the left leg with positive angles
-    l.lower[1] = -0.4363;
-    l.upper[1] = 1.0472;
+bool LegLimits::is_set() const {
+  for (int i = 0; i < kLegJointCount; ++i) {
+    if (std::isnan(lower[i]) || std::isnan(upper[i]) || lower[i] > upper[i]) return false;
   }
-  return l;
+  return true;
 }
 
 Eigen::Isometry3d leg_fk(const LegAngles& q, int side, const LegGeometry& g) {
@@ -56,7 +54,7 @@ Eigen::Isometry3d leg_fk(const LegAngles& q, int side, const LegGeometry& g) {
 }
 
 IkResult solve_leg_ik(const Eigen::Isometry3d& sole_in_waist, int side, const LegGeometry& g,
-                      const LegLimits* limits) {
+                      const LegLimits& lim) {
   IkResult out;
   const Eigen::Matrix3d r_foot = sole_in_waist.linear();
   const Eigen::Vector3d ankle = sole_in_waist.translation() + r_foot * Eigen::Vector3d(0, 0, g.ankle_to_sole_m);
@@ -108,8 +106,6 @@ IkResult solve_leg_ik(const Eigen::Isometry3d& sole_in_waist, int side, const Le
   const double hip_yaw = std::atan2(m(1, 0), m(1, 1));
   const double hip_sag = std::atan2(m(0, 2), m(2, 2));
   out.angles = {hip_sag, hip_lat, hip_yaw, knee, ank_lat, ank_sag};
-  const LegLimits own = coman_leg_limits(side);
-  const LegLimits& lim = limits ? *limits : own;
   static const char* names[] = {"HipSag", "HipLat", "HipYaw", "KneeSag", "AnkLat", "AnkSag"};
   for (int i = 0; i < kLegJointCount; ++i) {
     if (out.angles[i] < lim.lower[i] - 1e-9 || out.angles[i] > lim.upper[i] + 1e-9) {

@@ -46,6 +46,20 @@ void check_joint_signs(const RobotModel& robot) {
   }
 }
 
+void check_leg_limits(const RobotModel& robot) {
+  static const char* names[] = {"HipSag", "HipLat", "HipYaw", "KneeSag", "AnkLat", "AnkSag"};
+  for (int side : {-1, 1}) {
+    const LegLimits& l = robot.leg_limits.of_side(side);
+    for (int i = 0; i < kLegJointCount; ++i) {
+      if (std::isnan(l.lower[i]) || std::isnan(l.upper[i]) || l.lower[i] > l.upper[i]) {
+        throw std::invalid_argument("engine config: robot.leg_limits." + std::string(side < 0 ? "right" : "left") +
+                                    " " + names[i] + " [" + std::to_string(l.lower[i]) + ", " +
+                                    std::to_string(l.upper[i]) + "] is not set or not lower <= upper");
+      }
+    }
+  }
+}
+
 WalkEngine::WalkEngine(EngineConfig config)
     : config_(config), params_(config.robot.params), filter_(config.command_filter_gain, config.robot.command_limits) {
   if (!std::isfinite(config_.robot.com_above_waist_m)) {
@@ -53,6 +67,7 @@ WalkEngine::WalkEngine(EngineConfig config)
   }
   if (!config_.robot.legs.is_set()) throw std::invalid_argument("engine config: robot.legs is not set");
   check_joint_signs(config_.robot);
+  check_leg_limits(config_.robot);
   if (config_.com_harmonics < 1 || config_.fit_samples < 8) {
     throw std::invalid_argument("engine config: com_harmonics >= 1 and fit_samples >= 8 required");
   }
@@ -92,6 +107,7 @@ JointTargets WalkEngine::standing_pose(const EngineConfig& config) {
 
 JointTargets WalkEngine::standing_pose(const EngineConfig& config, const WalkParameters& params) {
   check_joint_signs(config.robot);
+  check_leg_limits(config.robot);
   JointTargets q = upper_body(config.robot);
   const double half = 0.5 * params[Param::kFootSeparation];
   const double waist_z = params[Param::kComHeight] - config.robot.com_above_waist_m;
@@ -100,7 +116,8 @@ JointTargets WalkEngine::standing_pose(const EngineConfig& config, const WalkPar
       Eigen::AngleAxisd(params[Param::kTorsoPitch], Eigen::Vector3d::UnitY());
   for (Foot f : {Foot::kRight, Foot::kLeft}) {
     const Eigen::Isometry3d sole(Eigen::Translation3d(0, side_sign(f) * half, 0));
-    const IkResult ik = solve_leg_ik(waist.inverse() * sole, static_cast<int>(side_sign(f)), config.robot.legs);
+    const int side = static_cast<int>(side_sign(f));
+    const IkResult ik = solve_leg_ik(waist.inverse() * sole, side, config.robot.legs, config.robot.leg_limits.of_side(side));
     if (!ik.ok) throw std::invalid_argument("standing pose unreachable: " + ik.failure);
     const int first = f == Foot::kRight ? kRightLegFirst : kLeftLegFirst;
     for (int i = 0; i < kLegJointCount; ++i) q[first + i] = ik.angles[i];
@@ -259,7 +276,8 @@ void WalkEngine::solve_joints(const TorsoAttitude& attitude) {
     const FootReference& ref = f == Foot::kRight ? out_.right_foot : out_.left_foot;
     const Eigen::Isometry3d sole = Eigen::Translation3d(ref.pose.x_m, ref.pose.y_m, ref.z_m) *
                                    Eigen::AngleAxisd(ref.pose.yaw_rad, Eigen::Vector3d::UnitZ());
-    const IkResult ik = solve_leg_ik(to_waist * sole, static_cast<int>(side_sign(f)), config_.robot.legs);
+    const int side = static_cast<int>(side_sign(f));
+    const IkResult ik = solve_leg_ik(to_waist * sole, side, config_.robot.legs, config_.robot.leg_limits.of_side(side));
     LegAngles& last = f == Foot::kRight ? last_right_ : last_left_;
     if (ik.ok) {
       last = ik.angles;

@@ -17,7 +17,7 @@ using Clock = std::chrono::steady_clock;
 
 long long run(World& w, double sim_seconds, bool moving_targets, double* min_base_height_m) {
   const long long n = std::llround(sim_seconds / w.time_step_s());
-  const engine::JointTargets nominal = standing_pose_rad(coman_robot(), coman_joint_signs());
+  const engine::JointTargets nominal = standing_pose_rad(coman_robot(), coman_joint_signs(), coman_leg_limits());
   const Eigen::VectorXd q0 = Eigen::Map<const Eigen::VectorXd>(nominal.data(), nominal.size());
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(q0.size());
   Eigen::VectorXd target = q0;

@@ -58,7 +58,7 @@ EngineBenchResult bench_engine(double sim_seconds, double dt_s, const WalkComman
   if (!(sim_seconds > 0) || !(dt_s > 0) || fit_repeats < 1) {
     throw std::invalid_argument("bench_engine: sim_seconds and dt_s must be positive, fit_repeats >= 1");
   }
-  WalkEngine engine(engine_config(coman_robot(), coman_joint_signs()));
+  WalkEngine engine(engine_config(coman_robot(), coman_joint_signs(), coman_leg_limits()));
   engine.set_command(command);
   engine.set_walking(true);
   EngineBenchResult r;

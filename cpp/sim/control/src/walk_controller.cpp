@@ -11,10 +11,10 @@ namespace cpgwalk::sim {
 namespace {
 
 /// The engine drives the world's robot, so its robot model is that robot's spec with the
-/// joint signs of the model the world simulates.
+/// joint signs and leg limits of the model the world simulates.
 engine::EngineConfig engine_for(const World& world, const engine::EngineConfig& numerics) {
   if (!world.config().robot) throw std::invalid_argument("WalkController needs a world with a robot spec");
-  return engine_config(*world.config().robot, world.joint_signs(), numerics);
+  return engine_config(*world.config().robot, world.joint_signs(), world.leg_limits(), numerics);
 }
 
 }  // namespace

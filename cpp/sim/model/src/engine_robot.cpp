@@ -24,9 +24,11 @@ engine::ParamTable robot_param_table(const RobotSpec& spec) {
   return table;
 }
 
-engine::RobotModel engine_robot_model(const RobotSpec& spec, const engine::JointSigns& joint_sign) {
+engine::RobotModel engine_robot_model(const RobotSpec& spec, const engine::JointSigns& joint_sign,
+                                      const engine::LegLimitsPair& leg_limits) {
   engine::RobotModel m;
   m.legs = spec.leg_geometry;
+  m.leg_limits = leg_limits;
   m.joint_sign = joint_sign;
   m.com_above_waist_m = spec.com_above_base_m;
   m.upper_body_pose = spec.upper_body_pose_rad;
@@ -36,13 +38,14 @@ engine::RobotModel engine_robot_model(const RobotSpec& spec, const engine::Joint
 }
 
 engine::EngineConfig engine_config(const RobotSpec& spec, const engine::JointSigns& joint_sign,
-                                   engine::EngineConfig numerics) {
-  numerics.robot = engine_robot_model(spec, joint_sign);
+                                   const engine::LegLimitsPair& leg_limits, engine::EngineConfig numerics) {
+  numerics.robot = engine_robot_model(spec, joint_sign, leg_limits);
   return numerics;
 }
 
-engine::JointTargets standing_pose_rad(const RobotSpec& spec, const engine::JointSigns& joint_sign) {
-  return engine::WalkEngine::standing_pose(engine_config(spec, joint_sign));
+engine::JointTargets standing_pose_rad(const RobotSpec& spec, const engine::JointSigns& joint_sign,
+                                       const engine::LegLimitsPair& leg_limits) {
+  return engine::WalkEngine::standing_pose(engine_config(spec, joint_sign, leg_limits));
 }
 
 }  // namespace cpgwalk::sim

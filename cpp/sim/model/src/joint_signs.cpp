@@ -86,4 +86,41 @@ const engine::JointSigns& coman_joint_signs() {
   return signs;
 }
 
+engine::LegLimitsPair derive_leg_limits(const RobotSpec& spec, const ArticulatedModel& model,
+                                        const engine::JointSigns& signs) {
+  engine::LegLimitsPair limits;
+  for (int side : {-1, 1}) {
+    engine::LegLimits& l = side < 0 ? limits.right : limits.left;
+    const int first = side < 0 ? kRightLegFirst : kLeftLegFirst;
+    for (int i = 0; i < kLegJointCount; ++i) {
+      const int role = first + i;
+      const int j = spec.joint_with_role(role);
+      if (j < 0) {
+        throw ModelError(spec.source + ": [[joints]]: no joint has the role " + std::string(kJointNames[role]) +
+                         " (the IK needs its limits)");
+      }
+      const std::string& name = spec.joints[static_cast<std::size_t>(j)].name;
+      const int b = model.body_of_joint(name);
+      if (b < 1) throw ModelError(model.source + ": joint '" + name + "' (role " + std::string(kJointNames[role]) + ") does not move in the model");
+      const RigidBody& body = model.bodies[static_cast<std::size_t>(b)];
+      const double lower = body.continuous ? -INFINITY : body.lower_rad;
+      const double upper = body.continuous ? INFINITY : body.upper_rad;
+      // x * 1.0 and -x are exact: the role-space bounds are the URDF's numbers.
+      if (signs[static_cast<std::size_t>(role)] > 0) {
+        l.lower[i] = lower;
+        l.upper[i] = upper;
+      } else {
+        l.lower[i] = -upper;
+        l.upper[i] = -lower;
+      }
+    }
+  }
+  return limits;
+}
+
+const engine::LegLimitsPair& coman_leg_limits() {
+  static const engine::LegLimitsPair limits = derive_leg_limits(coman_robot(), coman_model(), coman_joint_signs());
+  return limits;
+}
+
 }  // namespace cpgwalk::sim

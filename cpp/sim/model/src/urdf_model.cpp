@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <set>
@@ -210,7 +211,11 @@ UrdfJoint parse_joint(const Context& ctx, const XMLElement* e) {
     j.upper_rad = parse_double(ctx, l, "upper", false, 0.0);
     j.effort_nm = parse_double(ctx, l, "effort", true, 0.0);
     j.velocity_rad_s = parse_double(ctx, l, "velocity", true, 0.0);
-    if (j.lower_rad > j.upper_rad) ctx.fail(describe(l), "lower limit above upper limit");
+    if (j.lower_rad > j.upper_rad) {
+      char values[96];
+      std::snprintf(values, sizeof values, "lower %.4f above upper %.4f (lower <= upper required)", j.lower_rad, j.upper_rad);
+      ctx.fail(describe(l), std::string("limit ") + values);
+    }
     if (j.effort_nm <= 0.0) ctx.fail(describe(l), "effort limit must be positive");
   }
   return j;

@@ -117,7 +117,8 @@ World::World(const WorldConfig& config) : config_(config), rng_(config.seed) {
     const RobotSpec& spec = *config_.robot;
     // From the model simulated here (a --model URDF included), before anything is placed.
     joint_signs_ = derive_joint_signs(spec, model);
-    const engine::JointTargets pose = standing_pose_rad(spec, joint_signs_);
+    leg_limits_ = derive_leg_limits(spec, model, joint_signs_);
+    const engine::JointTargets pose = standing_pose_rad(spec, joint_signs_, leg_limits_);
     nominal_pose_ = Eigen::Map<const Eigen::VectorXd>(pose.data(), static_cast<Eigen::Index>(pose.size()));
     right_foot_body_ = model.frame(spec.right_sole_frame).body;
     left_foot_body_ = model.frame(spec.left_sole_frame).body;

@@ -49,13 +49,24 @@ struct LegGeometry {
 /// Joint angles (rad) of one leg in IK order: HipSag, HipLat, HipYaw, KneeSag, AnkLat, AnkSag.
 using LegAngles = std::array<double, kLegJointCount>;
 
-/// Joint limits (rad) of one leg, IK order (COMAN's are the same for both legs).
+/// Joint limits (rad) of one leg, role space, IK order. The robot's URDF declares them (the
+/// simulator reads them through the joint signs: sim::derive_leg_limits); NaN until set, so
+/// that limits nobody filled in cannot pass for a robot's.
 struct LegLimits {
-  LegAngles lower{-1.9199, -1.0472, -0.8727, -0.1745, -0.6109, -1.2217};
-  LegAngles upper{0.7854, 0.4363, 0.8727, 1.9199, 0.6109, 1.2217};
+  static constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
+  LegAngles lower{kUnset, kUnset, kUnset, kUnset, kUnset, kUnset};
+  LegAngles upper{kUnset, kUnset, kUnset, kUnset, kUnset, kUnset};
+  /// No bound is NaN and none is above its upper bound (infinite bounds are accepted: a
+  /// continuous joint's).
+  bool is_set() const;
 };
-/// The left leg's HipLat range is the mirror of the right's.
-LegLimits coman_leg_limits(int side);
+
+/// Both legs' limits: they differ between the sides (HipLat abducts each leg with its own sign).
+struct LegLimitsPair {
+  LegLimits right, left;
+  /// The limits of the leg on `side` (+1 left, -1 right, as LegGeometry's).
+  const LegLimits& of_side(int side) const { return side > 0 ? left : right; }
+};
 
 struct IkResult {
   bool ok = false;
@@ -65,12 +76,13 @@ struct IkResult {
 
 /// Sole pose (position m, orientation) in the waist frame -> joint angles. Fails, without
 /// producing angles, if the ankle is beyond the leg's reach (or too close to the hip), or
-/// if a solution needs a joint outside `limits` (COMAN's when null). With a pitch-then-roll
+/// if a solution needs a joint outside `limits` (the failure names the joint, its angle and
+/// the bound; limits not set check nothing, which WalkEngine refuses). With a pitch-then-roll
 /// ankle it takes the solution with the hip above the ankle in the rolled foot frame, the
 /// only one a standing or walking leg meets (the other needs the knee folded past 1.8 rad
 /// with the ankle pitched to its limit).
 IkResult solve_leg_ik(const Eigen::Isometry3d& sole_in_waist, int side, const LegGeometry& g,
-                      const LegLimits* limits = nullptr);
+                      const LegLimits& limits);
 
 /// Joint angles -> sole pose in the waist frame.
 Eigen::Isometry3d leg_fk(const LegAngles& q, int side, const LegGeometry& g);

@@ -27,6 +27,9 @@ inline JointSigns same_signs() {
 
 struct RobotModel {
   LegGeometry legs;
+  /// The legs' joint limits the IK keeps to (role space: a joint with sign -1 has its URDF
+  /// range [lower, upper] as [-upper, -lower]). NaN until set.
+  LegLimitsPair leg_limits;
   /// The engine computes in role space (COMAN's joint directions: the IK, the stabilizer,
   /// the arm swing); the robot's joint with role j turns by joint_sign[j] times the role's
   /// angle (+1 or -1, `Joint` order), applied once to the targets. COMAN's are all +1, and
@@ -47,5 +50,9 @@ struct RobotModel {
 
 /// Throws std::invalid_argument naming the role if a joint_sign is not exactly +1 or -1.
 void check_joint_signs(const RobotModel& robot);
+
+/// Throws std::invalid_argument naming the leg and joint if a leg limit is unset (NaN) or
+/// its lower bound is above its upper one.
+void check_leg_limits(const RobotModel& robot);
 
 }  // namespace cpgwalk::engine

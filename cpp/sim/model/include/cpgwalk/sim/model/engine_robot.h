@@ -14,21 +14,24 @@ namespace cpgwalk::sim {
 engine::ParamTable robot_param_table(const RobotSpec& spec);
 
 /// Leg geometry, COM above the base, upper-body pose and parameter table of `spec`, with
-/// the joint signs derived from the model the robot is simulated from (derive_joint_signs,
-/// World::joint_signs(); COMAN's: coman_joint_signs()). They are an argument, not read from
+/// the joint signs and leg limits derived from the model the robot is simulated from
+/// (derive_joint_signs, derive_leg_limits, World::joint_signs(), World::leg_limits();
+/// COMAN's: coman_joint_signs(), coman_leg_limits()). They are arguments, not read from
 /// the spec, because the spec alone has no URDF: passing them keeps iCub from being driven
-/// with COMAN's directions by default.
-engine::RobotModel engine_robot_model(const RobotSpec& spec, const engine::JointSigns& joint_sign);
+/// with COMAN's directions and ranges by default.
+engine::RobotModel engine_robot_model(const RobotSpec& spec, const engine::JointSigns& joint_sign,
+                                      const engine::LegLimitsPair& leg_limits);
 
 /// The engine config that drives `spec`'s robot: `numerics` (gravity, fit sizes, limits)
-/// with its robot model replaced by engine_robot_model(spec, joint_sign).
+/// with its robot model replaced by engine_robot_model(spec, joint_sign, leg_limits).
 engine::EngineConfig engine_config(const RobotSpec& spec, const engine::JointSigns& joint_sign,
-                                   engine::EngineConfig numerics = {});
+                                   const engine::LegLimitsPair& leg_limits, engine::EngineConfig numerics = {});
 
 /// The robot's standing pose (rad, vector order, the robot's joint directions): the walk
 /// engine's Idle pose at the robot's default parameters (knees bent to the default COM
 /// height, feet flat, apart by the default separation), so that a world's reset starts
 /// where its engine starts.
-engine::JointTargets standing_pose_rad(const RobotSpec& spec, const engine::JointSigns& joint_sign);
+engine::JointTargets standing_pose_rad(const RobotSpec& spec, const engine::JointSigns& joint_sign,
+                                       const engine::LegLimitsPair& leg_limits);
 
 }  // namespace cpgwalk::sim

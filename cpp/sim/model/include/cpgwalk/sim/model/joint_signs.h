@@ -38,4 +38,15 @@ engine::JointSigns derive_joint_signs(const RobotSpec& spec, const ArticulatedMo
 /// COMAN's signs (all +1: derived, not assumed), for the engines built without a world.
 const engine::JointSigns& coman_joint_signs();
 
+/// Each leg joint's range in `model` (its URDF's <limit lower upper>) in role space, IK
+/// order: a joint with sign -1 turns against its role, so its range [lower, upper] is
+/// [-upper, -lower] for the engine (iCub's knees: [-0.07, 2.16] from [-2.16, 0.07]); a
+/// continuous joint is unbounded. The URDF parser has refused lower > upper already.
+engine::LegLimitsPair derive_leg_limits(const RobotSpec& spec, const ArticulatedModel& model,
+                                        const engine::JointSigns& signs);
+
+/// COMAN's leg limits, from its compiled-in URDF (its signs are +1, so they are its URDF's
+/// numbers bit for bit), for the engines built without a world.
+const engine::LegLimitsPair& coman_leg_limits();
+
 }  // namespace cpgwalk::sim

@@ -115,6 +115,9 @@ class World {
   /// joint vector read from it times them is in role space. All +1 for COMAN and for a
   /// world without a robot spec.
   const engine::JointSigns& joint_signs() const { return joint_signs_; }
+  /// The legs' joint limits in role space, from the same model (derive_leg_limits): the
+  /// IK of the engine that drives it keeps to them. Unset (NaN) without a robot spec.
+  const engine::LegLimitsPair& leg_limits() const { return leg_limits_; }
   /// Where the IMU sits on the base link (COMAN: mounted on the Waist).
   const Eigen::Isometry3d& imu_in_base() const { return imu_frame_.pose_in_body; }
   BaseState base_state() const;
@@ -148,6 +151,7 @@ class World {
 
   int right_foot_body_ = -1, left_foot_body_ = -1, torso_body_ = -1;
   engine::JointSigns joint_signs_ = engine::same_signs();
+  engine::LegLimitsPair leg_limits_;
   Eigen::VectorXd nominal_pose_;  // the robot's standing pose, vector order
   NamedFrame imu_frame_, torso_frame_;
   double time_s_ = 0.0;
