@@ -33,7 +33,7 @@ bool LegGeometry::is_set() const {
 
 bool LegLimits::is_set() const {
   for (int i = 0; i < kLegJointCount; ++i) {
-    if (std::isnan(lower[i]) || std::isnan(upper[i]) || lower[i] > upper[i]) return false;
+    if (!(lower[i] <= upper[i])) return false;  // false for a NaN bound too
   }
   return true;
 }

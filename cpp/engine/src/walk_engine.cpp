@@ -50,8 +50,9 @@ void check_leg_limits(const RobotModel& robot) {
   static const char* names[] = {"HipSag", "HipLat", "HipYaw", "KneeSag", "AnkLat", "AnkSag"};
   for (int side : {-1, 1}) {
     const LegLimits& l = robot.leg_limits.of_side(side);
-    for (int i = 0; i < kLegJointCount; ++i) {
-      if (std::isnan(l.lower[i]) || std::isnan(l.upper[i]) || l.lower[i] > l.upper[i]) {
+    if (l.is_set()) continue;
+    for (int i = 0; i < kLegJointCount; ++i) {  // name the first joint that is not
+      if (!(l.lower[i] <= l.upper[i])) {  // false for a NaN bound too
         throw std::invalid_argument("engine config: robot.leg_limits." + std::string(side < 0 ? "right" : "left") +
                                     " " + names[i] + " [" + std::to_string(l.lower[i]) + ", " +
                                     std::to_string(l.upper[i]) + "] is not set or not lower <= upper");
