@@ -452,15 +452,11 @@ TEST_P(IcubStandsUnderTheEngine, FiveSecondsWithTheStabilizer) {
 INSTANTIATE_TEST_SUITE_P(AllScenarios, IcubStandsUnderTheEngine, ::testing::Values("a", "b", "c", "d"));
 
 TEST(IcubWalks, TenSecondsForwardOnFlatGroundNearItsCommand) {
-  // The engine's walk at iCub's robot-file parameters (COMAN's recipe, nothing tuned for
-  // iCub yet): 1 s standing, then 9 s at 0.1 m/s forward. No fall, and the mean forward
-  // velocity within 0.02 m/s of the command (COMAN's 5-minute walks are within 0.016).
-  // Not yet without IK failures: this recipe asks iCub's ankles for up to 0.69 rad of pitch
-  // (0.71 at 0.26 m/s), beyond its URDF's 0.611, so since the IK keeps to iCub's own limits
-  // it refuses those updates' poses (513 of the 1800 walking updates here), where with
-  // COMAN's 1.2217 it accepted them and Bullet's joint limit stopped the ankle at 0.611
-  // instead. Only the ankle pitch runs out of range; tuning the recipe for iCub is open
-  // (issue 30).
+  // The engine's walk at iCub's robot-file parameters: 1 s standing, then 9 s at 0.1 m/s
+  // forward. No fall, no IK failure (the IK keeps to iCub's own URDF limits; its COM height
+  // of 0.545 m keeps the ankle pitch inside its 0.611 rad, where 0.52 had the IK refuse 513
+  // of these 1800 walking updates), and the mean forward velocity within 0.02 m/s of the
+  // command (COMAN's 5-minute walks are within 0.016).
   const sim::RobotSpec s = sim::load_robot_file(kIcubFile);
   sim::World w(icub_config(s));
   sim::WalkController ctl(w);
@@ -476,9 +472,7 @@ TEST(IcubWalks, TenSecondsForwardOnFlatGroundNearItsCommand) {
     }
     ctl.step();
     fall = sim::check_fall(w);
-    if (!ctl.last_output().ik_ok && ctl.last_output().last_ik_failure.find("AnkSag") == std::string::npos) {
-      ADD_FAILURE() << "an IK failure other than the ankle pitch's: " << ctl.last_output().last_ik_failure;
-    }
+    if (!ctl.last_output().ik_ok) ADD_FAILURE() << "IK failure: " << ctl.last_output().last_ik_failure;
   }
   const Eigen::Vector3d end = w.base_state().position_m;
   const double vx = (end.x() - start.x()) / (total * period - 1.0);
@@ -486,7 +480,7 @@ TEST(IcubWalks, TenSecondsForwardOnFlatGroundNearItsCommand) {
               std::string(sim::to_string(fall)).c_str(), ctl.last_output().steps, vx, end.y() - start.y(),
               ctl.last_output().ik_failures);
   EXPECT_EQ(fall, sim::FallReason::kNone) << sim::to_string(fall);
-  EXPECT_LT(ctl.last_output().ik_failures, (total - stand) * 35 / 100);
+  EXPECT_EQ(ctl.last_output().ik_failures, 0L);
   EXPECT_GT(ctl.last_output().steps, 25);
   EXPECT_NEAR(vx, 0.1, 0.02);
 }
