@@ -109,16 +109,8 @@ class ResultsFile:
         self.lock = WriterLock(self.path, f"--results {self.path}", per_process=False)
         lines = self._read_good_lines()
         if lines:
-            header = lines[0]
-            if header.get("type") != "header" or header.get("format") != RESULTS_FORMAT:
-                raise ResultsMismatch(f"{self.path}: not a cpgwalk evaluation results file")
-            theirs = dict(header.get("settings", {}))
-            diff = settings_diff(theirs, self.key)
-            if diff:
-                raise ResultsMismatch(f"{self.path} was written with other settings ({'; '.join(diff)}); "
-                                      "rerun with the same settings to resume, or use another --results file")
-            for line_no, rec in enumerate(lines[1:], start=2):
-                check_record(rec, f"{self.path}: line {line_no}", float(theirs["cap_s"]))
+            for rec in self._checked_records(self.path, lines, f"{self.path}", "; rerun with the same settings to "
+                                             "resume, or use another --results file"):
                 if rec.get("type") == "chunk":
                     k = (rec["policy"], rec["scenario"], float(rec["force_n"]), int(rec["chunk"]))
                     self.chunks[k] = rec["episodes"]
@@ -135,18 +127,24 @@ class ResultsFile:
             if not other.is_file():
                 raise ResultsMismatch(f"--reuse-results {other}: no such file")
             lines = self._read_good_lines(other, truncate=False)
-            if not lines or lines[0].get("type") != "header" or lines[0].get("format") != RESULTS_FORMAT:
-                raise ResultsMismatch(f"--reuse-results {other}: not a cpgwalk evaluation results file")
-            theirs = dict(lines[0].get("settings", {}))
-            diff = settings_diff(theirs, self.key)
-            if diff:
-                raise ResultsMismatch(f"--reuse-results {other} was written with other settings ({'; '.join(diff)}): "
-                                      "its episodes are not samples of these cells")
-            for line_no, rec in enumerate(lines[1:], start=2):
-                check_record(rec, f"{other}: line {line_no}", float(theirs["cap_s"]))
+            for rec in self._checked_records(other, lines, f"--reuse-results {other}",
+                                             ": its episodes are not samples of these cells"):
                 if rec.get("type") == "chunk":
                     k = (rec["policy_sha256"], rec["scenario"], float(rec["force_n"]), int(rec["chunk"]))
                     self.donors.setdefault(k, (rec["seed"], rec["episodes"], other))
+
+    def _checked_records(self, path: Path, lines: list[dict], where: str, hint: str) -> list[dict]:
+        """The records after the header of a results file's lines, each checked, once the
+        header is shown to be one of these settings (ResultsMismatch naming `where` if not)."""
+        if not lines or lines[0].get("type") != "header" or lines[0].get("format") != RESULTS_FORMAT:
+            raise ResultsMismatch(f"{where}: not a cpgwalk evaluation results file")
+        theirs = dict(lines[0].get("settings", {}))
+        diff = settings_diff(theirs, self.key)
+        if diff:
+            raise ResultsMismatch(f"{where} was written with other settings ({'; '.join(diff)}){hint}")
+        for line_no, rec in enumerate(lines[1:], start=2):
+            check_record(rec, f"{path}: line {line_no}", float(theirs["cap_s"]))
+        return lines[1:]
 
     def adopt(self, spec: PolicySpec, scenario: str, force_n: float, chunk: int, seed: int) -> Optional[list[dict]]:
         """A chunk of a --reuse-results file run by the same policy bytes, copied into this
