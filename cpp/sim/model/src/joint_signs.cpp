@@ -30,6 +30,20 @@ const ArticulatedModel& coman_model() {
   return m;
 }
 
+/// The model body that the joint of `role` moves, or a ModelError naming the role, the file
+/// and `why` the role is needed.
+int body_of_role(const RobotSpec& spec, const ArticulatedModel& model, int role, const char* why) {
+  const int j = spec.joint_with_role(role);
+  if (j < 0) {
+    throw ModelError(spec.source + ": [[joints]]: no joint has the role " + std::string(kJointNames[role]) + " (" +
+                     why + ")");
+  }
+  const std::string& name = spec.joints[static_cast<std::size_t>(j)].name;
+  const int b = model.body_of_joint(name);
+  if (b < 1) throw ModelError(model.source + ": joint '" + name + "' (role " + std::string(kJointNames[role]) + ") does not move in the model");
+  return b;
+}
+
 }  // namespace
 
 RoleAxes role_axes_in_base(const RobotSpec& spec, const ArticulatedModel& model) {
@@ -40,14 +54,7 @@ RoleAxes role_axes_in_base(const RobotSpec& spec, const ArticulatedModel& model)
   }
   RoleAxes axes;
   for (int role = 0; role < kNumJoints; ++role) {
-    const int j = spec.joint_with_role(role);
-    if (j < 0) {
-      throw ModelError(spec.source + ": [[joints]]: no joint has the role " + std::string(kJointNames[role]) +
-                       " (the engine drives every role; its sign cannot be derived)");
-    }
-    const std::string& name = spec.joints[static_cast<std::size_t>(j)].name;
-    const int b = model.body_of_joint(name);
-    if (b < 1) throw ModelError(model.source + ": joint '" + name + "' (role " + std::string(kJointNames[role]) + ") does not move in the model");
+    const int b = body_of_role(spec, model, role, "the engine drives every role; its sign cannot be derived");
     axes[static_cast<std::size_t>(role)] = (pose[static_cast<std::size_t>(b)].linear() * model.bodies[b].axis_in_body).normalized();
   }
   return axes;
@@ -94,14 +101,7 @@ engine::LegLimitsPair derive_leg_limits(const RobotSpec& spec, const Articulated
     const int first = side < 0 ? kRightLegFirst : kLeftLegFirst;
     for (int i = 0; i < kLegJointCount; ++i) {
       const int role = first + i;
-      const int j = spec.joint_with_role(role);
-      if (j < 0) {
-        throw ModelError(spec.source + ": [[joints]]: no joint has the role " + std::string(kJointNames[role]) +
-                         " (the IK needs its limits)");
-      }
-      const std::string& name = spec.joints[static_cast<std::size_t>(j)].name;
-      const int b = model.body_of_joint(name);
-      if (b < 1) throw ModelError(model.source + ": joint '" + name + "' (role " + std::string(kJointNames[role]) + ") does not move in the model");
+      const int b = body_of_role(spec, model, role, "the IK needs its limits");
       const RigidBody& body = model.bodies[static_cast<std::size_t>(b)];
       const double lower = body.continuous ? -INFINITY : body.lower_rad;
       const double upper = body.continuous ? INFINITY : body.upper_rad;
