@@ -109,6 +109,8 @@ void bind_env(py::module_& m) {
   m.attr("WALK_STATES") = walk_states;
   m.attr("PUSH_OUTCOMES") = outcomes;
   m.attr("MAX_ENVS") = kMaxEnvs;
+  m.attr("MAX_STEP_ADJUSTMENT_GAIN") = engine::kMaxStepAdjustmentGain;
+  m.attr("MAX_STEP_ADJUSTMENT_M") = engine::kMaxStepAdjustment_m;
   m.attr("MAX_THREADS") = kMaxThreads;
   m.def("check_seed", [](const py::object& seed, const std::string& name) { return seed_arg(seed, name.c_str()); },
         py::arg("seed"), py::arg("name") = "seed",
@@ -125,7 +127,8 @@ void bind_env(py::module_& m) {
                        const py::object& engine_updates_per_step, const py::object& residual_cutoff_hz,
                        const std::string& physics_preset, const py::object& push_interval_jitter_s,
                        const py::object& push_force_min_fraction, const py::object& push_fall_window_s,
-                       bool record_pushes) {
+                       bool record_pushes, const py::object& step_adjustment_gain,
+                       const py::object& step_adjustment_max_m, const py::object& step_adjustment_deadband_m) {
              // Bounds before any thread starts or world is built (the C++ side checks them too).
              const int n = static_cast<int>(integer_arg(num_envs, "num_envs", 1, kMaxEnvs));
              const int threads = static_cast<int>(integer_arg(num_threads, "num_threads", 1, kMaxThreads));
@@ -146,6 +149,9 @@ void bind_env(py::module_& m) {
              c.engine_updates_per_step = static_cast<int>(integer_arg(engine_updates_per_step,
                                                                       "engine_updates_per_step", 1, 100));
              c.residual_cutoff_hz = number_arg(residual_cutoff_hz, "residual_cutoff_hz");
+             c.step_adjustment.gain = number_arg(step_adjustment_gain, "step_adjustment_gain");
+             c.step_adjustment.max_m = number_arg(step_adjustment_max_m, "step_adjustment_max_m");
+             c.step_adjustment.deadband_m = number_arg(step_adjustment_deadband_m, "step_adjustment_deadband_m");
              // A scenario or push force for every env, or one list entry per env.
              const std::vector<std::string> scenarios = per_env<std::string>(scenario, "scenario", n);
              const std::vector<double> forces = per_env<double>(push_force_n, "push_force_n", n);
@@ -165,7 +171,10 @@ void bind_env(py::module_& m) {
            py::arg("residual_cutoff_hz") = d.residual_cutoff_hz, py::arg("physics_preset") = kDefaultPhysicsPreset,
            py::arg("push_interval_jitter_s") = d.push_interval_jitter_s,
            py::arg("push_force_min_fraction") = d.push_force_min_fraction,
-           py::arg("push_fall_window_s") = d.push_fall_window_s, py::arg("record_pushes") = d.record_pushes)
+           py::arg("push_fall_window_s") = d.push_fall_window_s, py::arg("record_pushes") = d.record_pushes,
+           py::arg("step_adjustment_gain") = d.step_adjustment.gain,
+           py::arg("step_adjustment_max_m") = d.step_adjustment.max_m,
+           py::arg("step_adjustment_deadband_m") = d.step_adjustment.deadband_m)
       .def_property_readonly("num_envs", [](const PyBatchedEnv& e) { return e.env->num_envs(); })
       .def_property_readonly("num_threads", [](const PyBatchedEnv& e) { return e.env->num_threads(); })
       .def_property_readonly("control_period_s", [](PyBatchedEnv& e) { return e.env->env(0).control_period_s(); })

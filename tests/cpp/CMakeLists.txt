@@ -8,6 +8,7 @@ add_executable(cpgwalk_engine_tests
   test_leg_kinematics.cpp
   test_pfs.cpp
   test_walk_engine.cpp
+  test_step_adjustment.cpp
   test_velocity_command.cpp
 )
 target_link_libraries(cpgwalk_engine_tests PRIVATE cpgwalk_engine GTest::gtest_main Threads::Threads)

@@ -72,6 +72,15 @@ WalkEngine::WalkEngine(EngineConfig config)
   if (config_.com_harmonics < 1 || config_.fit_samples < 8) {
     throw std::invalid_argument("engine config: com_harmonics >= 1 and fit_samples >= 8 required");
   }
+  const StepAdjustment& sa = config_.step_adjustment;
+  if (!(sa.gain >= 0.0 && sa.gain <= kMaxStepAdjustmentGain) || !(sa.max_m >= 0.0 && sa.max_m <= kMaxStepAdjustment_m) ||
+      !(sa.deadband_m >= 0.0 && sa.deadband_m <= kMaxStepAdjustment_m)) {
+    std::ostringstream msg;
+    msg << "engine config: step_adjustment gain = " << sa.gain << " (accepted [0, " << kMaxStepAdjustmentGain
+        << "]), max_m = " << sa.max_m << ", deadband_m = " << sa.deadband_m << " (each accepted in [0, "
+        << kMaxStepAdjustment_m << "] m)";
+    throw std::invalid_argument(msg.str());
+  }
   reset();
 }
 
@@ -254,6 +263,12 @@ void WalkEngine::evaluate(double dt_s) {
     const double tau = std::fmin(sm_.time_in_state_s(), t_ss);
     swing_local = {p.swing_x.value(tau), p.swing_y.value(tau), p.swing_yaw.value(tau)};
     swing_z = p.swing_z.value(tau);
+    if (config_.step_adjustment.enabled()) {
+      // The offset blends in along the swing's own S-curve: none at lift-off, all at landing.
+      const double u_swing = 0.5 * (1.0 - std::cos(M_PI * tau / t_ss));
+      swing_local.x_m += u_swing * p.swing_offset_m.x();
+      swing_local.y_m += u_swing * p.swing_offset_m.y();
+    }
   } else {
     swing_local = p.support.inverse().compose(p.swing_target);
   }
@@ -261,6 +276,38 @@ void WalkEngine::evaluate(double dt_s) {
   const FootReference support_ref{p.support, 0.0}, swing_ref{swing, swing_z};
   out_.right_foot = p.support_foot == Foot::kRight ? support_ref : swing_ref;
   out_.left_foot = p.support_foot == Foot::kLeft ? support_ref : swing_ref;
+}
+
+void WalkEngine::adjust_step(const TorsoAttitude& a) {
+  StepPlan& p = plan_;
+  const double h = params_[Param::kComHeight];
+  // The COM's deviation from the plan, in the waist's heading frame: leaning forward puts it
+  // ahead, the left side up (roll > 0) puts it to the right.
+  const double pitch_error = a.pitch_rad - params_[Param::kTorsoPitch];
+  const Eigen::Vector2d deviation(h * std::sin(pitch_error), -h * std::sin(a.roll_rad));
+  const Eigen::Vector2d velocity(h * a.pitch_rate_rad_s, -h * a.roll_rate_rad_s);
+  const Pose2 heading_in_support{0.0, 0.0, std::remainder(out_.waist_yaw_rad - p.support.yaw_rad, 2 * M_PI)};
+  const Eigen::Vector2d capture = heading_in_support.rotate(deviation + velocity / p.omega0_rad_s);
+  const StepAdjustment& sa = config_.step_adjustment;
+  Eigen::Vector2d offset;
+  for (int axis = 0; axis < 2; ++axis) {
+    const double excess = std::fmax(0.0, std::fabs(capture[axis]) - sa.deadband_m);
+    offset[axis] = std::copysign(std::fmin(sa.gain * excess, sa.max_m), capture[axis]);
+  }
+  // Never closer to the support foot than the foot separation (the planner's rule).
+  const Pose2 target = p.support.inverse().compose(p.swing_target);
+  const double swing_side = -side_sign(p.support_foot);
+  const double room_m = std::fmax(0.0, swing_side * target.y_m - params_[Param::kFootSeparation]);
+  if (swing_side * offset.y() < -room_m) offset.y() = -swing_side * room_m;
+  p.swing_offset_m = offset;
+}
+
+void WalkEngine::fold_swing_offset() {
+  StepPlan& p = plan_;
+  Pose2 target = p.support.inverse().compose(p.swing_target);
+  target.x_m += p.swing_offset_m.x();
+  target.y_m += p.swing_offset_m.y();
+  p.swing_target = p.support.compose(target);
 }
 
 void WalkEngine::solve_joints(const TorsoAttitude& attitude) {
@@ -339,7 +386,7 @@ const EngineOutput& WalkEngine::update(const EngineInput& in) {
     const double swing_force = plan_.support_foot == Foot::kRight ? in.left_foot_force_n : in.right_foot_force_n;
     if (swing_force > params_[Param::kTouchdownForce]) {
       const FootReference& swing = plan_.support_foot == Foot::kRight ? out_.left_foot : out_.right_foot;
-      plan_.swing_target = swing.pose;
+      plan_.swing_target = swing.pose;  // with the part of a step adjustment blended in so far
       sm_.touchdown();
       out_.early_touchdown = true;
     }
@@ -348,6 +395,10 @@ const EngineOutput& WalkEngine::update(const EngineInput& in) {
   sm_.set_phase_shares(shares());
   const WalkState before = sm_.state();
   const bool started = sm_.update(in.dt_s, walking_, filter_.preview().duration_s);
+  const bool adjusting = config_.step_adjustment.enabled() && have_plan_;
+  if (adjusting && before == WalkState::kSingleSupport && sm_.state() != WalkState::kSingleSupport) {
+    fold_swing_offset();  // single support ran its time: the foot lands with the whole offset
+  }
   if (before != WalkState::kIdle && (started || sm_.state() == WalkState::kIdle) && have_plan_) {
     // The step just ended: its swing foot stands at its target now.
     foot_pose(other(plan_.support_foot)) = plan_.swing_target;
@@ -356,6 +407,8 @@ const EngineOutput& WalkEngine::update(const EngineInput& in) {
     begin_step();
     out_.step_started = true;
   }
+  if (adjusting && sm_.state() == WalkState::kSingleSupport) adjust_step(a);
+  out_.step_adjustment_m = plan_.swing_offset_m;
   evaluate(in.dt_s);
   solve_joints(a);
   return out_;

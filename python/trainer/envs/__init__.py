@@ -9,6 +9,8 @@ from .batched import (
     ENV_OPTIONS,
     FALL_REASONS,
     MAX_ENVS,
+    MAX_STEP_ADJUSTMENT_GAIN,
+    MAX_STEP_ADJUSTMENT_M,
     MAX_THREADS,
     OBSERVATION_BLOCKS,
     OBSERVATION_SIZE,
@@ -22,6 +24,7 @@ from .batched import (
 from .registry import ENV_IDS, PHYSICS_PRESETS, SCENARIO_LETTERS, SCENARIO_TABLE
 
 __all__ = ["ACTION_BLOCKS", "ACTION_SIZE", "ENV_OPTIONS", "FALL_REASONS", "MAX_ENVS", "MAX_THREADS",
+           "MAX_STEP_ADJUSTMENT_GAIN", "MAX_STEP_ADJUSTMENT_M",
            "OBSERVATION_BLOCKS", "OBSERVATION_SIZE", "SYMMETRIES", "RolloutPolicy", "BaselinePolicy", "BatchedEnv",
            "StepResult",
            "check_options", "ENV_IDS", "PHYSICS_PRESETS", "SCENARIO_LETTERS", "SCENARIO_TABLE"]

@@ -26,12 +26,16 @@ FALL_REASONS: list[str] = _core.FALL_REASONS
 # Resource bounds of one batch (cpp/sim/env/include/cpgwalk/sim/env/batched_env.h says why).
 MAX_ENVS: int = _core.MAX_ENVS
 MAX_THREADS: int = _core.MAX_THREADS
+# Bounds of the engine's step adjustment (engine::StepAdjustment, walk_engine.h).
+MAX_STEP_ADJUSTMENT_GAIN: float = _core.MAX_STEP_ADJUSTMENT_GAIN
+MAX_STEP_ADJUSTMENT_M: float = _core.MAX_STEP_ADJUSTMENT_M
 # The learner's policy as the C++ rollout evaluates it (BatchedEnv.rollout; rl/cpp_rollout.py builds it).
 RolloutPolicy = _core.RolloutPolicy
 # The keyword options of BatchedEnv (and of the Gymnasium envs, which pass them on).
 ENV_OPTIONS = ("robot", "model_path", "max_episode_s", "observation_noise", "push_force_n", "push_interval_s",
                "push_duration_s", "engine_updates_per_step", "residual_cutoff_hz", "physics_preset",
-               "push_interval_jitter_s", "push_force_min_fraction", "push_fall_window_s", "record_pushes")
+               "push_interval_jitter_s", "push_force_min_fraction", "push_fall_window_s", "record_pushes",
+               "step_adjustment_gain", "step_adjustment_max_m", "step_adjustment_deadband_m")
 
 
 def check_options(where: str, options: dict) -> None:

@@ -182,7 +182,9 @@ def make_env(settings: EvalSettings, scenario: str, force_n: float, num_threads:
                       push_force_n=force_n,
                       observation_noise=settings.noise, push_interval_s=settings.push_interval_s,
                       push_duration_s=settings.push_duration_s, physics_preset=settings.physics_preset,
-                      record_pushes=record_pushes)
+                      record_pushes=record_pushes, step_adjustment_gain=settings.step_adjustment_gain,
+                      step_adjustment_max_m=settings.step_adjustment_max_m,
+                      step_adjustment_deadband_m=settings.step_adjustment_deadband_m)
 
 
 def reused_chunks(store: Optional[ResultsFile], configs: list, ranges: list,

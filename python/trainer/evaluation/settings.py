@@ -11,7 +11,7 @@ from typing import Callable, Optional, Sequence
 
 import numpy as np
 
-from ..envs import MAX_ENVS
+from ..envs import MAX_ENVS, MAX_STEP_ADJUSTMENT_GAIN, MAX_STEP_ADJUSTMENT_M
 from ..envs.registry import DEFAULT_PHYSICS_PRESET, PHYSICS_PRESETS, PRE_PRESET_PHYSICS, SCENARIO_HELP, SCENARIO_LETTERS
 from ..paths import POLICY_NAMES
 from ..settings import setting
@@ -53,6 +53,15 @@ class EvalSettings:
                                   "settings before presets); not given, `cpgwalk evaluate` takes the one the "
                                   "policies were trained under (`policies_physics`), this default for the "
                                   "baseline alone")
+    step_adjustment_gain: float = setting(0.0, help="the engine's capture-point step adjustment: the swing foot "
+                                          "lands this fraction of the capture point of the tilt-estimated COM "
+                                          "deviation away from its plan (0: off, the engine every policy was "
+                                          f"trained on; at most {MAX_STEP_ADJUSTMENT_GAIN:g}; "
+                                          "docs/design/step_adjustment.md)")
+    step_adjustment_max_m: float = setting(0.08, help="largest step adjustment per axis (m), at most "
+                                           f"{MAX_STEP_ADJUSTMENT_M:g}")
+    step_adjustment_deadband_m: float = setting(0.03, help="capture-point deviation (m, per axis) the step "
+                                                "adjustment ignores: a gait's own sway tilts the torso too")
 
     def validate(self) -> "EvalSettings":
         try:
@@ -88,6 +97,16 @@ class EvalSettings:
         if not (math.isfinite(self.push_duration_s) and 0 < self.push_duration_s <= self.push_interval_s):
             raise ValueError(f"--push-duration-s must be in (0, --push-interval-s ({self.push_interval_s:g})] "
                              f"seconds, got {self.push_duration_s}")
+        if not (math.isfinite(self.step_adjustment_gain) and 0 <= self.step_adjustment_gain <= MAX_STEP_ADJUSTMENT_GAIN):
+            raise ValueError(f"--step-adjustment-gain must be in [0, {MAX_STEP_ADJUSTMENT_GAIN:g}] (0: off), "
+                             f"got {self.step_adjustment_gain}")
+        if not (math.isfinite(self.step_adjustment_max_m) and 0 < self.step_adjustment_max_m <= MAX_STEP_ADJUSTMENT_M):
+            raise ValueError(f"--step-adjustment-max-m must be in (0, {MAX_STEP_ADJUSTMENT_M:g}] m, "
+                             f"got {self.step_adjustment_max_m}")
+        if not (math.isfinite(self.step_adjustment_deadband_m) and 0 <= self.step_adjustment_deadband_m
+                <= MAX_STEP_ADJUSTMENT_M):
+            raise ValueError(f"--step-adjustment-deadband-m must be in [0, {MAX_STEP_ADJUSTMENT_M:g}] m, "
+                             f"got {self.step_adjustment_deadband_m}")
         if not 1 <= self.num_envs <= MAX_ENVS:
             raise ValueError(f"--num-envs must be in [1, {MAX_ENVS}], got {self.num_envs}")
         if self.chunk_episodes == 0:
@@ -133,6 +152,9 @@ class EvalSettings:
             # A results file written before robots could be chosen is COMAN's: its key has no
             # robot, and COMAN's keeps that key so that such a file is still resumed.
             del d["robot"]
+        if d["step_adjustment_gain"] == 0:
+            # Off, as every results file written before the adjustment existed: the same key.
+            del d["step_adjustment_gain"], d["step_adjustment_max_m"], d["step_adjustment_deadband_m"]
         return d
 
 

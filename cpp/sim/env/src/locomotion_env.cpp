@@ -59,6 +59,7 @@ void LocomotionEnv::build_world(std::uint64_t seed) {
   cc.physics_steps_per_update = config_.physics_steps_per_update;
   cc.residual_cutoff_hz = config_.residual_cutoff_hz;
   cc.noisy_sensors = config_.observation_noise > 0.0;
+  cc.engine.step_adjustment = config_.step_adjustment;
   controller_ = std::make_unique<WalkController>(*world_, cc);
   task_ = std::make_unique<ObjectiveTask>(world_->scenario().objective_regions(), config_.task);
   const ArticulatedModel& m = world_->robot().model();

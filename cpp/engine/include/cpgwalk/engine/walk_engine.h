@@ -37,6 +37,25 @@ constexpr double kMaxUpdatePeriod_s = 10 * kUpdatePeriod_s;
 /// anything larger is not an attitude.
 constexpr double kMaxAttitude_rad = 3.141592653589793;
 
+/// Capture-point step adjustment (opt-in; off by default, where the engine is the paper's):
+/// during single support the swing foot's landing point moves by `gain` times the capture
+/// point of the COM's deviation from the plan, estimated from the torso's tilt and tilt rate
+/// (the body as an inverted pendulum of the COM height over the support ankle):
+/// deviation h sin(tilt), its velocity h tilt rate, capture offset deviation + velocity /
+/// omega0. Per axis at most `max_m`, and never inside the foot separation (the feet do
+/// not cross: a push over the support foot is the next step's to catch). A gait's own
+/// sway tilts the torso too (capture estimates of 0.02-0.04 m on COMAN's flat walk): a
+/// capture point within `deadband_m` of the plan is ignored, and only the excess counts.
+/// docs/design/step_adjustment.md.
+struct StepAdjustment {
+  double gain = 0.0;   // 1, in [0, kMaxStepAdjustmentGain]; 0: off
+  double max_m = 0.0;  // m, per-axis bound of the offset, in [0, kMaxStepAdjustment_m]
+  double deadband_m = 0.0;  // m, per axis, in [0, kMaxStepAdjustment_m]
+  bool enabled() const { return gain > 0.0 && max_m > 0.0; }
+};
+inline constexpr double kMaxStepAdjustmentGain = 2.0;
+inline constexpr double kMaxStepAdjustment_m = 0.5;
+
 /// Fixed facts about the robot and the engine's numerics (not tuned while walking).
 struct EngineConfig {
   RobotModel robot;  // required: WalkEngine throws while its parameter table is unset
@@ -45,6 +64,7 @@ struct EngineConfig {
   int fit_samples = 48;           // ZMP reference samples per step
   double idle_com_rate_per_s = 6.0;  // first-order return of the COM to the feet midpoint in Idle
   double command_filter_gain = 0.2;
+  StepAdjustment step_adjustment;
 };
 
 /// What the engine reads each control step.
@@ -72,6 +92,9 @@ struct StepPlan {
   std::array<ComFitProblem, 2> com_fit_problems;  // x, y: what com_x and com_y were fitted to
   PfsOscillator swing_x, swing_y, swing_z, swing_yaw;  // support frame, tau = t - single_support_begin
   PfsOscillator arm;           // shoulder pitch of the swing side (rad), tau as above
+  /// Step adjustment (support frame, m): the landing point's offset from swing_target
+  /// while single support lasts; folded into swing_target when it ends. Zero when off.
+  Eigen::Vector2d swing_offset_m = Eigen::Vector2d::Zero();
   double waist_yaw_start_rad = 0.0, waist_yaw_end_rad = 0.0;  // relative to the support foot
   double fit_rms_zmp_error_m = 0.0;
   double fit_boundary_error_m = 0.0;
@@ -94,6 +117,7 @@ struct EngineOutput {
   double waist_yaw_rad = 0.0;
   FootReference right_foot, left_foot;
   StabilizerOutput stabilizer;
+  Eigen::Vector2d step_adjustment_m = Eigen::Vector2d::Zero();  // the step's swing offset (support frame)
   bool ik_ok = true;            // both legs solved this update
   long ik_failures = 0;         // updates with a leg that could not be solved, since reset
   std::string last_ik_failure;  // e.g. "right leg: out of reach: ..."
@@ -137,6 +161,8 @@ class WalkEngine {
   void begin_step();
   void evaluate(double dt_s);
   void solve_joints(const TorsoAttitude& attitude);
+  void adjust_step(const TorsoAttitude& attitude);
+  void fold_swing_offset();
   Pose2& foot_pose(Foot f) { return f == Foot::kRight ? right_pose_ : left_pose_; }
   PhaseShares shares() const;
 

@@ -57,6 +57,8 @@ struct EnvConfig {
   /// sensor-derived observation (and the engine's own sensor readings).
   double observation_noise = 0.0;
   double residual_cutoff_hz = 4.0;
+  /// The engine's capture-point step adjustment (engine::StepAdjustment); off by default.
+  engine::StepAdjustment step_adjustment;
   /// Nominal step duration (s) the steering command uses; the action adds to it.
   double nominal_step_duration_s = 0.3;
   TaskConfig task;
