@@ -69,17 +69,21 @@ PYBIND11_MODULE(_core, m) {
           d["gym_name"] = s.gym_name;
           // A package's URDF is found by Python through the package itself (cpgwalk.robots),
           // so that a robot file is read without the package installed.
-          d["urdf_path"] = s.urdf_package.empty() ? py::object(py::str(s.resolved_urdf_path())) : py::object(py::none());
-          d["urdf_package"] = s.urdf_package;
+          d["urdf_path"] = s.urdf_package.name.empty() ? py::object(py::str(s.resolved_urdf_path())) : py::object(py::none());
+          d["urdf_package"] = s.urdf_package.name;
           d["urdf_model"] = s.urdf_model;
+          d["urdf_python_module"] = s.urdf_package.python_module;
+          d["urdf_python_getter"] = s.urdf_package.python_getter;
+          d["urdf_install_extra"] = s.urdf_package.install_extra;
           d["num_joints"] = s.joints.size();
           return d;
         },
         py::arg("path"),
         "What Python needs of a robot file (name, gym_name, urdf_path: the URDF resolved against the file's "
-        "folder, or None when [urdf] names a package; urdf_package, urdf_model: that package and its model, "
-        "else ''; num_joints), read and checked; RobotFileError (a ValueError) naming the file, line and field "
-        "if it does not validate.");
+        "folder, or None when [urdf] names a package; urdf_package, urdf_model, urdf_python_module, "
+        "urdf_python_getter, urdf_install_extra: that package, its model and how Python finds it, else ''; "
+        "num_joints), read and checked; RobotFileError (a ValueError) naming the file, line and field if it "
+        "does not validate.");
   m.attr("NOMINAL_POSE_RAD") = Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(
       standing_pose_rad(coman_robot(), coman_joint_signs(), coman_leg_limits()).data(), kJointCount));
 

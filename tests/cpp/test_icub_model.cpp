@@ -16,6 +16,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "cpgwalk/engine/joint_layout.h"
 #include "cpgwalk/engine/leg_kinematics.h"
@@ -97,8 +98,12 @@ TEST(IcubModel, TheRobotFileNamesThePackagesModel) {
   const sim::RobotSpec s = sim::load_robot_file(kIcubFile);
   EXPECT_EQ(s.name, "icub");
   EXPECT_EQ(s.gym_name, "ICub");
-  EXPECT_EQ(s.urdf_package, "icub-models");
+  EXPECT_EQ(s.urdf_package.name, "icub-models");
   EXPECT_EQ(s.urdf_model, "iCubErzelli02");
+  EXPECT_EQ(s.urdf_package.python_module, "icub_models");
+  EXPECT_EQ(s.urdf_package.python_getter, "get_model_file");
+  EXPECT_EQ(s.urdf_package.share_dir, "share/iCub/robots");
+  EXPECT_EQ(s.urdf_package.install_extra, "icub");
   EXPECT_TRUE(s.urdf_path.empty());
   const std::filesystem::path urdf = s.resolved_urdf_path();
   EXPECT_EQ(urdf.filename(), "model.urdf");
@@ -620,25 +625,67 @@ TEST(IcubModelErrors, ABadBoxOrFrameIsRefusedNamingTheField) {
   EXPECT_HAS(no_link, "[collision] boxes: no link 'r_soul'");
 }
 
-TEST(IcubModelErrors, TheUrdfSourceIsAPathOrAKnownPackagesModel) {
-  EXPECT_HAS(robot_file_error("package = \"icub-models\"", "package = \"icub-modles\""),
-             "[urdf] package: 'icub-modles': unknown URDF package 'icub-modles' (known: icub-models)");
+TEST(IcubModelErrors, TheUrdfSourceIsAPathOrAPackagesModelWithEveryFieldChecked) {
+  EXPECT_HAS(robot_file_error("package = \"icub-models\"", "package = \"icub models; rm\""),
+             "edited_icub.toml:19:11: [urdf] package: 'icub models; rm' must be a pip distribution's name");
+  EXPECT_HAS(robot_file_error("package = \"icub-models\"", "package = \"-icub\""),
+             "[urdf] package: '-icub' must be a pip distribution's name");
   EXPECT_HAS(robot_file_error("model = \"iCubErzelli02\"", "model = \"../../etc\""),
              "[urdf] model: '../../etc' must be a model's name, not a path");
   EXPECT_HAS(robot_file_error("model = \"iCubErzelli02\"", "model = \"iCubErzelli02\"\npath = \"x.urdf\""),
              "give either path or package + model, not both");
+  // python_module is imported: an absolute dotted name and nothing else.
+  for (const char* bad : {"os; import sys", ".icub_models", "icub_models.", "icub-models", "icub_models..x", "1cub",
+                          "icub_models/x", "__import__('os')"}) {
+    EXPECT_HAS(robot_file_error("python_module = \"icub_models\"", std::string("python_module = \"") + bad + "\""),
+               std::string("[urdf] python_module: '") + bad + "' must be an absolute module name: ASCII identifiers "
+               "joined by '.' (it is imported)");
+  }
+  (void)edited_icub("python_module = \"icub_models\"", "python_module = \"icub_models.sub_2\"");  // dotted is fine
+  for (const char* bad : {"get_model_file()", "_private", "a.b", "", "9x"}) {
+    const std::string m =
+        robot_file_error("python_getter = \"get_model_file\"", std::string("python_getter = \"") + bad + "\"");
+    EXPECT_HAS(m, "[urdf] python_getter: ");
+    EXPECT_HAS(m, *bad ? "must be a public function's name" : "must not be empty");
+  }
+  // share_dir is joined to each install prefix: it must stay below it.
+  for (const char* bad : {"/usr/share/iCub/robots", "share/../../etc", "share//iCub", "share/iCub/", "./share",
+                          "share\\iCub"}) {
+    // A TOML literal string ('...'): the backslash reaches the parser as it is.
+    EXPECT_HAS(robot_file_error("share_dir = \"share/iCub/robots\"", std::string("share_dir = '") + bad + "'"),
+               std::string("[urdf] share_dir: '") + bad + "' must be a relative path below the install prefix");
+  }
+  EXPECT_HAS(robot_file_error("install_extra = \"icub\"", "install_extra = \"icub] evil[\""),
+             "[urdf] install_extra: 'icub] evil[' must be an extra's name");
+  EXPECT_HAS(robot_file_error("install_extra = \"icub\"", "install_extra = 3"),
+             "[urdf] install_extra: expected a string");
+  // A file that names a package gives every field its two readers need (install_extra is optional).
+  for (const char* field : {"model = \"iCubErzelli02\"", "python_module = \"icub_models\"",
+                            "python_getter = \"get_model_file\"", "share_dir = \"share/iCub/robots\""}) {
+    const std::string key = std::string(field).substr(0, std::string(field).find(' '));
+    EXPECT_HAS(robot_file_error(field, ""), "[urdf] " + key + ": missing (");
+  }
+  EXPECT_TRUE(edited_icub("install_extra = \"icub\"", "").urdf_package.install_extra.empty());
+  // The package's fields are refused beside a path, and alone without a package.
+  EXPECT_HAS(robot_file_error("package = \"icub-models\"", "path = \"x.urdf\""),
+             "[urdf] path: give either path or package + model, not both (model is given too)");
+  EXPECT_HAS(robot_file_error("package = \"icub-models\"", ""),
+             "[urdf] path: missing (the URDF: path = \"...\" relative to this file, or an installed package's model");
+  EXPECT_HAS(robot_file_error("package = \"icub-models\"", "package = \"icub-models\"\nurdf_dir = \"x\""),
+             "[urdf] urdf_dir: unknown field");
 }
 
 TEST(IcubModelErrors, AMissingPackageIsNamedWithItsPipCommandAndWhereItWasLooked) {
   const std::filesystem::path empty = std::filesystem::temp_directory_path() / "cpgwalk_no_icub_models";
   std::filesystem::create_directories(empty);
+  const sim::UrdfPackage icub_models = sim::load_robot_file(kIcubFile).urdf_package;
   try {
-    sim::find_package_urdf("icub-models", "iCubErzelli02", {empty.string()});
+    sim::find_package_urdf(icub_models, "iCubErzelli02", {empty.string()});
     ADD_FAILURE() << "found a URDF in an empty prefix";
   } catch (const std::runtime_error& e) {
     const std::string m = e.what();
     EXPECT_HAS(m, "needs the icub-models package");
-    EXPECT_HAS(m, "pip install 'cpgwalk[icub]'");
+    EXPECT_HAS(m, "pip install 'cpgwalk[icub]' (or pip install icub-models)");
     EXPECT_HAS(m, (empty / "share/iCub/robots/iCubErzelli02/model.urdf").string());
   }
   // A model the package does not have is refused the same way.
@@ -650,6 +697,32 @@ TEST(IcubModelErrors, AMissingPackageIsNamedWithItsPipCommandAndWhereItWasLooked
     EXPECT_HAS(std::string(e.what()), "edited_icub.toml: [urdf]: robot 'icub': the URDF 'iCubNowhere01' needs the icub-models package");
   }
   std::filesystem::remove_all(empty);
+}
+
+TEST(IcubModelErrors, ARobotFileNamingAnotherPackageNeedsNoCode) {
+  // Another (not installed) package, declared in the robot file alone: the parser takes it,
+  // and resolving its URDF names that package, its pip command and where it looked.
+  const std::pair<std::string, std::string> edits[] = {
+      {"\"icub-models\"", "\"acme-robot-models\""},
+      {"\"icub_models\"", "\"acme_robot_models.urdf\""},
+      {"\"get_model_file\"", "\"urdf_of\""},
+      {"\"share/iCub/robots\"", "\"share/acme/robots\""},
+      {"install_extra = \"icub\"", ""}};
+  std::string text = test::robot_file_text("icub");
+  for (const auto& [from, to] : edits) text = test::edited_text(text, from, to);
+  const sim::RobotSpec s = sim::parse_robot_file(text, "acme.toml", CPGWALK_ROBOTS_DIR);
+  EXPECT_EQ(s.urdf_package.name, "acme-robot-models");
+  EXPECT_EQ(s.urdf_package.python_module, "acme_robot_models.urdf");
+  try {
+    (void)s.resolved_urdf_path();
+    ADD_FAILURE() << "found acme-robot-models";
+  } catch (const sim::RobotFileError& e) {
+    const std::string m = e.what();
+    EXPECT_HAS(m, "acme.toml: [urdf]: robot 'icub': the URDF 'iCubErzelli02' needs the acme-robot-models package, "
+                  "which is not installed here: pip install acme-robot-models into the environment");
+    EXPECT_HAS(m, "share/acme/robots/iCubErzelli02/model.urdf");
+    EXPECT_EQ(m.find("cpgwalk["), std::string::npos) << m;  // no extra declared, none offered
+  }
 }
 
 // ---- the URDF reader ----

@@ -11,44 +11,16 @@
 namespace cpgwalk::sim {
 namespace fs = std::filesystem;
 
-namespace {
-
-/// One installable package: its name on PyPI and where its wheel puts a model's URDF.
-struct UrdfPackage {
-  const char* name;
-  const char* data_dir;  // below the prefix; the model's folder is inside it
-  const char* pip_extra;  // the extra of cpgwalk that installs it
-};
-
-// icub-models' wheel installs <prefix>/share/iCub/robots/<model>/model.urdf (its own
-// get_model_file() computes the same path from its module's location).
-constexpr UrdfPackage kPackages[] = {{"icub-models", "share/iCub/robots", "icub"}};
-
-const UrdfPackage* package_named(const std::string& name) {
-  for (const UrdfPackage& p : kPackages) {
-    if (name == p.name) return &p;
-  }
-  return nullptr;
+std::string package_install_command(const UrdfPackage& package) {
+  if (package.install_extra.empty()) return "pip install " + package.name;
+  return "pip install 'cpgwalk[" + package.install_extra + "]' (or pip install " + package.name + ")";
 }
 
-std::string known_list() {
-  std::string s;
-  for (const UrdfPackage& p : kPackages) s += (s.empty() ? "" : ", ") + std::string(p.name);
-  return s;
-}
-
-}  // namespace
-
-std::vector<std::string> known_urdf_packages() {
-  std::vector<std::string> names;
-  for (const UrdfPackage& p : kPackages) names.emplace_back(p.name);
-  return names;
-}
-
-std::string package_urdf_relative_path(const std::string& package, const std::string& model) {
-  const UrdfPackage* p = package_named(package);
-  if (!p) throw std::invalid_argument("unknown URDF package '" + package + "' (known: " + known_list() + ")");
-  return std::string(p->data_dir) + "/" + model + "/model.urdf";
+// <model>/model.urdf is the layout of robotology's wheels (icub-models; its own
+// get_model_file() computes the same path from its module's location); a package laid out
+// otherwise would need a field for it.
+std::string package_urdf_relative_path(const UrdfPackage& package, const std::string& model) {
+  return package.share_dir + "/" + model + "/model.urdf";
 }
 
 std::vector<std::string> default_package_prefixes() {
@@ -71,7 +43,7 @@ std::vector<std::string> default_package_prefixes() {
   return prefixes;
 }
 
-std::string find_package_urdf(const std::string& package, const std::string& model,
+std::string find_package_urdf(const UrdfPackage& package, const std::string& model,
                               const std::vector<std::string>& prefixes) {
   const std::string relative = package_urdf_relative_path(package, model);
   std::string tried;
@@ -81,10 +53,9 @@ std::string find_package_urdf(const std::string& package, const std::string& mod
     if (fs::is_regular_file(file, ec)) return file.string();
     tried += (tried.empty() ? "" : ", ") + file.string();
   }
-  const UrdfPackage& p = *package_named(package);
-  throw std::runtime_error("the URDF '" + model + "' needs the " + package + " package, which is not installed here: " +
-                           "pip install 'cpgwalk[" + p.pip_extra + "]' (or pip install " + package +
-                           ") into the environment that runs this; looked for " +
+  throw std::runtime_error("the URDF '" + model + "' needs the " + package.name +
+                           " package, which is not installed here: " + package_install_command(package) +
+                           " into the environment that runs this; looked for " +
                            (tried.empty() ? relative + " under no existing prefix" : tried));
 }
 

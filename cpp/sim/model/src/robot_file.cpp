@@ -215,7 +215,7 @@ void read_engine(Reader& top, RobotSpec& spec) {
 }  // namespace
 
 std::string RobotSpec::resolved_urdf_path() const {
-  if (!urdf_package.empty()) {
+  if (!urdf_package.name.empty()) {
     try {
       return find_package_urdf(urdf_package, urdf_model, default_package_prefixes());
     } catch (const std::runtime_error& e) {

@@ -16,7 +16,95 @@ namespace {
 
 /// A model name is a folder of the package, never a path out of it.
 bool is_plain_name(const std::string& s) {
-  return s.find('/') == std::string::npos && s != "." && s != "..";
+  return s.find('/') == std::string::npos && s.find('\0') == std::string::npos && s != "." && s != "..";
+}
+
+bool is_ascii_alnum(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'); }
+
+/// A pip distribution's or extra's name (PEP 508: letters and digits, with '.', '_' and
+/// '-' inside), so that the pip command a message prints is that and nothing else.
+bool is_distribution_name(const std::string& s) {
+  if (s.empty() || !is_ascii_alnum(s.front()) || !is_ascii_alnum(s.back())) return false;
+  for (char c : s) {
+    if (!is_ascii_alnum(c) && c != '.' && c != '_' && c != '-') return false;
+  }
+  return true;
+}
+
+/// An ASCII Python identifier: [A-Za-z_][A-Za-z0-9_]*.
+bool is_identifier(const std::string& s) {
+  if (s.empty() || (s.front() >= '0' && s.front() <= '9')) return false;
+  for (char c : s) {
+    if (!is_ascii_alnum(c) && c != '_') return false;
+  }
+  return true;
+}
+
+/// Identifiers joined by '.' (icub_models, a.b): what importlib takes as an absolute module
+/// name, with no relative import, path or expression in it.
+bool is_dotted_identifier(const std::string& s) {
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = s.find('.', start);
+    if (!is_identifier(s.substr(start, dot == std::string::npos ? std::string::npos : dot - start))) return false;
+    if (dot == std::string::npos) return true;
+    start = dot + 1;
+  }
+}
+
+/// A path below an install prefix: names joined by '/', none empty, "." or "..", so that it
+/// cannot leave the prefix.
+bool is_relative_path_below(const std::string& s) {
+  if (s.empty() || s.find('\\') != std::string::npos || s.find('\0') != std::string::npos) return false;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t slash = s.find('/', start);
+    const std::string part = s.substr(start, slash == std::string::npos ? std::string::npos : slash - start);
+    if (part.empty() || part == "." || part == "..") return false;
+    if (slash == std::string::npos) return true;
+    start = slash + 1;
+  }
+}
+
+/// [urdf] with package: the fields that find the URDF in an installed package, each checked
+/// (package_urdf.h says what each is for).
+void read_urdf_package(Reader& u, const toml::table& t, RobotSpec& spec) {
+  UrdfPackage& p = spec.urdf_package;
+  p.name = u.string("package", "the pip distribution that provides the URDF, as icub-models");
+  if (!is_distribution_name(p.name)) {
+    u.fail(t.get("package"), "package",
+           "'" + p.name + "' must be a pip distribution's name (ASCII letters and digits, with '.', '_' or '-' "
+           "inside)");
+  }
+  spec.urdf_model = u.string("model", "the package's model name, as iCubErzelli02");
+  if (!is_plain_name(spec.urdf_model)) {
+    u.fail(t.get("model"), "model", "'" + spec.urdf_model + "' must be a model's name, not a path");
+  }
+  p.python_module = u.string("python_module", "the module Python imports to ask the package, as icub_models");
+  if (!is_dotted_identifier(p.python_module)) {
+    u.fail(t.get("python_module"), "python_module",
+           "'" + p.python_module + "' must be an absolute module name: ASCII identifiers joined by '.' (it is "
+           "imported)");
+  }
+  p.python_getter = u.string("python_getter", "the module's function that returns a model's URDF path");
+  if (!is_identifier(p.python_getter) || p.python_getter.front() == '_') {
+    u.fail(t.get("python_getter"), "python_getter",
+           "'" + p.python_getter + "' must be a public function's name: an ASCII identifier not starting with '_'");
+  }
+  p.share_dir = u.string("share_dir", "where the package installs its models below the prefix, as share/iCub/robots");
+  if (!is_relative_path_below(p.share_dir)) {
+    u.fail(t.get("share_dir"), "share_dir",
+           "'" + p.share_dir + "' must be a relative path below the install prefix: names joined by '/', none empty, "
+           "'.' or '..'");
+  }
+  if (u.has("install_extra")) {
+    p.install_extra = u.string("install_extra", "the extra of cpgwalk that installs the package, as icub");
+    if (!is_distribution_name(p.install_extra)) {
+      u.fail(t.get("install_extra"), "install_extra",
+             "'" + p.install_extra + "' must be an extra's name (ASCII letters and digits, with '.', '_' or '-' "
+             "inside)");
+    }
+  }
 }
 
 /// Three numbers in [lo, hi] (an integer is taken too).
@@ -64,25 +152,22 @@ std::string frame_entry(Reader& f, const toml::table& frames, const std::string&
 void read_urdf_source(Reader& top, RobotSpec& spec) {
   const toml::table& t = top.table("urdf");
   Reader u(top.source(), t, "[urdf]");
+  constexpr const char* kPackageFields[] = {"package", "model", "python_module", "python_getter", "share_dir",
+                                            "install_extra"};
   if (u.has("path")) {
-    if (u.has("package") || u.has("model")) {
-      u.fail(t.get("path"), "path", "give either path or package + model, not both");
+    for (const char* key : kPackageFields) {
+      if (u.has(key)) {
+        u.fail(t.get("path"), "path", std::string("give either path or package + model, not both (") + key +
+                                                  " is given too)");
+      }
     }
     spec.urdf_path = u.string("path", "the URDF, relative to this file");
   } else if (u.has("package")) {
-    spec.urdf_package = u.string("package", "an installed package that provides the URDF");
-    try {
-      (void)package_urdf_relative_path(spec.urdf_package, "x");
-    } catch (const std::invalid_argument& e) {
-      u.fail(t.get("package"), "package", "'" + spec.urdf_package + "': " + e.what());
-    }
-    spec.urdf_model = u.string("model", "the package's model name, as iCubErzelli02");
-    if (!is_plain_name(spec.urdf_model)) {
-      u.fail(t.get("model"), "model", "'" + spec.urdf_model + "' must be a model's name, not a path");
-    }
+    read_urdf_package(u, t, spec);
   } else {
-    u.fail(nullptr, "path", "missing (the URDF: path = \"...\" relative to this file, or package = \"" +
-                                known_urdf_packages().front() + "\" with model = \"...\")");
+    u.fail(nullptr, "path", "missing (the URDF: path = \"...\" relative to this file, or an installed package's "
+                            "model: package, model, python_module, python_getter, share_dir and optionally "
+                            "install_extra, as robots/icub.toml)");
   }
   u.finish();
 }

@@ -1,12 +1,14 @@
 // URDFs from installed packages: a robot file may name its URDF as a model of a package
-// ([urdf] package = "icub-models", model = "iCubErzelli02") rather than a path, because the
-// package's license (CC-BY-SA) and size keep its files out of this repository.
+// rather than a path, because the package's license (iCub's: CC-BY-SA) and size keep its
+// files out of this repository. The robot file's [urdf] section declares everything both
+// languages need to find it (robots/icub.toml; robot_file_model.cpp checks each field), so
+// a robot from another package is a robot file and no code.
 //
-// Python resolves the path through the package's own API (cpgwalk.robots, which calls
-// icub_models.get_model_file) and hands it to C++ explicitly. C++ code without Python
-// (cpgwalk-gait, the ctest tests) looks where pip puts the package's data files: pip
-// installs icub-models' data under <prefix>/share/iCub, with <prefix> the environment the
-// package went into, so the search is a list of prefixes.
+// Python resolves the path through the package's own API (cpgwalk.robots calls
+// <python_module>.<python_getter>(model)) and hands it to C++ explicitly. C++ code without
+// Python (cpgwalk-gait, the ctest tests) looks where pip puts the package's data files:
+// <prefix>/<share_dir>/<model>/model.urdf, with <prefix> the environment the package went
+// into, so the search is a list of prefixes.
 #pragma once
 
 #include <string>
@@ -14,13 +16,21 @@
 
 namespace cpgwalk::sim {
 
-/// The packages a robot file's [urdf] package may name, for messages and checks.
-std::vector<std::string> known_urdf_packages();
+/// An installed package that provides URDFs, as a robot file's [urdf] declares it.
+struct UrdfPackage {
+  std::string name;           // the pip distribution ("icub-models"); "" when [urdf] gives a path
+  std::string share_dir;      // below an install prefix, holding <model>/model.urdf ("share/iCub/robots")
+  std::string python_module;  // Python imports it (a dotted identifier: "icub_models") ...
+  std::string python_getter;  // ... and calls <python_module>.<python_getter>(model) for the path
+  std::string install_extra;  // cpgwalk's extra that installs it ("icub"), "" for none
+};
 
-/// The data path of `model` inside a prefix for a known package
-/// ("share/iCub/robots/<model>/model.urdf" for icub-models); throws std::invalid_argument
-/// for an unknown package.
-std::string package_urdf_relative_path(const std::string& package, const std::string& model);
+/// How to install `package`, for missing-package messages: "pip install 'cpgwalk[icub]' (or
+/// pip install icub-models)", or "pip install <name>" for a package with no extra.
+std::string package_install_command(const UrdfPackage& package);
+
+/// The data path of `model` inside a prefix: <share_dir>/<model>/model.urdf.
+std::string package_urdf_relative_path(const UrdfPackage& package, const std::string& model);
 
 /// The prefixes searched, in order: $VIRTUAL_ENV (an activated virtual environment), the
 /// directory above the running executable (<venv>/bin/cpgwalk-gait -> <venv>), $HOME/.local
@@ -29,7 +39,7 @@ std::vector<std::string> default_package_prefixes();
 
 /// The first <prefix>/<package_urdf_relative_path> that is a file. Throws std::runtime_error
 /// naming the package, the model, the pip command and every path tried if there is none.
-std::string find_package_urdf(const std::string& package, const std::string& model,
+std::string find_package_urdf(const UrdfPackage& package, const std::string& model,
                               const std::vector<std::string>& prefixes);
 
 }  // namespace cpgwalk::sim

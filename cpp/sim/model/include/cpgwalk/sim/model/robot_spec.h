@@ -11,6 +11,7 @@
 #include "cpgwalk/engine/leg_kinematics.h"
 #include "cpgwalk/engine/walk_command.h"
 #include "cpgwalk/sim/model/articulated_model.h"
+#include "cpgwalk/sim/model/package_urdf.h"
 
 namespace cpgwalk::sim {
 
@@ -37,9 +38,10 @@ struct RobotSpec {
   std::string gym_name;   // "Coman" in cpgwalk/Coman-Flat-v0
   std::string urdf_path;  // as written in the file: relative to `directory` unless absolute
   std::string directory;  // the robot file's directory ("" if parsed from text)
-  /// Or the URDF comes from an installed package ([urdf] package, model; urdf_path "").
-  std::string urdf_package;  // "icub-models"
-  std::string urdf_model;    // "iCubErzelli02"
+  /// Or the URDF comes from an installed package ([urdf] package, model, ...; urdf_path ""):
+  /// the package as the file declares it (name "" for a path) and its model.
+  UrdfPackage urdf_package;
+  std::string urdf_model;  // "iCubErzelli02"
   std::string base_link;
   /// What the file changes in the URDF's model: [base] rotation, [lock], [collision] and
   /// the frames [frames] adds (the sole, IMU and torso frame names above may be theirs).
