@@ -12,6 +12,7 @@
 #include "cpgwalk/sim/control/walk_controller.h"
 #include "cpgwalk/sim/model/coman_robot.h"
 #include "cpgwalk/sim/model/engine_robot.h"
+#include "cpgwalk/sim/model/package_urdf.h"
 #include "cpgwalk/sim/model/robot_file.h"
 #include "cpgwalk/sim/model/robot_lookup.h"
 #include "cpgwalk/sim/terrain/scenario.h"
@@ -74,14 +75,15 @@ PYBIND11_MODULE(_core, m) {
           d["urdf_model"] = s.urdf_model;
           d["urdf_python_module"] = s.urdf_package.python_module;
           d["urdf_python_getter"] = s.urdf_package.python_getter;
-          d["urdf_install_extra"] = s.urdf_package.install_extra;
+          d["urdf_install_command"] = s.urdf_package.name.empty() ? "" : package_install_command(s.urdf_package);
           d["num_joints"] = s.joints.size();
           return d;
         },
         py::arg("path"),
         "What Python needs of a robot file (name, gym_name, urdf_path: the URDF resolved against the file's "
         "folder, or None when [urdf] names a package; urdf_package, urdf_model, urdf_python_module, "
-        "urdf_python_getter, urdf_install_extra: that package, its model and how Python finds it, else ''; "
+        "urdf_python_getter, urdf_install_command: that package, its model, how Python finds it and the pip "
+        "command that installs it, else ''; "
         "num_joints), read and checked; RobotFileError (a ValueError) naming the file, line and field if it "
         "does not validate.");
   m.attr("NOMINAL_POSE_RAD") = Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(

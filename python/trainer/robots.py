@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import functools
 import importlib
+import importlib.metadata
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -17,31 +18,62 @@ from .paths import robot_names, robots_dir
 DEFAULT_ROBOT = "coman"
 
 
-# The packages a robot file's [urdf] may take its URDF from: the module to import, the call
-# that returns a model's URDF path, and the extra of cpgwalk that installs the package
-# (pyproject.toml). C++ knows the same packages (cpp/sim/model/src/package_urdf.cpp).
-URDF_PACKAGES = {"icub-models": ("icub_models", "get_model_file", "icub")}
+@dataclass(frozen=True)
+class UrdfPackage:
+    """An installed package that provides URDFs, as a robot file's [urdf] declares it (the C++
+    parser checked each field: cpp/sim/model/src/robot_file_model.cpp)."""
+    name: str        # the pip distribution, 'icub-models'
+    module: str      # imported to ask the package: <module>.<getter>(model) ...
+    getter: str      # ... returns a model's URDF path
+    install: str     # the pip command for messages, C++'s (package_install_command, from install_extra)
 
 
-def package_urdf(package: str, model: str, robot_name: str) -> str:
+def _top_level_modules(dist: importlib.metadata.Distribution) -> set[str]:
+    """The top-level modules an installed distribution's files provide (from its RECORD; data
+    files outside site-packages start with '..')."""
+    names = set((dist.read_text("top_level.txt") or "").split())
+    for f in dist.files or ():
+        first = f.parts[0]
+        if len(f.parts) > 1:
+            if first != ".." and first != "__pycache__" and not first.endswith((".dist-info", ".egg-info", ".data")):
+                names.add(first)
+        elif f.suffix in (".py", ".so", ".pyd"):
+            names.add(first.split(".")[0])
+    return names
+
+
+def package_urdf(package: UrdfPackage, model: str, robot_name: str) -> str:
     """The URDF of `model` in the installed `package`, through the package's own API;
     ValueError naming the robot, the package and the pip command when it is missing or
-    lacks the model."""
-    if package not in URDF_PACKAGES:
-        raise ValueError(f"robot '{robot_name}': unknown URDF package {package!r} (known: {', '.join(URDF_PACKAGES)})")
-    module_name, getter, extra = URDF_PACKAGES[package]
-    install = f"pip install 'cpgwalk[{extra}]' (or pip install {package})"
+    lacks the model. Importing the module runs its code, so only a module that the declared
+    distribution itself installs is imported: a robot file cannot make us import another."""
+    install = package.install
+    missing = (f"robot '{robot_name}' needs the {package.name} package for its URDF {model}, and it is not "
+               f"installed: {install}")
     try:
-        module = importlib.import_module(module_name)
+        dist = importlib.metadata.distribution(package.name)
+    except importlib.metadata.PackageNotFoundError as e:
+        raise ValueError(missing) from e
+    top = package.module.split(".")[0]
+    provided = _top_level_modules(dist)
+    if top not in provided:
+        raise ValueError(f"robot '{robot_name}': [urdf] python_module {package.module!r} is not a module of the "
+                         f"installed {package.name} (it provides: {', '.join(sorted(provided)) or 'none'}); "
+                         "only the declared package's own module is imported")
+    try:
+        module = importlib.import_module(package.module)
     except ImportError as e:
-        raise ValueError(f"robot '{robot_name}' needs the {package} package for its URDF {model}, and it is not "
-                         f"installed: {install}") from e
+        raise ValueError(missing) from e
+    getter = getattr(module, package.getter, None)
+    if not callable(getter):
+        raise ValueError(f"robot '{robot_name}': [urdf] python_getter {package.getter!r} is no function of "
+                         f"{package.module} (the installed {package.name})")
     try:
-        path = Path(getattr(module, getter)(model))
+        path = Path(getter(model))
     except FileNotFoundError as e:
-        raise ValueError(f"robot '{robot_name}': the installed {package} has no model {model!r} ({e})") from e
+        raise ValueError(f"robot '{robot_name}': the installed {package.name} has no model {model!r} ({e})") from e
     if not path.is_file():
-        raise ValueError(f"robot '{robot_name}': {package} names {path} for model {model!r}, which is no file; "
+        raise ValueError(f"robot '{robot_name}': {package.name} names {path} for model {model!r}, which is no file; "
                          f"reinstall it: {install}")
     return str(path)
 
@@ -52,7 +84,7 @@ class Robot:
     name: str        # the file's `name`: what policy files and configs compare
     gym_name: str    # cpgwalk/<gym_name>-Flat-v0
     urdf_file: str | None   # the URDF the file names by path, resolved against its folder
-    urdf_package: str       # or the package ('' for a path) ...
+    urdf_package: UrdfPackage | None  # or the package (None for a path) ...
     urdf_model: str         # ... and its model the URDF comes from
     num_joints: int
 
@@ -80,8 +112,12 @@ def robot(value: str) -> Robot:
     """The robot a value names, its file read and checked (RobotFileError, a ValueError,
     naming the file, line and field if it does not validate)."""
     info = _core.robot_info(str(robot_file_of(value)))
-    return Robot(info["file"], info["name"], info["gym_name"], info["urdf_path"], info["urdf_package"],
-                 info["urdf_model"], int(info["num_joints"]))
+    package = None
+    if info["urdf_package"]:
+        package = UrdfPackage(info["urdf_package"], info["urdf_python_module"], info["urdf_python_getter"],
+                              info["urdf_install_command"])
+    return Robot(info["file"], info["name"], info["gym_name"], info["urdf_path"], package, info["urdf_model"],
+                 int(info["num_joints"]))
 
 
 def robot_help() -> str:
