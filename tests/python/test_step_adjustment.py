@@ -54,3 +54,49 @@ def test_a_results_file_key_is_unchanged_while_it_is_off():
 def test_evaluate_refuses_a_bad_flag_naming_it(field, value, flag):
     with pytest.raises(ValueError, match=flag):
         EvalSettings(**{field: value}).validate()
+
+
+@pytest.mark.parametrize("field, value", [("step_adjustment_gain", 2.5), ("step_adjustment_max_m", 0.0),
+                                          ("step_adjustment_deadband_m", -0.1)])
+def test_a_training_config_refuses_a_bad_step_adjustment_naming_the_field(field, value):
+    from cpgwalk.rl.config import ConfigError, TrainConfig
+    with pytest.raises(ConfigError, match=field) as e:
+        TrainConfig(**{field: value}).validate()
+    assert e.value.field == field
+
+
+def test_a_run_trains_with_the_step_adjustment_it_names():
+    from cpgwalk.rl.config import TrainConfig
+    from cpgwalk.rl.trainer import make_env
+    config = TrainConfig(scenario="a", num_envs=1, push_force_n=300.0,
+                         step_adjustment_gain=0.5, step_adjustment_deadband_m=0.03).validate()
+    env = make_env(config)
+    reference = BatchedEnv("a", 1, 1, config.seed, push_force_n=300.0, step_adjustment_gain=0.5,
+                           step_adjustment_max_m=0.08, step_adjustment_deadband_m=0.03)
+    policy = BaselinePolicy()
+    a, b = env.reset(9), reference.reset(9)
+    for _ in range(150):
+        a, b = env.step(policy(a)).observations, reference.step(policy(b)).observations
+    assert np.array_equal(a, b)
+    off = BatchedEnv("a", 1, 1, config.seed, push_force_n=300.0)
+    c = off.reset(9)
+    for _ in range(150):
+        c = off.step(policy(c)).observations
+    assert not np.array_equal(a, c)
+
+
+def test_evaluate_takes_the_policies_step_adjustment_unless_the_flags_name_one():
+    from cpgwalk.evaluation.settings import PolicySpec, take_policies_defaults
+    trained = PolicySpec("p", BaselinePolicy(), "p.pt", "d1", trained_physics="dt200_rows",
+                         trained_step_adjustment=(0.5, 0.08, 0.03))
+    plain = PolicySpec("q", BaselinePolicy(), "q.pt", "d2", trained_physics="dt200_rows",
+                       trained_step_adjustment=(0.0, 0.08, 0.03))
+    s = EvalSettings().validate()
+    taken = take_policies_defaults(s, [trained], given=set())
+    assert (s.step_adjustment_gain, s.step_adjustment_max_m, s.step_adjustment_deadband_m) == (0.5, 0.08, 0.03)
+    assert any("step adjustment gain 0.5" in t for t in taken)
+    s = EvalSettings().validate()
+    take_policies_defaults(s, [trained], given={"step_adjustment_gain"})
+    assert s.step_adjustment_gain == 0.0  # the flag given (here its default, 0: off) wins
+    with pytest.raises(ValueError, match="different step adjustments"):
+        take_policies_defaults(EvalSettings().validate(), [trained, plain], given=set())

@@ -49,7 +49,7 @@ def eval_settings(args: argparse.Namespace) -> tuple[EvalSettings, dict]:
 
 def _evaluate(args: argparse.Namespace) -> int:
     from ..evaluation.runner import _record_dir_check, evaluate, load_policies
-    from ..evaluation.settings import policies_physics
+    from ..evaluation.settings import take_policies_defaults
     from ..evaluation.table import markdown_table
     settings, given = eval_settings(args)
     flag = typed_flag(args, "num_threads")  # as typed: --num-threads or --threads
@@ -73,11 +73,9 @@ def _evaluate(args: argparse.Namespace) -> int:
         from ..evaluation.distributed import ray_evaluator
         run_eval = ray_evaluator(cmd.ray)
     policies = load_policies(cmd.policy, settings.robot)
-    if "physics_preset" not in given:
-        settings.physics_preset = policies_physics(policies)
+    for taken in take_policies_defaults(settings, policies, given):
         if not cmd.quiet:
-            print(f"cpgwalk evaluate: physics {settings.physics_preset} (the policies' training physics; "
-                  "--physics names another)", file=sys.stderr)
+            print(f"cpgwalk evaluate: {taken}", file=sys.stderr)
     try:
         result = run_eval(policies, settings, num_threads=threads,
                           results=Path(cmd.results) if cmd.results else None,

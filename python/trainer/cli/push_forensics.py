@@ -32,7 +32,7 @@ class PushForensicsCommand:
 def _push_forensics(args: argparse.Namespace) -> int:
     from ..evaluation.push_forensics import collect, markdown, tabulate
     from ..evaluation.runner import load_policies
-    from ..evaluation.settings import policies_physics
+    from ..evaluation.settings import take_policies_defaults
     settings, given = eval_settings(args)
     cmd = settings_from_args(args, PushForensicsCommand)
     if not cmd.out:
@@ -48,8 +48,7 @@ def _push_forensics(args: argparse.Namespace) -> int:
     if cmd.markdown:
         check_output_file(cmd.markdown, "--markdown")
     policies = load_policies(cmd.policy, settings.robot)
-    if "physics_preset" not in given:
-        settings.physics_preset = policies_physics(policies)
+    take_policies_defaults(settings, policies, given)
     result = {"settings": {k: v for k, v in vars(settings).items()}, "cells": []}
     text = []
     for spec in policies:

@@ -28,6 +28,25 @@ def observation_noise(default: float, *, aliases: Sequence[str] = (), name: str 
     return setting(default, help=_NOISE_HELP, aliases=aliases, name=name)
 
 
+# The engine's opt-in step adjustment (engine::StepAdjustment; docs/design/step_adjustment.md).
+STEP_ADJUSTMENT_FIELDS = ("step_adjustment_gain", "step_adjustment_max_m", "step_adjustment_deadband_m")
+
+
+def step_adjustment_gain(default: float) -> Any:
+    return setting(default, help="the engine's capture-point step adjustment: the swing foot lands this fraction "
+                   "of the tilt-estimated capture point's excess over the deadband away from its plan (0: off, "
+                   "the paper's engine; docs/design/step_adjustment.md)")
+
+
+def step_adjustment_max_m(default: float) -> Any:
+    return setting(default, help="largest step adjustment per axis (m)")
+
+
+def step_adjustment_deadband_m(default: float) -> Any:
+    return setting(default, help="capture-point deviation (m, per axis) the step adjustment ignores: a gait's "
+                   "own sway tilts the torso too")
+
+
 def seed(default: int, *, of: str, aliases: Sequence[str] = ()) -> Any:
     """of: what the seed decides, e.g. "the episode (terrain, pushes, noise)"."""
     return setting(default, help=f"seed of {of}", kind="seed", aliases=aliases)

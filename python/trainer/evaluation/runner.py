@@ -48,7 +48,7 @@ Z95 = 1.96  # normal approximation of the 95 % confidence interval: Z95 * s / sq
 
 def load_policies(names: Sequence[str], robot: str = DEFAULT_ROBOT) -> list[PolicySpec]:
     """The policies by name, each checked to be trained on `robot` (a robot value)."""
-    from ..rl.policy_file import load_policy, trained_physics
+    from ..rl.policy_file import load_policy, trained_physics, trained_step_adjustment
     out = []
     for name in dict.fromkeys(names):
         if name != "baseline":
@@ -56,7 +56,8 @@ def load_policies(names: Sequence[str], robot: str = DEFAULT_ROBOT) -> list[Poli
             torch.set_num_threads(1)
         policy, source = load_policy(name, robot)
         digest = "baseline" if name == "baseline" else hashlib.sha256(Path(source).read_bytes()).hexdigest()
-        out.append(PolicySpec(name, policy, source, digest, trained_physics=trained_physics(policy)))
+        out.append(PolicySpec(name, policy, source, digest, trained_physics=trained_physics(policy),
+                              trained_step_adjustment=trained_step_adjustment(policy)))
     return out
 
 

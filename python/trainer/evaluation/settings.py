@@ -15,7 +15,8 @@ from ..envs import MAX_ENVS, MAX_STEP_ADJUSTMENT_GAIN, MAX_STEP_ADJUSTMENT_M
 from ..envs.registry import DEFAULT_PHYSICS_PRESET, PHYSICS_PRESETS, PRE_PRESET_PHYSICS, SCENARIO_HELP, SCENARIO_LETTERS
 from ..paths import POLICY_NAMES
 from ..settings import setting
-from ..envs.shared_settings import observation_noise, robot as robot_setting
+from ..envs.shared_settings import (STEP_ADJUSTMENT_FIELDS, observation_noise, robot as robot_setting,
+                                   step_adjustment_deadband_m, step_adjustment_gain, step_adjustment_max_m)
 from ..robots import DEFAULT_ROBOT, robot
 
 
@@ -53,15 +54,10 @@ class EvalSettings:
                                   "settings before presets); not given, `cpgwalk evaluate` takes the one the "
                                   "policies were trained under (`policies_physics`), this default for the "
                                   "baseline alone")
-    step_adjustment_gain: float = setting(0.0, help="the engine's capture-point step adjustment: the swing foot "
-                                          "lands this fraction of the capture point of the tilt-estimated COM "
-                                          "deviation away from its plan (0: off, the engine every policy was "
-                                          f"trained on; at most {MAX_STEP_ADJUSTMENT_GAIN:g}; "
-                                          "docs/design/step_adjustment.md)")
-    step_adjustment_max_m: float = setting(0.08, help="largest step adjustment per axis (m), at most "
-                                           f"{MAX_STEP_ADJUSTMENT_M:g}")
-    step_adjustment_deadband_m: float = setting(0.03, help="capture-point deviation (m, per axis) the step "
-                                                "adjustment ignores: a gait's own sway tilts the torso too")
+    # Not given, `cpgwalk evaluate` takes the policies' training setting (`policies_step_adjustment`).
+    step_adjustment_gain: float = step_adjustment_gain(0.0)
+    step_adjustment_max_m: float = step_adjustment_max_m(0.08)
+    step_adjustment_deadband_m: float = step_adjustment_deadband_m(0.03)
 
     def validate(self) -> "EvalSettings":
         try:
@@ -154,7 +150,8 @@ class EvalSettings:
             del d["robot"]
         if d["step_adjustment_gain"] == 0:
             # Off, as every results file written before the adjustment existed: the same key.
-            del d["step_adjustment_gain"], d["step_adjustment_max_m"], d["step_adjustment_deadband_m"]
+            for k in STEP_ADJUSTMENT_FIELDS:
+                del d[k]
         return d
 
 
@@ -178,6 +175,8 @@ class PolicySpec:
     source: str          # the file it came from, or 'baseline'
     digest: str          # sha256 of the file ('baseline' for the baseline)
     trained_physics: Optional[str] = None  # the preset its training ended under; None: the baseline
+    # Its training's step adjustment (gain, max_m, deadband_m); None: the baseline.
+    trained_step_adjustment: Optional[tuple[float, float, float]] = None
 
     @property
     def is_baseline(self) -> bool:
@@ -196,6 +195,36 @@ def policies_physics(policies: Sequence[PolicySpec]) -> str:
                          + ", ".join(f"{n}: {t}" for n, t in trained.items())
                          + f"); name the one to evaluate under (one of {', '.join(PHYSICS_PRESETS)})")
     return presets.pop() if presets else DEFAULT_PHYSICS_PRESET
+
+
+def take_policies_defaults(settings: EvalSettings, policies: Sequence[PolicySpec], given) -> list[str]:
+    """What the policies decide unless the command line did: the physics preset and the
+    step adjustment they were trained under. Returns what was taken, for the user."""
+    taken = []
+    if "physics_preset" not in given:
+        settings.physics_preset = policies_physics(policies)
+        taken.append(f"physics {settings.physics_preset} (the policies' training physics; --physics names another)")
+    if not set(given) & set(STEP_ADJUSTMENT_FIELDS):
+        trained = policies_step_adjustment(policies)
+        if trained is not None and trained[0] > 0:
+            settings.step_adjustment_gain, settings.step_adjustment_max_m, settings.step_adjustment_deadband_m = trained
+            taken.append(f"step adjustment gain {trained[0]:g}, max {trained[1]:g} m, deadband {trained[2]:g} m (the "
+                         "policies' training; --step-adjustment-gain 0 turns it off)")
+    return taken
+
+
+def policies_step_adjustment(policies: Sequence[PolicySpec]) -> Optional[tuple[float, float, float]]:
+    """The engine's step adjustment (gain, max_m, deadband_m) when none is given: the trained
+    policies' (a policy meets the engine it learned on); None for the baseline alone (the
+    flags' defaults: off). Policies trained with different ones need it named."""
+    trained = {p.name: p.trained_step_adjustment for p in policies if p.trained_step_adjustment is not None}
+    settings = set(trained.values())
+    if len(settings) > 1:
+        raise ValueError("--step-adjustment-gain: the policies were trained with different step adjustments ("
+                         + ", ".join(f"{n}: gain {t[0]:g}, max {t[1]:g} m, deadband {t[2]:g} m"
+                                     for n, t in trained.items())
+                         + "); name the one to evaluate with")
+    return settings.pop() if settings else None
 
 
 def short_names(policies: Sequence[str]) -> dict[str, str]:

@@ -8,10 +8,11 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..envs import MAX_ENVS, MAX_THREADS
+from ..envs import MAX_ENVS, MAX_STEP_ADJUSTMENT_GAIN, MAX_STEP_ADJUSTMENT_M, MAX_THREADS
 from ..envs.registry import DEFAULT_PHYSICS_PRESET, PHYSICS_PRESETS, SCENARIO_HELP, SCENARIO_LETTERS
 from ..settings import setting
-from ..envs.shared_settings import observation_noise, robot as robot_setting
+from ..envs.shared_settings import (observation_noise, robot as robot_setting, step_adjustment_deadband_m,
+                                   step_adjustment_gain, step_adjustment_max_m)
 from ..robots import robot
 
 ALGORITHMS = ("ppo", "ppo+msl", "ppo+psl")
@@ -73,6 +74,9 @@ class TrainConfig:
                                             "push, per push")
     physics_preset: str = setting(DEFAULT_PHYSICS_PRESET, help="physics preset (solver settings)",
                                   choices=PHYSICS_PRESETS)
+    step_adjustment_gain: float = step_adjustment_gain(0.0)
+    step_adjustment_max_m: float = step_adjustment_max_m(0.08)
+    step_adjustment_deadband_m: float = step_adjustment_deadband_m(0.03)
     # PPO
     learning_rate: float = setting(3e-4, help="Adam step size", aliases=["--lr"])
     lr_schedule: str = setting("constant", help="constant, linear (to 0 at the end) or kl (KL-adaptive)",
@@ -203,6 +207,9 @@ class TrainConfig:
         if self.push_interval_jitter_s == 4:
             bad("push_interval_jitter_s", "must be in [0, 4) (s; pushes come every 4 s on average)")
         number("push_force_min_fraction", 0, 1)
+        number("step_adjustment_gain", 0, MAX_STEP_ADJUSTMENT_GAIN)
+        number("step_adjustment_max_m", 0, MAX_STEP_ADJUSTMENT_M, open_lo=True)
+        number("step_adjustment_deadband_m", 0, MAX_STEP_ADJUSTMENT_M)
         number("push_curriculum_max_n", 0, 10_000)
         number("push_curriculum_step_n", 0, 10_000, open_lo=True)
         number("push_curriculum_target", 0, 1, open_lo=True)

@@ -110,6 +110,15 @@ def trained_physics(policy) -> str | None:
     return policy.config.physics_preset if isinstance(policy, LoadedPolicy) else None
 
 
+def trained_step_adjustment(policy) -> tuple[float, float, float] | None:
+    """The engine's step adjustment (gain, max_m, deadband_m) a loaded policy was trained with
+    (off, gain 0, for every policy from before it existed); None for the baseline."""
+    if not isinstance(policy, LoadedPolicy):
+        return None
+    c = policy.config
+    return (float(c.step_adjustment_gain), float(c.step_adjustment_max_m), float(c.step_adjustment_deadband_m))
+
+
 def load_policy(name: str, robot_value: str = DEFAULT_ROBOT):
     """A policy by name: 'baseline' (the walk engine alone), a shipped policy's name
     (paths.SHIPPED_POLICIES) or a policy file's path, to run on the robot `robot_value` (a

@@ -61,7 +61,10 @@ def make_env(config: TrainConfig):
                       seed=config.seed, max_episode_s=config.max_episode_s,
                       observation_noise=config.observation_noise, push_force_n=config.push_force_n,
                       push_interval_jitter_s=config.push_interval_jitter_s,
-                      push_force_min_fraction=config.push_force_min_fraction, physics_preset=config.physics_preset)
+                      push_force_min_fraction=config.push_force_min_fraction, physics_preset=config.physics_preset,
+                      step_adjustment_gain=config.step_adjustment_gain,
+                      step_adjustment_max_m=config.step_adjustment_max_m,
+                      step_adjustment_deadband_m=config.step_adjustment_deadband_m)
 
 
 def check_resumable(run_dir: Path, config: TrainConfig, checkpoint_config: dict) -> None:
