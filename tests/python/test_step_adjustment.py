@@ -2,6 +2,8 @@
 flags. Off (the default) changes nothing, not even a results file's key; on, it changes the
 episode of a push; bad values are refused with the option named before any episode runs.
 The engine's own geometry is tested in C++ (tests/cpp/test_step_adjustment.cpp)."""
+import json
+
 import numpy as np
 import pytest
 
@@ -100,3 +102,16 @@ def test_evaluate_takes_the_policies_step_adjustment_unless_the_flags_name_one()
     assert s.step_adjustment_gain == 0.0  # the flag given (here its default, 0: off) wins
     with pytest.raises(ValueError, match="different step adjustments"):
         take_policies_defaults(EvalSettings().validate(), [trained, plain], given=set())
+
+
+def test_play_runs_the_engine_with_the_adjustment_it_is_given(capsys):
+    from cpgwalk.cli import main
+    common = ["play", "--policy", "baseline", "--scenario", "a", "--seconds", "6", "--push-force-n", "300",
+              "--seed", "2", "--json"]
+    assert main(common) == 0
+    off = json.loads(capsys.readouterr().out)
+    assert off["step_adjustment"] is None
+    assert main(common + ["--step-adjustment-gain", "0.5"]) == 0
+    on = json.loads(capsys.readouterr().out)
+    assert on["step_adjustment"] == {"gain": 0.5, "max_m": 0.08, "deadband_m": 0.03}
+    assert (on["path_m"], on["reward"]) != (off["path_m"], off["reward"])

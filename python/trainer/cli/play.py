@@ -13,7 +13,8 @@ from ..envs.registry import DEFAULT_PHYSICS_PRESET
 from ..files import check_distinct, check_output_file
 from ..settings import setting
 from ..envs.shared_settings import (json_output, observation_noise, physics_preset, policy, push_force_n, robot,
-                                    scenario, seconds, seed)
+                                   step_adjustment_deadband_m, step_adjustment_gain, step_adjustment_max_m,
+                                   scenario, seconds, seed)
 from .common import policy_file
 from .flags import add_settings_flags, apply_defaults
 from ..progress import ProgressBar
@@ -31,6 +32,10 @@ class PlayCommand:
     replay: Optional[str] = setting(None, help="write a self-contained HTML replay of the episode here")
     physics_preset: Optional[str] = physics_preset(None, aliases=["--physics"], detail="not given: the one the "
                                                    f"policy was trained under, {DEFAULT_PHYSICS_PRESET} for the baseline")
+    # Not given: the policy's training setting (off for every shipped policy and the baseline).
+    step_adjustment_gain: Optional[float] = step_adjustment_gain(None)
+    step_adjustment_max_m: float = step_adjustment_max_m(0.08)
+    step_adjustment_deadband_m: float = step_adjustment_deadband_m(0.03)
     json: bool = json_output()
 
 
@@ -38,8 +43,10 @@ def human_summary(s: dict) -> str:
     """The episode in a few sentences."""
     pushes = f", pushed with {s['push_force_n']:g} N every 4 s" if s["push_force_n"] else ""
     noise = f", observation noise ±{100 * s['observation_noise']:g} %" if s["observation_noise"] else ""
+    sa = s.get("step_adjustment")
+    adjusted = f", the engine's step adjustment at gain {sa['gain']:g}" if sa else ""
     lines = [f"Played policy {s['policy']} in scenario {s['scenario']} (seed {s['seed']}, physics "
-             f"{s['physics_preset']}{pushes}{noise})."]
+             f"{s['physics_preset']}{pushes}{noise}{adjusted})."]
     if s["fell"]:
         lines.append(f"COMAN fell after {s['episode_s']:.1f} s ({s['fall_reason']}).")
     else:
@@ -71,7 +78,7 @@ class EpisodeProgress:
 
 
 def _play(args: argparse.Namespace) -> int:
-    from ..rl.policy_file import load_policy, trained_physics
+    from ..rl.policy_file import load_policy, trained_physics, trained_step_adjustment
     from ..viz.play import play_episode
     apply_defaults(args, PlayCommand)
     check_distinct({"--replay": args.replay}, {"--policy": policy_file(args.policy)})
@@ -79,15 +86,21 @@ def _play(args: argparse.Namespace) -> int:
         check_output_file(args.replay, "--replay")  # before the episode, not after it
     policy_, label = load_policy(args.policy, args.robot)
     physics = args.physics_preset or trained_physics(policy_) or DEFAULT_PHYSICS_PRESET
+    adjust = trained_step_adjustment(policy_)
+    if args.step_adjustment_gain is not None:
+        adjust = (args.step_adjustment_gain, args.step_adjustment_max_m, args.step_adjustment_deadband_m)
     progress = EpisodeProgress(args.seconds)
     try:
         summary = play_episode(policy_, args.scenario, seconds=args.seconds, seed=args.seed,
                                push_force_n=args.push_force_n, observation_noise=args.observation_noise,
-                               replay=args.replay, physics_preset=physics, progress=progress, robot=args.robot)
+                               replay=args.replay, physics_preset=physics, progress=progress, robot=args.robot,
+                               step_adjustment=adjust)
         progress(summary["episode_s"], last=True)  # where it ended, if between two redraws
     finally:
         progress.close()
     summary["policy"] = label
+    summary["step_adjustment"] = None if adjust is None or adjust[0] == 0 else dict(
+        zip(("gain", "max_m", "deadband_m"), adjust))
     print(json.dumps(summary, indent=2) if args.json else human_summary(summary))
     return 0
 

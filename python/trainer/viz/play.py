@@ -13,13 +13,19 @@ from ..robots import DEFAULT_ROBOT
 def play_episode(policy: Callable[[np.ndarray], np.ndarray], scenario: str, seconds: float = 30.0,
                  seed: int = 0, push_force_n: float = 0.0, observation_noise: float = 0.0,
                  replay: Optional[str] = None, physics_preset: str = DEFAULT_PHYSICS_PRESET,
-                 progress: Optional[Callable[[float], None]] = None, robot: str = DEFAULT_ROBOT) -> dict:
+                 progress: Optional[Callable[[float], None]] = None, robot: str = DEFAULT_ROBOT,
+                 step_adjustment: Optional[tuple[float, float, float]] = None) -> dict:
     """One episode of `robot` (a name or a robot file); `progress`, if given, is told the
-    episode's simulated seconds after each step."""
+    episode's simulated seconds after each step; `step_adjustment`: the engine's (gain,
+    max_m, deadband_m), None: off."""
     if not seconds > 0:
         raise ValueError(f"seconds must be > 0, got {seconds}")
+    adjust = {}
+    if step_adjustment is not None:
+        adjust = dict(zip(("step_adjustment_gain", "step_adjustment_max_m", "step_adjustment_deadband_m"),
+                          step_adjustment))
     env = BatchedEnv(scenario, 1, 1, seed, robot=robot, max_episode_s=float(seconds), push_force_n=push_force_n,
-                     observation_noise=observation_noise, physics_preset=physics_preset)
+                     observation_noise=observation_noise, physics_preset=physics_preset, **adjust)
     obs = env.reset(seed)
     recorder = None
     if replay:
