@@ -16,10 +16,10 @@ def test_fisher_exact_matches_published_values(table, p):
     assert sc.fisher_exact(*table) == pytest.approx(p, abs=5e-5)
 
 
-def _file(path, episodes_by_policy, seed=123):
-    lines = [{"type": "header", "format": "cpgwalk-evaluation-1",
-              "settings": {"noise": 0.1, "cap_s": 1000.0, "seed": seed, "num_envs": 4, "chunk_episodes": 8,
-                           "push_interval_s": 4.0, "push_duration_s": 0.025, "physics_preset": "dt200_rows"}}]
+def _file(path, episodes_by_policy, seed=123, engine=None):
+    settings = {"noise": 0.1, "cap_s": 1000.0, "seed": seed, "num_envs": 4, "chunk_episodes": 8,
+                "push_interval_s": 4.0, "push_duration_s": 0.025, "physics_preset": "dt200_rows", **(engine or {})}
+    lines = [{"type": "header", "format": "cpgwalk-evaluation-1", "settings": settings}]
     for policy, durations in episodes_by_policy.items():
         eps = [{"index": i, "duration_s": d, "reward": 0.5 * d, "capped": d == 1000.0,
                 "fall_reason": None if d == 1000.0 else "base tilted too far"} for i, d in enumerate(durations)]
@@ -56,6 +56,19 @@ def test_a_name_given_to_other_bytes_is_another_policy(tmp_path, capsys):
     old, new = "robust@" + ("robust" * 2)[:8], "robust@ffffffff"
     assert set(rows) == {"ref", old, new}
     assert "| 2 | 100.0 +- 0.0 |" in rows[old] and "| 2 | 300.0 +- 0.0 |" in rows[new]
+
+
+def test_the_same_policy_with_the_step_adjustment_is_another_line(tmp_path, capsys):
+    """The same bytes and episode seeds on an engine with the step adjustment: compared with
+    themselves without it, not merged into (or dropped from) one cell."""
+    off = _file(tmp_path / "off.jsonl", {"robust": [100.0, 200.0]})
+    adjusted = {"step_adjustment_gain": 0.5, "step_adjustment_max_m": 0.08, "step_adjustment_deadband_m": 0.03}
+    on = _file(tmp_path / "on.jsonl", {"robust": [400.0, 600.0]}, engine=adjusted)
+    assert sc.main(["--reference", "robust", off, on]) == 0  # the whole label names the one without
+    rows = {line.split(" | ")[1]: line for line in capsys.readouterr().out.splitlines() if line.startswith("| (a)")}
+    assert set(rows) == {"robust", "robust+step adjustment 0.5/0.03"}
+    assert "(reference)" in rows["robust"]
+    assert "| 2 | 500.0 +- " in rows["robust+step adjustment 0.5/0.03"]
 
 
 def test_refusals_name_the_problem(tmp_path, capsys):

@@ -20,7 +20,10 @@ highest geometric mean over the full set of cells.
 A policy is its file's bytes: a name that the files give to different bytes (a shipped
 name whose file was replaced) is two policies, NAME@ and the start of each one's sha256.
 The files must share their result-affecting settings (robot, seed, cap, noise, physics...):
-episodes of different settings are not samples of one cell.
+episodes of different settings are not samples of one cell. The engine's step adjustment is
+the exception: it is part of what is compared, so a policy run with it is another line,
+NAME+step adjustment GAIN/DEADBAND (the same bytes with and without it, on the same episodes'
+seeds). A --reference string that is a policy's whole label picks that one.
 """
 from __future__ import annotations
 
@@ -31,6 +34,7 @@ import math
 import sys
 from pathlib import Path
 
+from ..envs.shared_settings import STEP_ADJUSTMENT_FIELDS
 from ..robots import DEFAULT_ROBOT
 from ..settings import setting
 from ..settings_flags import add_settings_flags, apply_defaults
@@ -39,6 +43,12 @@ from .stats import fisher_exact, sign_test, welch
 Z95 = 1.96
 SETTINGS_THAT_MATTER = ("noise", "cap_s", "seed", "push_interval_s", "push_duration_s", "physics_preset",
                         "num_envs", "chunk_episodes")
+
+
+def _engine_label(settings: dict) -> str:
+    """'' for the paper's engine; '+step adjustment G/D' for a file run with the adjustment."""
+    gain, _, deadband = (settings.get(k) for k in STEP_ADJUSTMENT_FIELDS)
+    return f"+step adjustment {gain:g}/{deadband:g}" if gain else ""
 
 
 def read_episodes(paths: list[str]) -> tuple[dict, dict]:
@@ -65,15 +75,16 @@ def read_episodes(paths: list[str]) -> tuple[dict, dict]:
         elif settings != shared:
             diff = {k: (shared[k], settings[k]) for k in settings if settings[k] != shared[k]}
             raise ValueError(f"{path}: other settings than {paths[0]} ({diff}): not one sample per cell")
-        records += [rec for rec in map(json.loads, lines[1:]) if rec.get("type") == "chunk"]
+        engine = _engine_label(header["settings"])
+        records += [(engine, rec) for rec in map(json.loads, lines[1:]) if rec.get("type") == "chunk"]
     digests: dict[str, set] = {}
-    for rec in records:
+    for _, rec in records:
         digests.setdefault(rec["policy"], set()).add(rec["policy_sha256"])
-    for rec in records:
+    for engine, rec in records:
         name = rec["policy"]
-        label = name if len(digests[name]) == 1 else f"{name}@{rec['policy_sha256'][:8]}"
+        label = (name if len(digests[name]) == 1 else f"{name}@{rec['policy_sha256'][:8]}") + engine
         for e in rec["episodes"]:
-            key = (rec["policy_sha256"], rec["scenario"], rec["force_n"], e["index"])
+            key = (rec["policy_sha256"], engine, rec["scenario"], rec["force_n"], e["index"])
             if key in seen:
                 continue
             seen.add(key)
@@ -98,8 +109,10 @@ def _p(p: float) -> str:
 
 
 def _reference(cells: dict, reference: str) -> str:
-    """The one policy whose name contains the string."""
+    """The policy the string names whole, else the one policy whose name contains it."""
     policies = sorted({p for by_policy in cells.values() for p in by_policy})
+    if reference in policies:
+        return reference
     matches = [p for p in policies if reference in p]
     if len(matches) != 1:
         raise ValueError(f"--reference {reference!r} matches {len(matches)} policies ({matches or 'none'}) "
