@@ -34,7 +34,7 @@ import math
 import sys
 from pathlib import Path
 
-from ..envs.shared_settings import STEP_ADJUSTMENT_FIELDS
+from ..envs.batched import STEP_ADJUSTMENT_FIELDS
 from ..robots import DEFAULT_ROBOT
 from ..settings import setting
 from ..settings_flags import add_settings_flags, apply_defaults

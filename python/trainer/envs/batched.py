@@ -32,10 +32,13 @@ MAX_STEP_ADJUSTMENT_M: float = _core.MAX_STEP_ADJUSTMENT_M
 # The learner's policy as the C++ rollout evaluates it (BatchedEnv.rollout; rl/cpp_rollout.py builds it).
 RolloutPolicy = _core.RolloutPolicy
 # The keyword options of BatchedEnv (and of the Gymnasium envs, which pass them on).
+# The engine's step adjustment (engine::StepAdjustment), in the order (gain, max_m, deadband_m)
+# that a policy file's trained setting and play's argument give them.
+STEP_ADJUSTMENT_FIELDS = ("step_adjustment_gain", "step_adjustment_max_m", "step_adjustment_deadband_m")
 ENV_OPTIONS = ("robot", "model_path", "max_episode_s", "observation_noise", "push_force_n", "push_interval_s",
                "push_duration_s", "engine_updates_per_step", "residual_cutoff_hz", "physics_preset",
                "push_interval_jitter_s", "push_force_min_fraction", "push_fall_window_s", "record_pushes",
-               "step_adjustment_gain", "step_adjustment_max_m", "step_adjustment_deadband_m")
+               *STEP_ADJUSTMENT_FIELDS)
 
 
 def check_options(where: str, options: dict) -> None:

@@ -28,8 +28,8 @@ def observation_noise(default: float, *, aliases: Sequence[str] = (), name: str 
     return setting(default, help=_NOISE_HELP, aliases=aliases, name=name)
 
 
-# The engine's opt-in step adjustment (engine::StepAdjustment; docs/design/step_adjustment.md).
-STEP_ADJUSTMENT_FIELDS = ("step_adjustment_gain", "step_adjustment_max_m", "step_adjustment_deadband_m")
+# The engine's opt-in step adjustment (engine::StepAdjustment; docs/design/step_adjustment.md):
+# each setting is the env option of its name (batched.STEP_ADJUSTMENT_FIELDS).
 
 
 def step_adjustment_gain(default: float) -> Any:

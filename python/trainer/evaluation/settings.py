@@ -15,7 +15,8 @@ from ..envs import MAX_ENVS, MAX_STEP_ADJUSTMENT_GAIN, MAX_STEP_ADJUSTMENT_M
 from ..envs.registry import DEFAULT_PHYSICS_PRESET, PHYSICS_PRESETS, PRE_PRESET_PHYSICS, SCENARIO_HELP, SCENARIO_LETTERS
 from ..paths import POLICY_NAMES
 from ..settings import setting
-from ..envs.shared_settings import (STEP_ADJUSTMENT_FIELDS, observation_noise, robot as robot_setting,
+from ..envs.batched import STEP_ADJUSTMENT_FIELDS
+from ..envs.shared_settings import (observation_noise, robot as robot_setting,
                                    step_adjustment_deadband_m, step_adjustment_gain, step_adjustment_max_m)
 from ..robots import DEFAULT_ROBOT, robot
 
@@ -183,18 +184,34 @@ class PolicySpec:
         return self.name == "baseline"
 
 
+def _trained_alike(policies: Sequence[PolicySpec], attr: str, refusal: str, show: Callable[[object], str]):
+    """The one value of `attr` the trained policies share (None for the baseline alone);
+    ValueError `refusal`, each policy's value shown, when they differ: the rows of one
+    table share their engine and physics."""
+    trained = {p.name: getattr(p, attr) for p in policies if getattr(p, attr) is not None}
+    values = set(trained.values())
+    if len(values) > 1:
+        raise ValueError(refusal.format(", ".join(f"{n}: {show(t)}" for n, t in trained.items())))
+    return values.pop() if values else None
+
+
 def policies_physics(policies: Sequence[PolicySpec]) -> str:
     """The physics preset an evaluation runs under when none is given: the one the trained
     policies were trained under at the end of their training (a policy meets the solver it
-    learned on), the default preset for the baseline alone. Policies trained under different
-    presets need one named: the rows of one table share their physics."""
-    trained = {p.name: p.trained_physics for p in policies if p.trained_physics is not None}
-    presets = set(trained.values())
-    if len(presets) > 1:
-        raise ValueError("--physics-preset: the policies were trained under different physics presets ("
-                         + ", ".join(f"{n}: {t}" for n, t in trained.items())
-                         + f"); name the one to evaluate under (one of {', '.join(PHYSICS_PRESETS)})")
-    return presets.pop() if presets else DEFAULT_PHYSICS_PRESET
+    learned on), the default preset for the baseline alone."""
+    preset = _trained_alike(policies, "trained_physics", "--physics-preset: the policies were trained under "
+                            "different physics presets ({}); name the one to evaluate under (one of "
+                            + ", ".join(PHYSICS_PRESETS) + ")", str)
+    return preset or DEFAULT_PHYSICS_PRESET
+
+
+def policies_step_adjustment(policies: Sequence[PolicySpec]) -> Optional[tuple[float, float, float]]:
+    """The engine's step adjustment (gain, max_m, deadband_m) when none is given: the trained
+    policies' (a policy meets the engine it learned on); None for the baseline alone (the
+    flags' defaults: off)."""
+    return _trained_alike(policies, "trained_step_adjustment", "--step-adjustment-gain: the policies were trained "
+                          "with different step adjustments ({}); name the one to evaluate with",
+                          lambda t: f"gain {t[0]:g}, max {t[1]:g} m, deadband {t[2]:g} m")
 
 
 def take_policies_defaults(settings: EvalSettings, policies: Sequence[PolicySpec], given) -> list[str]:
@@ -211,20 +228,6 @@ def take_policies_defaults(settings: EvalSettings, policies: Sequence[PolicySpec
             taken.append(f"step adjustment gain {trained[0]:g}, max {trained[1]:g} m, deadband {trained[2]:g} m (the "
                          "policies' training; --step-adjustment-gain 0 turns it off)")
     return taken
-
-
-def policies_step_adjustment(policies: Sequence[PolicySpec]) -> Optional[tuple[float, float, float]]:
-    """The engine's step adjustment (gain, max_m, deadband_m) when none is given: the trained
-    policies' (a policy meets the engine it learned on); None for the baseline alone (the
-    flags' defaults: off). Policies trained with different ones need it named."""
-    trained = {p.name: p.trained_step_adjustment for p in policies if p.trained_step_adjustment is not None}
-    settings = set(trained.values())
-    if len(settings) > 1:
-        raise ValueError("--step-adjustment-gain: the policies were trained with different step adjustments ("
-                         + ", ".join(f"{n}: gain {t[0]:g}, max {t[1]:g} m, deadband {t[2]:g} m"
-                                     for n, t in trained.items())
-                         + "); name the one to evaluate with")
-    return settings.pop() if settings else None
 
 
 def short_names(policies: Sequence[str]) -> dict[str, str]:

@@ -6,6 +6,7 @@ from typing import Callable, Optional
 import numpy as np
 
 from ..envs import FALL_REASONS, BatchedEnv
+from ..envs.batched import STEP_ADJUSTMENT_FIELDS
 from ..envs.registry import DEFAULT_PHYSICS_PRESET
 from ..robots import DEFAULT_ROBOT
 
@@ -22,8 +23,7 @@ def play_episode(policy: Callable[[np.ndarray], np.ndarray], scenario: str, seco
         raise ValueError(f"seconds must be > 0, got {seconds}")
     adjust = {}
     if step_adjustment is not None:
-        adjust = dict(zip(("step_adjustment_gain", "step_adjustment_max_m", "step_adjustment_deadband_m"),
-                          step_adjustment))
+        adjust = dict(zip(STEP_ADJUSTMENT_FIELDS, step_adjustment))
     env = BatchedEnv(scenario, 1, 1, seed, robot=robot, max_episode_s=float(seconds), push_force_n=push_force_n,
                      observation_noise=observation_noise, physics_preset=physics_preset, **adjust)
     obs = env.reset(seed)
