@@ -69,41 +69,30 @@ bool is_relative_path_below(const std::string& s) {
 /// [urdf] with package: the fields that find the URDF in an installed package, each checked
 /// (package_urdf.h says what each is for).
 void read_urdf_package(Reader& u, const toml::table& t, RobotSpec& spec) {
+  // Each field: read, then refused with what it must be unless `ok`.
+  const auto checked = [&](const char* key, const char* what, bool (*ok)(const std::string&), const char* must) {
+    std::string v = u.string(key, what);
+    if (!ok(v)) u.fail(t.get(key), key, "'" + v + "' must be " + must);
+    return v;
+  };
   UrdfPackage& p = spec.urdf_package;
-  p.name = u.string("package", "the pip distribution that provides the URDF, as icub-models");
-  if (!is_distribution_name(p.name)) {
-    u.fail(t.get("package"), "package",
-           "'" + p.name + "' must be a pip distribution's name (ASCII letters and digits, with '.', '_' or '-' "
-           "inside)");
-  }
-  spec.urdf_model = u.string("model", "the package's model name, as iCubErzelli02");
-  if (!is_plain_name(spec.urdf_model)) {
-    u.fail(t.get("model"), "model", "'" + spec.urdf_model + "' must be a model's name, not a path");
-  }
-  p.python_module = u.string("python_module", "the module Python imports to ask the package, as icub_models");
-  if (!is_dotted_identifier(p.python_module)) {
-    u.fail(t.get("python_module"), "python_module",
-           "'" + p.python_module + "' must be an absolute module name: ASCII identifiers joined by '.' (it is "
-           "imported)");
-  }
-  p.python_getter = u.string("python_getter", "the module's function that returns a model's URDF path");
-  if (!is_identifier(p.python_getter) || p.python_getter.front() == '_') {
-    u.fail(t.get("python_getter"), "python_getter",
-           "'" + p.python_getter + "' must be a public function's name: an ASCII identifier not starting with '_'");
-  }
-  p.share_dir = u.string("share_dir", "where the package installs its models below the prefix, as share/iCub/robots");
-  if (!is_relative_path_below(p.share_dir)) {
-    u.fail(t.get("share_dir"), "share_dir",
-           "'" + p.share_dir + "' must be a relative path below the install prefix: names joined by '/', none empty, "
-           "'.' or '..'");
-  }
+  p.name = checked("package", "the pip distribution that provides the URDF, as icub-models", is_distribution_name,
+                   "a pip distribution's name (ASCII letters and digits, with '.', '_' or '-' inside)");
+  spec.urdf_model = checked("model", "the package's model name, as iCubErzelli02", is_plain_name,
+                            "a model's name, not a path");
+  p.python_module = checked("python_module", "the module Python imports to ask the package, as icub_models",
+                            is_dotted_identifier,
+                            "an absolute module name: ASCII identifiers joined by '.' (it is imported)");
+  p.python_getter = checked("python_getter", "the module's function that returns a model's URDF path",
+                            [](const std::string& v) { return is_identifier(v) && v.front() != '_'; },
+                            "a public function's name: an ASCII identifier not starting with '_'");
+  p.share_dir = checked("share_dir", "where the package installs its models below the prefix, as share/iCub/robots",
+                        is_relative_path_below,
+                        "a relative path below the install prefix: names joined by '/', none empty, '.' or '..'");
   if (u.has("install_extra")) {
-    p.install_extra = u.string("install_extra", "the extra of cpgwalk that installs the package, as icub");
-    if (!is_distribution_name(p.install_extra)) {
-      u.fail(t.get("install_extra"), "install_extra",
-             "'" + p.install_extra + "' must be an extra's name (ASCII letters and digits, with '.', '_' or '-' "
-             "inside)");
-    }
+    p.install_extra = checked("install_extra", "the extra of cpgwalk that installs the package, as icub",
+                              is_distribution_name,
+                              "an extra's name (ASCII letters and digits, with '.', '_' or '-' inside)");
   }
 }
 
