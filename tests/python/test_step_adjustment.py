@@ -115,3 +115,13 @@ def test_play_runs_the_engine_with_the_adjustment_it_is_given(capsys):
     on = json.loads(capsys.readouterr().out)
     assert on["step_adjustment"] == {"gain": 0.5, "max_m": 0.08, "deadband_m": 0.03}
     assert (on["path_m"], on["reward"]) != (off["path_m"], off["reward"])
+
+
+def test_a_table_run_with_the_adjustment_says_so(tmp_path):
+    from cpgwalk.cli import main
+    quick = ["evaluate", "--policy", "baseline", "--scenario", "a", "--push-force-n", "0", "--episodes", "1",
+             "--cap-s", "0.2", "--num-envs", "1", "--quiet"]
+    assert main(quick + ["--markdown", str(tmp_path / "on.md"), "--step-adjustment-gain", "0.5"]) == 0
+    assert main(quick + ["--markdown", str(tmp_path / "off.md")]) == 0
+    assert "the engine's step adjustment at gain 0.5, deadband 0.03 m" in (tmp_path / "on.md").read_text()
+    assert "step adjustment" not in (tmp_path / "off.md").read_text()

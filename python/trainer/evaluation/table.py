@@ -128,6 +128,14 @@ def pushes_table(result: dict) -> str:
     return "\n".join(lines) + "\n\n" + legend + "\n"
 
 
+def _engine_note(st: dict) -> str:
+    """The engine's step adjustment when the rows ran with it (every row of one table shares it)."""
+    if not st.get("step_adjustment_gain"):
+        return ""
+    return (f", the engine's step adjustment at gain {st['step_adjustment_gain']:g}, deadband "
+            f"{st['step_adjustment_deadband_m']:g} m, at most {st['step_adjustment_max_m']:g} m")
+
+
 def markdown_table(result: dict) -> str:
     """Table I in the paper's layout: rows policy x force, per scenario t (s) and r/t;
     each cell is ours, with the paper's figure in parentheses."""
@@ -152,7 +160,7 @@ def markdown_table(result: dict) -> str:
     note = (f"Each cell: ours ± 95 % CI (normal approximation, 1.96 s/√n) and, in parentheses, the paper's "
             f"Table I ({PAPER_EPISODES} episodes, {PAPER_CAP_S:.0f} s cap). Ours: {episodes_text(st)}, "
             f"{st['cap_s']:g} s cap, pushes every {st['push_interval_s']:g} s for "
-            f"{1000 * st['push_duration_s']:g} ms, observation noise ±{100 * st['noise']:g} %, seed {st['seed']}. "
-            "– : not evaluated (ours) or left out of the paper's table.")
+            f"{1000 * st['push_duration_s']:g} ms, observation noise ±{100 * st['noise']:g} %, seed {st['seed']}"
+            f"{_engine_note(st)}. – : not evaluated (ours) or left out of the paper's table.")
     pushes = pushes_table(result)
     return "\n".join(lines) + "\n\n" + note + "\n\n" + falls_table(result) + ("\n" + pushes if pushes else "")
