@@ -129,5 +129,19 @@ TEST(StepAdjustment, BadSettingsAreRejectedWithTheirRange) {
   }
 }
 
+// The one statement of the ranges: the flags and the policy reader name its field and range.
+TEST(StepAdjustment, TheCheckNamesTheFirstFieldOutOfRange) {
+  EXPECT_FALSE(check_step_adjustment(StepAdjustment{}));  // the engine's default: off
+  EXPECT_FALSE(check_step_adjustment(StepAdjustment{0.5, 0.08, 0.03}, true));
+  const StepAdjustmentViolation unbounded = check_step_adjustment(StepAdjustment{0.5, 0.0, 0.03}, true);
+  ASSERT_TRUE(unbounded);
+  EXPECT_STREQ(unbounded.field, "max_m");
+  EXPECT_EQ(unbounded.message(), "max_m = 0 is outside the accepted (0, 0.5] m");
+  const StepAdjustmentViolation gain = check_step_adjustment(StepAdjustment{std::nan(""), 0.9, 0.0});
+  ASSERT_TRUE(gain);
+  EXPECT_STREQ(gain.field, "gain");  // the first of two fields out of range
+  EXPECT_EQ(gain.range, "[0, 2]");
+}
+
 }  // namespace
 }  // namespace cpgwalk::engine

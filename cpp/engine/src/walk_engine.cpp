@@ -61,6 +61,33 @@ void check_leg_limits(const RobotModel& robot) {
   }
 }
 
+std::string StepAdjustmentViolation::message() const {
+  std::ostringstream msg;
+  msg << field << " = " << value << " is outside the accepted " << range;
+  return msg.str();
+}
+
+StepAdjustmentViolation check_step_adjustment(const StepAdjustment& sa, bool bound_required) {
+  struct Field {
+    const char* name;
+    double value, upper;
+    bool lower_open;  // (0, upper] rather than [0, upper]
+    const char* unit;
+  };
+  const Field fields[] = {{"gain", sa.gain, kMaxStepAdjustmentGain, false, ""},
+                          {"max_m", sa.max_m, kMaxStepAdjustment_m, bound_required, " m"},
+                          {"deadband_m", sa.deadband_m, kMaxStepAdjustment_m, false, " m"}};
+  for (const Field& f : fields) {
+    // Written so that NaN fails too.
+    const bool above_lower = f.lower_open ? f.value > 0.0 : f.value >= 0.0;
+    if (above_lower && f.value <= f.upper) continue;
+    std::ostringstream range;
+    range << (f.lower_open ? "(" : "[") << 0 << ", " << f.upper << "]" << f.unit;
+    return {f.name, f.value, range.str()};
+  }
+  return {};
+}
+
 WalkEngine::WalkEngine(EngineConfig config)
     : config_(config), params_(config.robot.params), filter_(config.command_filter_gain, config.robot.command_limits) {
   if (!std::isfinite(config_.robot.com_above_waist_m)) {
@@ -72,14 +99,8 @@ WalkEngine::WalkEngine(EngineConfig config)
   if (config_.com_harmonics < 1 || config_.fit_samples < 8) {
     throw std::invalid_argument("engine config: com_harmonics >= 1 and fit_samples >= 8 required");
   }
-  const StepAdjustment& sa = config_.step_adjustment;
-  if (!(sa.gain >= 0.0 && sa.gain <= kMaxStepAdjustmentGain) || !(sa.max_m >= 0.0 && sa.max_m <= kMaxStepAdjustment_m) ||
-      !(sa.deadband_m >= 0.0 && sa.deadband_m <= kMaxStepAdjustment_m)) {
-    std::ostringstream msg;
-    msg << "engine config: step_adjustment gain = " << sa.gain << " (accepted [0, " << kMaxStepAdjustmentGain
-        << "]), max_m = " << sa.max_m << ", deadband_m = " << sa.deadband_m << " (each accepted in [0, "
-        << kMaxStepAdjustment_m << "] m)";
-    throw std::invalid_argument(msg.str());
+  if (const StepAdjustmentViolation bad = check_step_adjustment(config_.step_adjustment)) {
+    throw std::invalid_argument("engine config: step_adjustment " + bad.message());
   }
   reset();
 }

@@ -56,6 +56,22 @@ struct StepAdjustment {
 inline constexpr double kMaxStepAdjustmentGain = 2.0;
 inline constexpr double kMaxStepAdjustment_m = 0.5;
 
+/// A StepAdjustment field out of its accepted range: `field` is null when none is.
+struct StepAdjustmentViolation {
+  const char* field = nullptr;  // "gain", "max_m" or "deadband_m"
+  double value = 0.0;
+  std::string range;            // the accepted range with its unit, e.g. "[0, 0.5] m"
+  explicit operator bool() const { return field != nullptr; }
+  /// "<field> = <value> is outside the accepted <range>"
+  std::string message() const;
+};
+/// The first field of `sa` (in the order gain, max_m, deadband_m) outside its accepted
+/// range, the one statement of these ranges (the engine, cpgwalk-gait's flags and the
+/// policy export's reader all check through it). `bound_required`: max_m must be > 0, as
+/// Python's settings require of a named adjustment; the engine itself accepts the default
+/// StepAdjustment{} (all 0: off, without a bound).
+StepAdjustmentViolation check_step_adjustment(const StepAdjustment& sa, bool bound_required = false);
+
 /// Fixed facts about the robot and the engine's numerics (not tuned while walking).
 struct EngineConfig {
   RobotModel robot;  // required: WalkEngine throws while its parameter table is unset
