@@ -307,6 +307,14 @@ void bind_env(py::module_& m) {
       .def_property_readonly("action_size", &MlpPolicy::action_size)
       .def_property_readonly("physics_preset", &MlpPolicy::physics_preset,
                              "The physics preset the policy was trained under ('' for a format 1 file).")
+      .def_property_readonly(
+          "step_adjustment",
+          [](const MlpPolicy& p) {
+            const engine::StepAdjustment& sa = p.step_adjustment();
+            return py::make_tuple(sa.gain, sa.max_m, sa.deadband_m);
+          },
+          "The engine's step adjustment (gain, max_m, deadband_m) the policy was trained with; gain 0 (off) "
+          "for a file that records none.")
       .def("act",
            [](const MlpPolicy& p, const py::handle& obs) {
              const py::array arr = py::array::ensure(obs);

@@ -203,7 +203,42 @@ TEST_F(PolicyFile, Format2RecordsThePhysicsItWasTrainedUnder) {
   const std::string msg = error_of(write(head + "warp9\n" + body));
   expect_contains(msg, "line 2: physics: ");
   expect_contains(msg, "warp9");
-  expect_contains(error_of(write("cpgwalk-mlp 3\n")), "unsupported format version '3' (this reads 1 and 2)");
+  expect_contains(error_of(write("cpgwalk-mlp 4\n")), "unsupported format version '4' (this reads 1, 2 and 3)");
+}
+
+TEST_F(PolicyFile, Format3RecordsTheStepAdjustmentItWasTrainedWith) {
+  const std::string body = "mean 0 0\nvar 1 1\nlayer 2 1\n0.5 -0.5\n0.1\n";
+  const std::string head = "obs_size 2 act_size 1 activation tanh layers 1 clip 10 epsilon 1e-8 physics dt200_rows";
+  const MlpPolicy on(write("cpgwalk-mlp 3\n" + head + " step_adjustment 0.5 0.08 0.03\n" + body));
+  EXPECT_EQ(on.step_adjustment().gain, 0.5);
+  EXPECT_EQ(on.step_adjustment().max_m, 0.08);
+  EXPECT_EQ(on.step_adjustment().deadband_m, 0.03);
+  EXPECT_EQ(on.physics_preset(), "dt200_rows");
+  // Format 2 has no such field: the engine without it.
+  EXPECT_FALSE(MlpPolicy(write("cpgwalk-mlp 2\n" + head + "\n" + body)).step_adjustment().enabled());
+  // Format 3 requires it; format 2 does not read it.
+  expect_contains(error_of(write("cpgwalk-mlp 3\n" + head + "\n" + body)), "expected 'step_adjustment', found 'mean'");
+  expect_contains(error_of(write("cpgwalk-mlp 2\n" + head + " step_adjustment 0.5 0.08 0.03\n" + body)),
+                  "expected 'mean', found 'step_adjustment'");
+}
+
+TEST_F(PolicyFile, ABadStepAdjustmentNamesTheFileTheFieldAndTheRange) {
+  const std::string body = "mean 0 0\nvar 1 1\nlayer 2 1\n0.5 -0.5\n0.1\n";
+  const std::string head = "cpgwalk-mlp 3\nobs_size 2 act_size 1 activation tanh layers 1 clip 10 epsilon 1e-8 "
+                           "physics default step_adjustment ";
+  const struct {
+    const char* values;
+    const char* message;
+  } cases[] = {{"3 0.08 0.03", "line 2: step_adjustment gain = 3 is outside the accepted [0, 2]"},
+               {"0.5 0 0.03", "line 2: step_adjustment max_m = 0 is outside the accepted (0, 0.5] m"},
+               {"0.5 0.08 -0.01", "line 2: step_adjustment deadband_m = -0.01 is outside the accepted [0, 0.5] m"},
+               {"0.5 0.08 wide", "line 2: bad number for step_adjustment deadband_m: 'wide'"}};
+  for (const auto& c : cases) {
+    const std::string path = write(head + c.values + "\n" + body);
+    const std::string msg = error_of(path);
+    expect_contains(msg, path + ": ");
+    expect_contains(msg, c.message);
+  }
 }
 
 TEST_F(PolicyFile, EmptyFile) { expect_contains(error_of(write("")), "empty file: not a cpgwalk MLP export"); }

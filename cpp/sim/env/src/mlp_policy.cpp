@@ -89,13 +89,29 @@ class Reader {
   bool pending_ = false;  // more() read a word ahead
 };
 
+// The format 3 field `step_adjustment <gain> <max_m> <deadband_m>`, checked by the engine's
+// rule for a named adjustment (the ranges Python's training config accepted).
+engine::StepAdjustment read_step_adjustment(Reader& r) {
+  r.expect("step_adjustment");
+  engine::StepAdjustment sa;
+  sa.gain = r.number("step_adjustment gain");
+  sa.max_m = r.number("step_adjustment max_m");
+  sa.deadband_m = r.number("step_adjustment deadband_m");
+  if (const engine::StepAdjustmentViolation bad = engine::check_step_adjustment(sa, true)) {
+    r.fail_here("step_adjustment " + bad.message());
+  }
+  return sa;
+}
+
 }  // namespace
 
 MlpPolicy::MlpPolicy(const std::string& path) : path_(path) {
   Reader r(path);
   if (r.word("header") != "cpgwalk-mlp") r.fail("not a cpgwalk MLP export (first word must be 'cpgwalk-mlp')");
   const double version = r.number("version");
-  if (version != 1 && version != 2) r.fail_here("unsupported format version '" + r.last() + "' (this reads 1 and 2)");
+  if (version != 1 && version != 2 && version != 3) {
+    r.fail_here("unsupported format version '" + r.last() + "' (this reads 1, 2 and 3)");
+  }
   r.expect("obs_size");
   const int obs = r.count("obs_size");
   r.expect("act_size");
@@ -121,6 +137,7 @@ MlpPolicy::MlpPolicy(const std::string& path) : path_(path) {
       r.fail_here(std::string("physics: ") + e.what());
     }
   }
+  if (version >= 3) step_adjustment_ = read_step_adjustment(r);
   r.expect("mean");
   const std::vector<double> mean = r.numbers(obs, "mean");
   mean_ = Eigen::Map<const Eigen::VectorXd>(mean.data(), obs);
