@@ -76,6 +76,33 @@ void require(bool ok, const std::string& flag, double v, const std::string& rule
   if (!ok) throw UsageError(flag + ": " + fmt(v) + " " + rule);
 }
 
+// The flag of a StepAdjustment field: --step-adjustment-max-m for max_m (Python's names).
+std::string step_adjustment_flag(const std::string& field) {
+  std::string flag = "--step-adjustment-" + field;
+  for (char& c : flag) c = c == '_' ? '-' : c;
+  return flag;
+}
+
+// The engine's ranges, as Python's settings state them (a bound > 0).
+void check_step_adjustment_flags(const engine::StepAdjustment& sa) {
+  if (const engine::StepAdjustmentViolation bad = engine::check_step_adjustment(sa, true)) {
+    throw UsageError(step_adjustment_flag(bad.field) + ": " + fmt(bad.value) + " is outside the accepted " + bad.range);
+  }
+}
+
+// What a policy file decides unless a flag did (as `cpgwalk evaluate`'s
+// take_policies_defaults): the physics it was trained under, and the step adjustment it
+// was trained with when that was on. A file that does not read decides nothing here:
+// loading it for the run names the problem.
+void take_policy_defaults(GaitOptions& o, bool physics_given, bool step_adjustment_given) {
+  try {
+    const sim::MlpPolicy policy(o.policy_path);
+    if (!physics_given && !policy.physics_preset().empty()) o.physics_preset = policy.physics_preset();
+    if (!step_adjustment_given && policy.step_adjustment().gain > 0.0) o.step_adjustment = policy.step_adjustment();
+  } catch (const std::runtime_error&) {
+  }
+}
+
 }  // namespace
 
 std::string velocity_violation(double vx, double vy, double vtheta, double step_duration_s,
@@ -115,7 +142,7 @@ std::string velocity_violation(double vx, double vy, double vtheta, double step_
 GaitOptions parse_gait_options(const std::vector<std::string>& args) {
   GaitOptions o;
   o.step_duration_s = engine::WalkCommand{}.duration_s;
-  bool velocity_given = false, physics_given = false;
+  bool velocity_given = false, physics_given = false, step_adjustment_given = false;
 
   for (std::size_t i = 0; i < args.size(); ++i) {
     std::string flag = args[i], value;
@@ -212,6 +239,15 @@ GaitOptions parse_gait_options(const std::vector<std::string>& args) {
     } else if (flag == "--push") {
       o.push_force_n = parse_double(flag, next());
       require(o.push_force_n >= 0 && o.push_force_n <= 5000, flag, o.push_force_n, "must be in [0, 5000] N");
+    } else if (flag == "--step-adjustment-gain") {
+      o.step_adjustment.gain = parse_double(flag, next());
+      step_adjustment_given = true;
+    } else if (flag == "--step-adjustment-max-m") {
+      o.step_adjustment.max_m = parse_double(flag, next());
+      step_adjustment_given = true;
+    } else if (flag == "--step-adjustment-deadband-m") {
+      o.step_adjustment.deadband_m = parse_double(flag, next());
+      step_adjustment_given = true;
     } else if (flag == "--model") {
       o.model_path = next_path();
     } else if (flag == "--summary") {
@@ -246,15 +282,8 @@ GaitOptions parse_gait_options(const std::vector<std::string>& args) {
       throw UsageError(std::string("--param: ") + e.what());
     }
   }
-  if (!physics_given && !o.policy_path.empty()) {
-    // A policy plays under the physics it was trained under unless told otherwise. A file
-    // that does not read leaves the default here: loading it for the run names the problem.
-    try {
-      const sim::MlpPolicy policy(o.policy_path);
-      if (!policy.physics_preset().empty()) o.physics_preset = policy.physics_preset();
-    } catch (const std::runtime_error&) {
-    }
-  }
+  check_step_adjustment_flags(o.step_adjustment);
+  if (!o.policy_path.empty()) take_policy_defaults(o, physics_given, step_adjustment_given);
   const sim::PhysicsSettings preset = sim::physics_preset(o.physics_preset);
   if (o.physics_dt_s == 0.0) o.physics_dt_s = preset.time_step_s;
   if (o.solver_iterations == 0) o.solver_iterations = preset.solver_iterations;
@@ -296,6 +325,7 @@ std::string gait_usage() {
   const double t = engine::WalkCommand{}.duration_s;
   const engine::VelocityLimits v = engine::velocity_limits(limits, t);
   const sim::FallRule rule;
+  const engine::StepAdjustment sa = GaitOptions{}.step_adjustment;
   std::string letters;
   for (const std::string& l : sim::scenario_names()) letters += (letters.empty() ? "" : "|") + l;
   s << "cpgwalk-gait: COMAN walking with the baseline walk engine, no Python.\n"
@@ -336,6 +366,18 @@ std::string gait_usage() {
        "                         walk-to-objective task under residual actions; --seconds is\n"
        "                         the episode's time cap\n"
        "  --push N               with --policy: push force every 4 s for 25 ms, default 0\n"
+       "  --step-adjustment-gain G\n"
+       "                         the engine's capture-point step adjustment, in [0, "
+    << engine::kMaxStepAdjustmentGain << "], default "
+    << sa.gain << "\n"
+       "                         (off: the paper's engine); with --policy and none of these\n"
+       "                         three flags, the one the policy was trained with\n"
+       "  --step-adjustment-max-m M\n"
+       "                         its largest offset per axis, in (0, "
+    << engine::kMaxStepAdjustment_m << "] m, default " << sa.max_m << "\n"
+    << "  --step-adjustment-deadband-m M\n"
+       "                         the capture-point deviation it ignores, in [0, "
+    << engine::kMaxStepAdjustment_m << "] m, default " << sa.deadband_m << "\n"
        "  --robot NAME|PATH      the robot: a name (its NAME.toml in $CPGWALK_ROBOTS, else the\n"
        "                         installed package's robots, else the source tree's) or a robot\n"
        "                         .toml file, default "
@@ -373,7 +415,7 @@ std::string gait_usage() {
        "after its lag filter), velocity_error (measured - commanded), distance_m (path\n"
        "length of the base), steps_taken, mean_step_duration_s, step_duration_std_s,\n"
        "early_touchdowns, ik_failures, segments (one per schedule entry), scenario, seed,\n"
-       "wall_seconds, real_time_factor, and the settings used.\n"
+       "wall_seconds, real_time_factor, and the settings used (step_adjustment only when on).\n"
        "\n"
        "CSV columns: time_s, state, support_foot, phase, cmd_vx_mps, cmd_vy_mps,\n"
        "cmd_vtheta_rad_s, com_ref_x/y_m, zmp_ref_x/y_m, rfoot_ref_x/y/z_m, rfoot_ref_yaw_rad,\n"

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cpgwalk/engine/walk_command.h"
+#include "cpgwalk/engine/walk_engine.h"
 #include "cpgwalk/sim/model/robot_spec.h"
 #include "cpgwalk/sim/physics/physics_settings.h"
 
@@ -45,6 +46,10 @@ struct GaitOptions {
   /// (objectives, residual actions) under that policy instead of a command.
   std::string policy_path;
   double push_force_n = 0.0;      // --push, with --policy: every 4 s for 25 ms
+  /// --step-adjustment-gain/-max-m/-deadband-m: the engine's step adjustment, off (gain 0)
+  /// by default, its bound and deadband those of `cpgwalk evaluate` and `play`. With
+  /// --policy and none of the three flags: the one the policy was trained with.
+  engine::StepAdjustment step_adjustment{0.0, 0.08, 0.03};
   int csv_every = 1;              // write every k-th engine update
   double progress_every_s = 5.0;  // sim seconds between progress lines
   bool quiet = false;

@@ -181,6 +181,7 @@ GaitSummary run_gait(const GaitOptions& o, const std::vector<ScheduleEntry>& sch
   sim::World world(wc);
 
   sim::WalkControllerConfig cc;  // physics steps per update: derived from the time step
+  cc.engine.step_adjustment = o.step_adjustment;
   sim::WalkController ctl(world, cc);
   // Parameters first, then reset: the standing pose depends on them (com_height, ...).
   for (const auto& [name, value] : o.params) {

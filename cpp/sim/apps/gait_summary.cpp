@@ -12,6 +12,15 @@ std::vector<double> as_list(const engine::BodyVelocity& v) { return {v.vx_mps, v
 
 }  // namespace
 
+void write_step_adjustment(JsonWriter& j, const engine::StepAdjustment& sa) {
+  if (!sa.enabled()) return;
+  j.key("step_adjustment").begin_object();
+  j.key("gain").value(sa.gain);
+  j.key("max_m").value(sa.max_m);
+  j.key("deadband_m").value(sa.deadband_m);
+  j.end_object();
+}
+
 std::string gait_summary_json(const GaitSummary& s, const GaitOptions& o, const std::string& model_path) {
   JsonWriter j;
   j.begin_object();
@@ -73,6 +82,7 @@ std::string gait_summary_json(const GaitSummary& s, const GaitOptions& o, const 
   j.key("solver_iterations").value(o.solver_iterations);
   j.key("engine_period_s").value(s.engine_period_s);
   j.key("noise").value(o.noise);
+  write_step_adjustment(j, o.step_adjustment);
   j.key("schedule");
   if (o.schedule_path.empty()) j.null(); else j.value(o.schedule_path);
   j.key("robot").value(o.robot_spec->name);

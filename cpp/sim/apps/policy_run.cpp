@@ -9,6 +9,7 @@
 #include "cpgwalk/sim/env/locomotion_env.h"
 #include "cpgwalk/sim/env/mlp_policy.h"
 #include "gait_run.h"
+#include "gait_summary.h"
 #include "json_writer.h"
 
 namespace cpgwalk::apps {
@@ -30,6 +31,7 @@ PolicySummary run_policy(const GaitOptions& o, const std::string& model_path, st
   cfg.max_episode_s = o.seconds;
   cfg.push_force_n = o.push_force_n;
   cfg.observation_noise = o.noise;
+  cfg.step_adjustment = o.step_adjustment;
   sim::LocomotionEnv env(cfg, o.seed);
   std::array<float, sim::kObservationSize> obs{};
   env.reset(o.seed, obs.data());
@@ -78,6 +80,7 @@ std::string policy_summary_json(const PolicySummary& s, const GaitOptions& o, co
   w.key("physics_preset").value(o.physics_preset);
   w.key("push_force_n").value(o.push_force_n);
   w.key("observation_noise").value(o.noise);
+  write_step_adjustment(w, o.step_adjustment);
   w.key("time_cap_s").value(o.seconds);
   w.key("fell").value(s.fell);
   w.key("fall_reason").value(s.fall_reason);

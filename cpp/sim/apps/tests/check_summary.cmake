@@ -4,6 +4,7 @@
 #   path=value      string equality (JSON booleans read as ON / OFF)
 #   path=lo..hi     number within [lo, hi]
 #   path#n          the array at path has n elements
+#   !path           the summary has no such key
 # where path is a "/"-separated key path, e.g. mean_velocity/0.
 include(${CMAKE_CURRENT_LIST_DIR}/run_args.cmake)
 set(cmd ${EXE} ${RUN_ARGS} --summary ${SUMMARY})
@@ -18,7 +19,14 @@ endif()
 file(READ ${SUMMARY} json)
 string(REPLACE "|" ";" checks "${CHECKS}")
 foreach(check IN LISTS checks)
-  if(check MATCHES "^([^=#]+)#([0-9]+)$")
+  if(check MATCHES "^!(.+)$")
+    string(REPLACE "/" ";" path "${CMAKE_MATCH_1}")
+    string(JSON got ERROR_VARIABLE missing GET "${json}" ${path})
+    if(NOT missing)
+      message(FATAL_ERROR "${CMAKE_MATCH_1} is in the summary ('${got}'), expected none\n${json}")
+    endif()
+    set(got "absent")
+  elseif(check MATCHES "^([^=#]+)#([0-9]+)$")
     string(REPLACE "/" ";" path "${CMAKE_MATCH_1}")
     set(want ${CMAKE_MATCH_2})
     string(JSON got LENGTH "${json}" ${path})

@@ -88,7 +88,7 @@ add_test(NAME gait.walk_forward_10s
                  -DCSV=${_gait_out_dir}/walk_forward_10s.csv
                  "-DCSV_COLUMNS=time_s|state|support_foot|phase|com_ref_x_m|zmp_ref_y_m|rfoot_ref_yaw_rad|base_x_m|com_x_m|rcop_x_m|target_RKneeSag_rad|q_LElbj_rad"
                  -DCSV_MIN_ROWS=2001
-                 "-DCHECKS=fell=OFF|scenario=a|sim_seconds=9.999..10.001|mean_velocity/0=0.16..0.20|mean_velocity/1=-0.02..0.02|mean_velocity/2=-0.03..0.03|commanded_velocity/0=0.2..0.2|steps_taken=28..32|mean_step_duration_s=0.29..0.31|ik_failures=0..0"
+                 "-DCHECKS=fell=OFF|scenario=a|sim_seconds=9.999..10.001|mean_velocity/0=0.16..0.20|mean_velocity/1=-0.02..0.02|mean_velocity/2=-0.03..0.03|commanded_velocity/0=0.2..0.2|steps_taken=28..32|mean_step_duration_s=0.29..0.31|ik_failures=0..0|!settings/step_adjustment"
                  -P ${_gait_tests_dir}/check_summary.cmake
                  -- --scenario a --vx 0.2 --vy 0 --vtheta 0 --seconds 10 --quiet)
 set_tests_properties(gait.walk_forward_10s PROPERTIES LABELS "gait" TIMEOUT 300)
@@ -113,3 +113,85 @@ add_test(NAME gait.schedule_walk
                  -P ${_gait_tests_dir}/check_summary.cmake
                  -- --schedule ${_gait_data_dir}/gait_schedule_ok.txt --seconds 6 --quiet)
 set_tests_properties(gait.schedule_walk PROPERTIES LABELS "gait" TIMEOUT 300)
+
+# The engine's step adjustment (--step-adjustment-*; engine::StepAdjustment): bad values
+# are refused naming the flag, the value and the engine's range (Python's: a bound > 0).
+gait_expect_usage_error(flag.step_adjustment_gain
+  "--step-adjustment-gain: 3 is outside the accepted \\[0, 2\\]" --step-adjustment-gain 3)
+gait_expect_usage_error(flag.step_adjustment_max_m
+  "--step-adjustment-max-m: 0 is outside the accepted \\(0, 0.5\\] m" --step-adjustment-max-m 0)
+gait_expect_usage_error(flag.step_adjustment_deadband_m
+  "--step-adjustment-deadband-m: -0.01 is outside the accepted \\[0, 0.5\\] m" --step-adjustment-deadband-m -0.01)
+gait_expect_usage_error(flag.step_adjustment_non_finite
+  "--step-adjustment-gain: expected a finite number, got 'nan'" --step-adjustment-gain nan)
+
+# Policy files as `cpgwalk export-policy` writes a policy trained with the step adjustment
+# (format 3): the shipped policy's export with the field added to its header.
+set(_gait_shipped_policy ${PROJECT_SOURCE_DIR}/python/trainer/policies/coman_robust_ppo_psl.txt)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_gait_shipped_policy})
+function(gait_policy_with_step_adjustment out values)
+  file(READ ${_gait_shipped_policy} text)
+  string(REGEX REPLACE "^cpgwalk-mlp 2\n([^\n]*)\n" "cpgwalk-mlp 3\n\\1 step_adjustment ${values}\n" text "${text}")
+  file(WRITE ${out} "${text}")
+endfunction()
+gait_policy_with_step_adjustment(${_gait_out_dir}/policy_sa.txt "0.5 0.1 0.04")
+gait_policy_with_step_adjustment(${_gait_out_dir}/policy_sa_bad.txt "3 0.08 0.03")
+gait_expect_usage_error(policy.bad_step_adjustment
+  "--policy: .*policy_sa_bad.txt: line 2: step_adjustment gain = 3 is outside the accepted \\[0, 2\\]"
+  --policy ${_gait_out_dir}/policy_sa_bad.txt --seconds 2)
+
+# gait_summary_test(<name> <checks> <args>...): one run, its summary checked (check_summary.cmake).
+function(gait_summary_test name checks)
+  add_test(NAME gait.${name}
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:cpgwalk-gait> -DSUMMARY=${_gait_out_dir}/${name}.json
+                   "-DCHECKS=${checks}" -P ${_gait_tests_dir}/check_summary.cmake -- ${ARGN})
+  set_tests_properties(gait.${name} PROPERTIES LABELS "gait" TIMEOUT 300)
+endfunction()
+
+# A policy plays with the step adjustment it was trained with (and the physics), unless a
+# flag names one: then the three flags decide, the unnamed ones at their defaults, as
+# `cpgwalk evaluate` does (take_policies_defaults).
+gait_summary_test(policy_step_adjustment_from_the_policy
+  "step_adjustment/gain=0.5..0.5|step_adjustment/max_m=0.1..0.1|step_adjustment/deadband_m=0.04..0.04|physics_preset=dt200_rows"
+  --policy ${_gait_out_dir}/policy_sa.txt --seconds 2 --quiet)
+gait_summary_test(policy_step_adjustment_flags_decide
+  "step_adjustment/gain=1..1|step_adjustment/max_m=0.08..0.08|step_adjustment/deadband_m=0.03..0.03"
+  --policy ${_gait_out_dir}/policy_sa.txt --step-adjustment-gain 1 --seconds 2 --quiet)
+gait_summary_test(policy_step_adjustment_turned_off "!step_adjustment|fell=OFF"
+  --policy ${_gait_out_dir}/policy_sa.txt --step-adjustment-gain 0 --seconds 2 --quiet)
+# A baseline walk records the adjustment it walked with.
+gait_summary_test(walk_step_adjustment_recorded
+  "settings/step_adjustment/gain=0.5..0.5|settings/step_adjustment/deadband_m=0..0|fell=OFF"
+  --vx 0.2 --seconds 2 --step-adjustment-gain 0.5 --step-adjustment-deadband-m 0 --quiet)
+
+# gait_compare_test(<name> <A args> <B args> <same keys> <differing keys> [SAME_CSV]): two
+# runs, their summaries compared (compare_runs.cmake; arguments and keys "|"-separated).
+function(gait_compare_test name a_args b_args same differ)
+  set(same_csv OFF)
+  if("SAME_CSV" IN_LIST ARGN)
+    set(same_csv ON)
+  endif()
+  add_test(NAME gait.${name}
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:cpgwalk-gait> -DOUT_PREFIX=${_gait_out_dir}/${name}
+                   "-DA_ARGS=${a_args}" "-DB_ARGS=${b_args}" "-DSAME=${same}" "-DDIFFER=${differ}"
+                   -DSAME_CSV=${same_csv} -P ${_gait_tests_dir}/compare_runs.cmake)
+  set_tests_properties(gait.${name} PROPERTIES LABELS "gait" TIMEOUT 600)
+endfunction()
+
+set(_gait_pushed "--policy|${_gait_shipped_policy}|--scenario|a|--push|300|--seconds|9|--quiet")
+set(_gait_outcome "fell|sim_seconds|reward|distance_m|objectives_conquered")
+# Off (gain 0, whatever its bound) is the engine without it; on, a pushed walk is another walk.
+gait_compare_test(policy_step_adjustment_off_is_without_it
+  "${_gait_pushed}" "${_gait_pushed}|--step-adjustment-gain|0|--step-adjustment-max-m|0.3" "${_gait_outcome}" "")
+gait_compare_test(policy_step_adjustment_changes_a_pushed_walk
+  "${_gait_pushed}" "${_gait_pushed}|--step-adjustment-gain|0.5" "" "${_gait_outcome}")
+
+# The same for a baseline walk: off is the walk it was, row for row; on (even unpushed: the
+# gait's own sway exceeds the deadband at times) lands the feet elsewhere. Measured over
+# this 4 s walk: the final base 0.369 m forward off, 0.375 m on.
+set(_gait_walk "--scenario|a|--vx|0.2|--seconds|4|--quiet")
+gait_compare_test(walk_step_adjustment_off_is_without_it
+  "${_gait_walk}" "${_gait_walk}|--step-adjustment-gain|0|--step-adjustment-deadband-m|0" "" "" SAME_CSV)
+gait_compare_test(walk_step_adjustment_changes_the_walk
+  "${_gait_walk}" "${_gait_walk}|--step-adjustment-gain|0.5" "steps_taken"
+  "final_base_xyz_yaw/0|final_base_xyz_yaw/1|distance_m")
