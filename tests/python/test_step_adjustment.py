@@ -125,3 +125,48 @@ def test_a_table_run_with_the_adjustment_says_so(tmp_path):
     assert main(quick + ["--markdown", str(tmp_path / "off.md")]) == 0
     assert "the engine's step adjustment at gain 0.5, deadband 0.03 m" in (tmp_path / "on.md").read_text()
     assert "step adjustment" not in (tmp_path / "off.md").read_text()
+
+
+def _shipped_with(tmp_path, name: str, **config):
+    """The shipped policy file with its config edited, as a run trained with `config` saves it."""
+    torch = pytest.importorskip("torch")
+    from cpgwalk.paths import SHIPPED_POLICIES
+    from cpgwalk.rl.checkpoint import save_atomic
+    d = torch.load(SHIPPED_POLICIES["robust"].path, weights_only=True)
+    d["config"].update(config)
+    path = tmp_path / f"{name}.pt"
+    save_atomic(d, path)  # with the checksum of its new content
+    return path
+
+
+def test_an_export_records_the_step_adjustment_only_when_it_is_on(tmp_path):
+    import cpgwalk
+    from cpgwalk.paths import SHIPPED_POLICIES
+    from cpgwalk.rl.export import export_mlp_text
+    shipped = SHIPPED_POLICIES["robust"].path
+    # Off (every policy before the adjustment existed, and one trained with gain 0): the
+    # export is the format 2 file it always was, byte for byte.
+    for path in (shipped, _shipped_with(tmp_path, "off", step_adjustment_gain=0.0, step_adjustment_max_m=0.2)):
+        text = export_mlp_text(path, tmp_path / f"{path.stem}.txt")
+        assert text.read_bytes() == shipped.with_suffix(".txt").read_bytes()
+        assert cpgwalk._core.MlpPolicy(str(text)).step_adjustment[0] == 0.0
+    # On: format 3, the field after the physics, read back by the C++ reader.
+    on = export_mlp_text(_shipped_with(tmp_path, "on", step_adjustment_gain=0.5, step_adjustment_max_m=0.08,
+                                       step_adjustment_deadband_m=0.03), tmp_path / "on.txt")
+    first, header, rest = on.read_text().split("\n", 2)
+    assert first == "cpgwalk-mlp 3"
+    assert header.endswith(" physics dt200_rows step_adjustment 0.5 0.08 0.03")
+    assert "\n".join(["cpgwalk-mlp 2", header.replace(" step_adjustment 0.5 0.08 0.03", ""), rest]) == \
+        shipped.with_suffix(".txt").read_text()
+    assert cpgwalk._core.MlpPolicy(str(on)).step_adjustment == (0.5, 0.08, 0.03)
+
+
+def test_the_reader_refuses_a_bad_step_adjustment_naming_the_file_and_the_field(tmp_path):
+    import cpgwalk
+    from cpgwalk.paths import SHIPPED_POLICIES
+    first, header, rest = SHIPPED_POLICIES["robust"].path.with_suffix(".txt").read_text().split("\n", 2)
+    bad = tmp_path / "bad.txt"
+    bad.write_text("\n".join(["cpgwalk-mlp 3", header + " step_adjustment 0.5 0.7 0.03", rest]))
+    with pytest.raises(ValueError, match=r"bad.txt: line 2: step_adjustment max_m = 0.7 is outside the accepted "
+                                         r"\(0, 0.5\] m"):
+        cpgwalk._core.MlpPolicy(str(bad))
