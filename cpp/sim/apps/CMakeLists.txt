@@ -25,6 +25,16 @@ else()
                                                  CPGWALK_DEFAULT_ROBOTS_DIR="${CPGWALK_SOURCE_ROBOTS_DIR}")
 endif()
 
+# cpgwalk-footholds: a diagnostic of where a walk's distance comes from (footholds.cpp);
+# build tree only, never installed.
+if(NOT DEFINED SKBUILD)
+  add_executable(cpgwalk-footholds footholds.cpp gait_options.cpp schedule.cpp asset_locator.cpp)
+  target_link_libraries(cpgwalk-footholds PRIVATE cpgwalk_sim)
+  target_compile_options(cpgwalk-footholds PRIVATE -Wall -Wextra)
+  target_compile_definitions(cpgwalk-footholds PRIVATE CPGWALK_DEFAULT_ASSETS_DIR="${CPGWALK_SOURCE_ASSETS_DIR}"
+                                                       CPGWALK_DEFAULT_ROBOTS_DIR="${CPGWALK_SOURCE_ROBOTS_DIR}")
+endif()
+
 if(CPGWALK_BUILD_TESTS)
   include(${CMAKE_CURRENT_SOURCE_DIR}/tests/gait_tests.cmake)
 endif()
