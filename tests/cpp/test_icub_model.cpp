@@ -348,8 +348,9 @@ TEST(IcubJointSigns, TheEnvObservesAndActsInRoleSpace) {
 TEST(IcubJointSignErrors, AJointAboutAnotherAxisThanItsRoleIsNamed) {
   // r_hip_pitch and r_hip_roll given each other's roles: the hip roll joint turns about x,
   // 90 degrees from the hip pitch role's y. Refused when the robot is built, naming it.
-  const sim::RobotSpec s = edited_icub("name = \"r_hip_pitch\"\nrole = \"RHipSag\"\n[[joints]]\nname = \"r_hip_roll\"\nrole = \"RHipLat\"",
-                  "name = \"r_hip_pitch\"\nrole = \"RHipLat\"\n[[joints]]\nname = \"r_hip_roll\"\nrole = \"RHipSag\"");
+  const std::string gains = "\nkp = 2000.0\nkd = 40.0\n[[joints]]\n";
+  const sim::RobotSpec s = edited_icub("name = \"r_hip_pitch\"\nrole = \"RHipSag\"" + gains + "name = \"r_hip_roll\"\nrole = \"RHipLat\"",
+                                       "name = \"r_hip_pitch\"\nrole = \"RHipLat\"" + gains + "name = \"r_hip_roll\"\nrole = \"RHipSag\"");
   const std::string e = model_error([&] { sim::derive_joint_signs(s, icub_model()); });
   EXPECT_HAS(e, "joint 'r_hip_roll' (role RHipSag) turns about (-1.000, ");
   EXPECT_HAS(e, "90.0 degrees from its role's axis (0.000, 1.000, 0.000) or its opposite (at most 25.8 accepted");
