@@ -113,3 +113,11 @@ add_test(NAME gait.schedule_walk
                  -P ${_gait_tests_dir}/check_summary.cmake
                  -- --schedule ${_gait_data_dir}/gait_schedule_ok.txt --seconds 6 --quiet)
 set_tests_properties(gait.schedule_walk PROPERTIES LABELS "gait" TIMEOUT 300)
+
+# cpgwalk-footholds (a diagnostic of the build tree): COMAN's walk runs, its header and its
+# last row (1.5 s: 0.5 s of walking) come out.
+if(TARGET cpgwalk-footholds)
+  add_test(NAME gait.footholds_csv COMMAND cpgwalk-footholds --vx 0.1 --seconds 1.5)
+  set_tests_properties(gait.footholds_csv PROPERTIES LABELS "gait" TIMEOUT 120
+                       PASS_REGULAR_EXPRESSION "^t_s,state,support,.*,swAnkSag_err\n.*\n1\\.5000,[0-9]")
+endif()
