@@ -20,7 +20,7 @@ from pathlib import Path
 NAME = "MANIFEST.sha256"
 # Per study folder: the runs still training (each its folder and its <run>.log) and the
 # files regenerated as they go (the long run's curve, redrawn at each validation).
-LIVE_RUNS = {"long_run": ("b_psl_kl", "b_psl_kl_g999", "curve.png"), "tracks": ("paper_b32k_cpp", "robust_b32k_cpp", "curve.png")}
+LIVE_RUNS = {"long_run": ("b_psl_kl", "b_psl_kl_g999", "curve.png"), "tracks": ("paper_b32k_cpp", "robust_b32k_cpp", "robust_sa_b32k_cpp", "curve.png")}
 
 
 def _sha256(path: Path) -> str:
