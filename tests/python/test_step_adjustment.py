@@ -170,3 +170,20 @@ def test_the_reader_refuses_a_bad_step_adjustment_naming_the_file_and_the_field(
     with pytest.raises(ValueError, match=r"bad.txt: line 2: step_adjustment max_m = 0.7 is outside the accepted "
                                          r"\(0, 0.5\] m"):
         cpgwalk._core.MlpPolicy(str(bad))
+
+
+def test_play_takes_the_policys_adjustment_unless_a_flag_names_one(tmp_path, capsys):
+    """evaluate's rule: no step-adjustment flag, the policy's own; any of them, the flags (the
+    others at their defaults), so a deadband alone does not silently keep the policy's."""
+    from cpgwalk.cli import main
+    trained = _shipped_with(tmp_path, "sa", step_adjustment_gain=0.5, step_adjustment_deadband_m=0.04)
+    common = ["play", "--policy", str(trained), "--scenario", "a", "--seconds", "0.5", "--json"]
+
+    def played(*flags):
+        assert main(common + list(flags)) == 0
+        return json.loads(capsys.readouterr().out)["step_adjustment"]
+
+    assert played() == {"gain": 0.5, "max_m": 0.08, "deadband_m": 0.04}
+    assert played("--step-adjustment-deadband-m", "0.05") is None  # the gain's default, 0: off
+    assert played("--step-adjustment-gain", "0.5", "--step-adjustment-max-m", "0.05") == {
+        "gain": 0.5, "max_m": 0.05, "deadband_m": 0.03}

@@ -16,7 +16,7 @@ from ..envs.shared_settings import (json_output, observation_noise, physics_pres
                                    step_adjustment_deadband_m, step_adjustment_gain, step_adjustment_max_m,
                                    scenario, seconds, seed)
 from .common import policy_file
-from .flags import add_settings_flags, apply_defaults
+from .flags import add_settings_flags, apply_defaults, given_settings
 from ..progress import ProgressBar
 
 
@@ -32,7 +32,8 @@ class PlayCommand:
     replay: Optional[str] = setting(None, help="write a self-contained HTML replay of the episode here")
     physics_preset: Optional[str] = physics_preset(None, aliases=["--physics"], detail="not given: the one the "
                                                    f"policy was trained under, {DEFAULT_PHYSICS_PRESET} for the baseline")
-    # Not given: the policy's training setting (off for every shipped policy and the baseline).
+    # None of the three given: the policy's training setting (off for every shipped policy and the
+    # baseline); any given: the flags, the others at their defaults (evaluate's rule).
     step_adjustment_gain: Optional[float] = step_adjustment_gain(None)
     step_adjustment_max_m: float = step_adjustment_max_m(0.08)
     step_adjustment_deadband_m: float = step_adjustment_deadband_m(0.03)
@@ -78,8 +79,12 @@ class EpisodeProgress:
 
 
 def _play(args: argparse.Namespace) -> int:
+    from ..envs.batched import STEP_ADJUSTMENT_FIELDS
     from ..rl.policy_file import load_policy, trained_physics, trained_step_adjustment
     from ..viz.play import play_episode
+    # evaluate's rule (take_policies_defaults): any step-adjustment flag given, the flags decide
+    # (the ones not given at their defaults); none given, the policy's own training setting.
+    named_adjustment = bool(set(given_settings(args, PlayCommand)) & set(STEP_ADJUSTMENT_FIELDS))
     apply_defaults(args, PlayCommand)
     check_distinct({"--replay": args.replay}, {"--policy": policy_file(args.policy)})
     if args.replay:
@@ -87,8 +92,9 @@ def _play(args: argparse.Namespace) -> int:
     policy_, label = load_policy(args.policy, args.robot)
     physics = args.physics_preset or trained_physics(policy_) or DEFAULT_PHYSICS_PRESET
     adjust = trained_step_adjustment(policy_)
-    if args.step_adjustment_gain is not None:
-        adjust = (args.step_adjustment_gain, args.step_adjustment_max_m, args.step_adjustment_deadband_m)
+    if named_adjustment:
+        gain = 0.0 if args.step_adjustment_gain is None else args.step_adjustment_gain
+        adjust = (gain, args.step_adjustment_max_m, args.step_adjustment_deadband_m)
     progress = EpisodeProgress(args.seconds)
     try:
         summary = play_episode(policy_, args.scenario, seconds=args.seconds, seed=args.seed,
