@@ -35,8 +35,8 @@ class PlayCommand:
     # None of the three given: the policy's training setting (off for every shipped policy and the
     # baseline); any given: the flags, the others at their defaults (evaluate's rule).
     step_adjustment_gain: Optional[float] = step_adjustment_gain(None)
-    step_adjustment_max_m: float = step_adjustment_max_m(0.08)
-    step_adjustment_deadband_m: float = step_adjustment_deadband_m(0.03)
+    step_adjustment_max_m: float = step_adjustment_max_m()
+    step_adjustment_deadband_m: float = step_adjustment_deadband_m()
     json: bool = json_output()
 
 

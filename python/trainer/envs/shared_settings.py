@@ -38,12 +38,18 @@ def step_adjustment_gain(default: float) -> Any:
                    "the paper's engine; docs/design/step_adjustment.md)")
 
 
-def step_adjustment_max_m(default: float) -> Any:
-    return setting(default, help="largest step adjustment per axis (m)")
+# The step adjustment's bound and deadband when not named, the same for training, evaluate and
+# play (the gain's default differs: play's None means the policy's own).
+STEP_ADJUSTMENT_MAX_M = 0.08
+STEP_ADJUSTMENT_DEADBAND_M = 0.03
 
 
-def step_adjustment_deadband_m(default: float) -> Any:
-    return setting(default, help="capture-point deviation (m, per axis) the step adjustment ignores: a gait's "
+def step_adjustment_max_m() -> Any:
+    return setting(STEP_ADJUSTMENT_MAX_M, help="largest step adjustment per axis (m)")
+
+
+def step_adjustment_deadband_m() -> Any:
+    return setting(STEP_ADJUSTMENT_DEADBAND_M, help="capture-point deviation (m, per axis) the step adjustment ignores: a gait's "
                    "own sway tilts the torso too")
 
 

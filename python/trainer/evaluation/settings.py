@@ -57,8 +57,8 @@ class EvalSettings:
                                   "baseline alone")
     # Not given, `cpgwalk evaluate` takes the policies' training setting (`policies_step_adjustment`).
     step_adjustment_gain: float = step_adjustment_gain(0.0)
-    step_adjustment_max_m: float = step_adjustment_max_m(0.08)
-    step_adjustment_deadband_m: float = step_adjustment_deadband_m(0.03)
+    step_adjustment_max_m: float = step_adjustment_max_m()
+    step_adjustment_deadband_m: float = step_adjustment_deadband_m()
 
     def validate(self) -> "EvalSettings":
         try:

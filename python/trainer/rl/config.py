@@ -75,8 +75,8 @@ class TrainConfig:
     physics_preset: str = setting(DEFAULT_PHYSICS_PRESET, help="physics preset (solver settings)",
                                   choices=PHYSICS_PRESETS)
     step_adjustment_gain: float = step_adjustment_gain(0.0)
-    step_adjustment_max_m: float = step_adjustment_max_m(0.08)
-    step_adjustment_deadband_m: float = step_adjustment_deadband_m(0.03)
+    step_adjustment_max_m: float = step_adjustment_max_m()
+    step_adjustment_deadband_m: float = step_adjustment_deadband_m()
     # PPO
     learning_rate: float = setting(3e-4, help="Adam step size", aliases=["--lr"])
     lr_schedule: str = setting("constant", help="constant, linear (to 0 at the end) or kl (KL-adaptive)",
