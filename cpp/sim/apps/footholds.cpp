@@ -29,7 +29,8 @@ namespace {
 
 using namespace cpgwalk;
 
-constexpr const char* kLegRoles[kLegJointCount] = {"HipSag", "HipLat", "HipYaw", "KneeSag", "AnkLat", "AnkSag"};
+// A leg joint's role without its side: the right leg's joint name less its leading 'R'.
+std::string leg_role(int k) { return std::string(kJointNames[kRightLegFirst + k].substr(1)); }
 
 Eigen::Vector3d rpy_of(const Eigen::Matrix3d& r) {
   return {std::atan2(r(2, 1), r(2, 2)), std::asin(std::clamp(-r(2, 0), -1.0, 1.0)), std::atan2(r(1, 0), r(0, 0))};
@@ -51,7 +52,11 @@ void header() {
     std::printf(",rel_%s", c);
   }
   for (const char* leg : {"sup", "sw"}) {
-    for (const char* j : kLegRoles) std::printf(",%s%s_dx,%s%s_dy,%s%s_tau_share,%s%s_err", leg, j, leg, j, leg, j, leg, j);
+    for (int k = 0; k < kLegJointCount; ++k) {
+      const std::string role = leg_role(k);
+      const char* j = role.c_str();
+      std::printf(",%s%s_dx,%s%s_dy,%s%s_tau_share,%s%s_err", leg, j, leg, j, leg, j, leg, j);
+    }
   }
   std::printf("\n");
 }
